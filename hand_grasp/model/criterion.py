@@ -24,7 +24,7 @@ from .params import FingerParams
 from .reasons import Reason
 
 COND_MAX = 1e6       # cond_1(J) or cond_1(T) above this: reported SINGULAR_J / SINGULAR_T
-CHUNK = 1 << 16      # configurations per vectorized block (bounds the peak memory)
+CHUNK = 4096         # configurations per vectorized block: cache-sized (2x faster than 65536), bounds memory
 
 
 @dataclass

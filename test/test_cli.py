@@ -1,0 +1,62 @@
+"""stability_map and design_sweep write files whose numbers equal the library's."""
+from __future__ import annotations
+
+import csv
+
+import numpy as np
+import yaml
+
+from hand_grasp.cli import design_sweep, stability_map
+from hand_grasp.model import FingerParams, evaluate, home, load_params
+
+
+def test_stability_map_csv_and_png_equal_library(tmp_path, capsys):
+    p = FingerParams()
+    h = home(p)
+    out_csv, out_png = tmp_path / 'm.csv', tmp_path / 'm.png'
+    rc = stability_map.main(['--theta2', str(h.theta2 - 0.3), str(h.theta2 + 0.3), '7',
+                             '--theta6', str(h.theta6), str(h.theta6 + 1.0), '5', '--f10', '2.0',
+                             '--csv', str(out_csv), '--png', str(out_png)])
+    assert rc == 0
+    text = capsys.readouterr().out
+    assert 'fraction of valid points with all f_i >= 0' in text
+    rows = list(csv.reader(out_csv.open()))
+    assert rows[0] == ['theta2', 'theta6', 'f1', 'f2', 'f3', 'f4', 'valid', 'reason']
+    assert len(rows) == 1 + 7 * 5
+    data = rows[1:]
+    q = np.array([[h.theta1, float(r[0]), float(r[1]), h.theta7] for r in data])
+    c = evaluate(p, q, f10=2.0)
+    for r, fi, v in zip(data, c.f, c.valid):
+        assert int(r[6]) == int(v)
+        if v:
+            np.testing.assert_allclose([float(x) for x in r[2:6]], fi, rtol=0, atol=0)
+        else:
+            assert r[2:6] == ['', '', '', ''] and r[7] != 'ok'
+    assert out_png.read_bytes()[:8] == b'\x89PNG\r\n\x1a\n' and out_png.stat().st_size > 10_000
+
+
+def test_stability_map_rejects_bad_grid(capsys):
+    import pytest
+    with pytest.raises(SystemExit):
+        stability_map.main(['--theta2', '1', '0', '5'])
+
+
+def test_design_sweep_finds_and_saves_a_stable_design(tmp_path, capsys):
+    out = tmp_path / 'best.yaml'
+    rc = design_sweep.main(['--sweep', 'delta7', '0.75', '1.5708', '2', '--sweep', 'c2', '0.012', '0.016', '2',
+                            '--csv', str(tmp_path / 'd.csv'), '--png', str(tmp_path / 'd.png'),
+                            '--save-best', str(out), '--quiet', '--window-n', '7'])
+    assert rc == 0
+    rows = list(csv.reader((tmp_path / 'd.csv').open()))
+    assert rows[0][:3] == ['delta7', 'c2', 'stable_fraction'] and len(rows) == 5
+    table = [r for r in rows[1:] if np.isclose(float(r[0]), 1.5708) and np.isclose(float(r[1]), 0.016)]
+    assert float(table[0][2]) == 0.0                # the Table's design: no stable configuration
+    p = load_params(out)
+    assert yaml.safe_load(out.read_text())['/**']['ros__parameters']['finger']['delta7'] == p.delta7
+    assert p.delta7 == 0.75 and p.c2 == 0.012
+
+
+def test_design_sweep_unknown_parameter():
+    import pytest
+    with pytest.raises(SystemExit, match='unknown parameter'):
+        design_sweep.main(['--sweep', 'zz', '0', '1', '2'])

@@ -1,0 +1,237 @@
+"""Each printed closed form of the paper against the geometric model or its own invariant.
+
+A test named ``..._agrees`` shows a printed form that holds; ``..._fails`` shows a printed form that
+breaks an invariant, and asserts the failure (so that a change making it hold is noticed).
+docs/model.md records each verdict.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from hand_grasp.model import FingerParams, evaluate, geometry, home
+from hand_grasp.model import paper
+
+P = FingerParams()
+H = home(P)
+T2 = np.linspace(H.theta2 - 0.5, H.theta2 + 0.5, 41)     # theta2 sweep, other joints at home
+QS = np.stack([np.full_like(T2, H.theta1), T2, np.full_like(T2, H.theta6), np.full_like(T2, H.theta7)], -1)
+G = geometry(P, QS)
+assert np.all(G.reason == 0)
+C = np.zeros(3)
+
+
+def _unit_vectors(g):
+    cen = np.zeros(3)  # theta1 at home: C at the origin
+    return [(getattr(g, k).value() - cen) / P.r for k in ('O2', 'O3', 'O4', 'O5')]
+
+
+# --- home values -------------------------------------------------------------------------------------
+
+
+def test_theta1_home_agrees():
+    g = geometry(P, H.q)
+    m25 = (g.O2.value() + g.O5.value()) / 2
+    m34 = (g.O3.value() + g.O4.value()) / 2
+    x = np.arccos(np.dot(m25, m34) / np.linalg.norm(m25) / np.linalg.norm(m34))
+    np.testing.assert_allclose(paper.theta1_home(P), x / 2, atol=1e-12)
+
+
+def test_theta2_home_agrees_rectangle():
+    g = geometry(P, np.array([H.theta1, paper.theta2_home(P), H.theta6, H.theta7]))
+    # all four angles of the quadrilateral equal: a spherical rectangle
+    np.testing.assert_allclose(abs(float(g.theta3.v)), abs(paper.theta2_home(P)), atol=1e-12)
+    np.testing.assert_allclose(abs(float(g.theta5.v)), abs(paper.theta2_home(P)), atol=1e-12)
+
+
+def test_theta6_home_sign_fails():
+    """Printed theta6_home < 0 puts the intermediate phalanx off the straight finger; -printed holds."""
+    def d6(th6):
+        g = geometry(P, np.array([H.theta1, H.theta2, th6, H.theta7]))
+        return (g.O7.value() - g.O6.value()) / P.l2
+    np.testing.assert_allclose(d6(-paper.theta6_home(P)), [0, 0, 1], atol=1e-12)
+    assert np.linalg.norm(d6(paper.theta6_home(P)) - [0, 0, 1]) > 1.0
+
+
+def test_theta7_home_agrees():
+    c = evaluate(P, np.array([H.theta1, H.theta2, H.theta6, paper.theta7_home(P)]))
+    np.testing.assert_allclose(c.J[3, 2], P.k4 + P.l2, atol=1e-12)  # straight distal
+
+
+def test_m_agrees_forces_parallel_at_home():
+    g = geometry(P, H.q)
+    for n in g.n:
+        np.testing.assert_allclose(n.value(), g.n[2].value(), atol=1e-12)
+    np.testing.assert_allclose(paper.m1(P), H.m1)
+    np.testing.assert_allclose(paper.m2(P), -H.m1)
+
+
+# --- spherical four-bar --------------------------------------------------------------------------------
+
+
+def test_theta3_agrees_as_exterior_angle():
+    """Printed theta3 is the turn of Rz in the chain: pi minus the interior angle at O3."""
+    np.testing.assert_allclose(paper.theta3(P, T2), np.pi + G.theta3.v, atol=1e-10)
+    assert np.all(paper.theta3_domain_ok(P, T2))
+
+
+def test_theta5_other_assembly_mode_fails():
+    """Printed theta5 is the other root of the theta3 equation: the anti-parallelogram mode."""
+    A, B, Cc = paper.theta3_ABC(P, T2)
+    other = -np.arctan2(B, A) + np.arccos(Cc / np.sqrt(A ** 2 + B ** 2))
+    np.testing.assert_allclose(paper.theta5(P, T2), other, atol=1e-12)           # the other root
+    assert np.all(np.abs(paper.theta5(P, T2) - (np.pi - G.theta5.v)) > 0.3)     # not the geometry's
+
+
+def test_Theta2_Theta5_agrees_with_rho_to_far_ray():
+    u2, u3, u4, u5 = _unit_vectors(G)
+    L = np.cross(np.cross(u2, u5), np.cross(u3, u4))
+    L /= np.linalg.norm(L, axis=-1, keepdims=True)
+    rho = np.arccos(np.clip(np.sum(L * u2, -1), -1, 1))
+    # torque ratio Theta2/Theta5 equals the velocity ratio dtheta5/dtheta2 (virtual power)
+    np.testing.assert_allclose(paper.Theta2_Theta5(P, np.pi - rho), G.theta5.d[:, 1], rtol=1e-9)
+    assert np.max(np.abs(paper.Theta2_Theta5(P, rho) - G.theta5.d[:, 1])) > 0.5
+
+
+def test_Theta2_Theta3_sign_fails():
+    u2, u3, u4, u5 = _unit_vectors(G)
+    L = np.cross(np.cross(u2, u3), np.cross(u4, u5))
+    L /= np.linalg.norm(L, axis=-1, keepdims=True)
+    rho_p = np.pi - np.arccos(np.clip(np.sum(L * u2, -1), -1, 1))
+    h = 1e-6
+    dth3 = (paper.theta3(P, T2 + h) - paper.theta3(P, T2 - h)) / (2 * h)   # derivative of printed theta3
+    ratio = paper.Theta2_Theta3(P, rho_p)
+    np.testing.assert_allclose(np.abs(ratio), np.abs(G.theta3.d[:, 1]), rtol=1e-9)
+    np.testing.assert_allclose(ratio, -dth3, rtol=1e-6)           # magnitude right, sign lost
+
+
+def test_Theta2_f1_agrees():
+    c = evaluate(P, QS)
+    np.testing.assert_allclose(c.J[:, 0, 1], paper.Theta2_f1(P), rtol=1e-12)
+
+
+def test_Theta2_f2_agrees():
+    c = evaluate(P, QS)
+    np.testing.assert_allclose(c.J[:, 1, 1], paper.Theta2_f2(P, G.theta5.d[:, 1]), rtol=1e-12)
+
+
+def test_Theta6_Theta7_ratios_agree():
+    rng = np.random.default_rng(2)
+    q = H.q + rng.uniform(-0.3, 0.6, size=(200, 4))
+    c = evaluate(P, q)
+    ok = c.valid
+    np.testing.assert_allclose(c.J[ok, 3, 3], paper.Theta7_f4(P))
+    np.testing.assert_allclose(c.J[ok, 2, 2], paper.Theta6_f3(P))
+    np.testing.assert_allclose(c.J[ok, 3, 2], paper.Theta6_f4(P, q[ok, 3]), atol=1e-12)
+
+
+def test_S3_chain_with_printed_angles_agrees_on_distance_only():
+    """The chain with printed theta3 reproduces |C S3| but not the direction of f3 at home."""
+    s3 = paper.S3_chain(P, T2, paper.theta3(P, T2), np.full_like(T2, H.theta6))
+    np.testing.assert_allclose(np.linalg.norm(s3, axis=-1), np.linalg.norm(G.S[2].value(), axis=-1), rtol=1e-12)
+    # Printed theta6_home in the printed chain: f3 should equal f1's direction at home (Eq. m)
+    f3 = paper.f3_direction(P, H.theta2, paper.theta3(P, H.theta2), paper.theta6_home(P))
+    f1_dir = paper.f3_direction(P, H.theta2, paper.theta3(P, H.theta2), 0.0)
+    assert np.isclose(np.linalg.norm(f3), 1.0)
+    assert abs(np.dot(f3, f1_dir)) < 1.0 - 1e-3   # f3 turns with theta6: not fixed by the chain alone
+
+
+def test_S1_printed_not_at_distance_k1_fails():
+    s1x, s1z = paper.S1_printed(P, T2)
+    # the printed S1 has no y component given; even so |(S1x, S1z)| varies with theta2 although S1
+    # is fixed on the link O2O3 at k1 from O2, so its distance to C is constant in the geometry
+    d_geom = np.linalg.norm(G.S[0].value(), axis=-1)
+    np.testing.assert_allclose(d_geom, d_geom[0], rtol=1e-12)
+    assert np.ptp(np.hypot(s1x, s1z)) > 1e-3 * P.k1
+
+
+# --- Loop 1 ----------------------------------------------------------------------------------------------
+
+
+def test_P6_printed_not_on_sphere_fails():
+    p6 = paper.P6_printed(P, T2, paper.theta3(P, T2))
+    norms = np.linalg.norm(p6, axis=-1)
+    assert np.ptp(norms) > 0.01          # a point of the spherical mechanism must keep |CP6|
+    g_norm = np.linalg.norm(G.P6.value(), axis=-1)
+    np.testing.assert_allclose(g_norm, P.r * np.cos(P.alpha / 2), rtol=1e-12)
+
+
+def test_P6dot_printed_is_not_derivative_of_P6_fails():
+    h = 1e-6
+    th3 = lambda t: paper.theta3(P, t)  # noqa: E731
+    fd = (paper.P6_printed(P, T2 + h, th3(T2 + h)) - paper.P6_printed(P, T2 - h, th3(T2 - h))) / (2 * h)
+    d3 = (th3(T2 + h) - th3(T2 - h)) / (2 * h)
+    printed = paper.P6dot_printed(P, T2, th3(T2), d3)
+    for scale in (1.0, -P.z1, P.z1):    # neither as printed nor up to the factor z1
+        assert np.max(np.abs(printed / scale - fd)) > 0.1
+
+
+def test_N1_asin_of_a_velocity_fails():
+    """Eq. N1 takes the asin of a velocity (m/rad): not dimensionless; in the table's mm, mostly undefined."""
+    th3 = paper.theta3(P, T2)
+    d3 = np.gradient(th3, T2)
+    arg_m = paper.N1_Theta2_argument(P, paper.P6dot_printed(P, T2, th3, d3))
+    Pmm = FingerParams(**{k: (v * 1000 if k in ('l1', 'l2', 'l3', 'a0', 'a1', 'a2', 'b1', 'b2', 'c0', 'c1',
+                                                   'c2', 'k1', 'k2', 'k3', 'k4', 'h1') else v)
+                          for k, v in P.as_dict().items()})
+    arg_mm = paper.N1_Theta2_argument(Pmm, paper.P6dot_printed(Pmm, T2, th3, d3))
+    np.testing.assert_allclose(arg_mm, 1000 * arg_m, rtol=1e-9)   # changes with the unit of length
+    assert np.mean(np.abs(arg_mm) > 1.0) > 0.8                      # undefined over most of the sweep
+    assert np.all(np.isnan(paper.N1_Theta2_printed(Pmm, paper.P6dot_printed(Pmm, T2, th3, d3))[np.abs(arg_mm) > 1]))
+
+
+def test_psi1_minus_psi6_symmetry_agrees_up_to_orientation():
+    np.testing.assert_allclose(G.psi1.v, G.psi6.v, atol=1e-12)   # psi1 = -psi6 with psi6 measured mirrored
+    np.testing.assert_allclose(paper.psi6_printed(G.psi1.v), -G.psi6.v, atol=1e-12)
+
+
+def test_nu1_printed_fails():
+    nu = paper.nu1_printed(P, paper.P6_printed(P, T2, paper.theta3(P, T2)))
+    assert np.min(np.abs(nu - G.nu1.v)) > 0.3
+
+
+# --- Loops 2, 3, 4 ---------------------------------------------------------------------------------------
+
+
+def test_z1_agrees():
+    np.testing.assert_allclose(paper.z1(P), np.linalg.norm(G.O6.value(), axis=-1), rtol=1e-12)
+
+
+def test_l1_prime_agrees():
+    np.testing.assert_allclose(paper.l1_prime(P, G.nu1.v),
+                               np.linalg.norm(G.P2.value() - G.P5.value(), axis=-1), rtol=1e-12)
+
+
+def test_l2_prime_agrees_as_O6P8():
+    rng = np.random.default_rng(3)
+    q = H.q + rng.uniform(-0.3, 0.6, size=(100, 4))
+    g = geometry(P, q)
+    # law of cosines with the angle between O7O6 and O7P8, which is the paper's theta7
+    np.testing.assert_allclose(paper.l2_prime(P, q[:, 3]), np.linalg.norm(g.P8.value() - g.O6.value(), axis=-1),
+                               rtol=1e-12)
+
+
+def test_l2_second_and_Z_P6P8_printed_identical_fails():
+    t6, t7 = np.meshgrid(np.linspace(1.5, 3.0, 9), np.linspace(1.0, 2.5, 9))
+    np.testing.assert_array_equal(paper.l2_second(P, t6, t7), paper.Z_P6P8(P, t6, t7))
+    # two different lengths (an in-plane and an axial component of P6P8) cannot be equal everywhere;
+    # with the printed theta6 (<0 at home) even the sign flips relative to the geometry
+    assert np.ptp(paper.l2_second(P, t6, t7)) > 0
+
+
+def test_F10_ratios_vs_derivative_of_printed_d0():
+    rng = np.random.default_rng(4)
+    th1, ps1, ps2 = rng.uniform(-1.5, 1.5, size=(3, 200))
+    g2, g1, t1 = paper.F10_ratios(P, th1, ps1, ps2)
+    e2, e1, et = paper.d0_gradient(P, th1, ps1, ps2)
+    h = 1e-7
+    fd2 = (paper.d0(P, th1, ps1, ps2 + h) - paper.d0(P, th1, ps1, ps2 - h)) / (2 * h)
+    np.testing.assert_allclose(e2, fd2, rtol=1e-6, atol=1e-12)
+    np.testing.assert_allclose(g1, e1, rtol=1e-12)   # F10/Gamma1 agrees
+    np.testing.assert_allclose(t1, et, rtol=1e-12)   # F10/Theta1 agrees
+    np.testing.assert_allclose(g2, -e2, rtol=1e-12)  # F10/Gamma2: sign lost
+
+
+def test_d0_printed_is_a_distance():
+    th1, ps1, ps2 = np.meshgrid(*[np.linspace(-np.pi, np.pi, 15)] * 3)
+    d = paper.d0(P, th1, ps1, ps2)
+    assert np.all(d >= abs(P.a0 - P.c0) - 1e-12) and np.all(d <= P.a0 + P.c0 + 1e-12)
