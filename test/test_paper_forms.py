@@ -235,3 +235,36 @@ def test_d0_printed_is_a_distance():
     th1, ps1, ps2 = np.meshgrid(*[np.linspace(-np.pi, np.pi, 15)] * 3)
     d = paper.d0(P, th1, ps1, ps2)
     assert np.all(d >= abs(P.a0 - P.c0) - 1e-12) and np.all(d <= P.a0 + P.c0 + 1e-12)
+
+
+# --- Loop 2 torque ratios ---------------------------------------------------------------------------------
+
+T7 = np.linspace(1.2, 2.6, 29)
+
+
+def test_Gamma5_Theta7_is_the_velocity_ratio_of_printed_psi5():
+    """Printed d', e', f' are the theta7-derivatives of d, e, f: the ratio is dpsi5/dtheta7 exactly.
+
+    By virtual power a torque ratio Gamma5/Theta7 is theta7_dot/psi5_dot, the inverse of what is
+    printed: the expression is a velocity ratio named as a torque ratio.
+    """
+    th6, ps6 = 2.6, 0.3
+    h = 1e-6
+    dpsi = (paper.psi5_O75(P, th6, ps6, T7 + h) - paper.psi5_O75(P, th6, ps6, T7 - h)) / (2 * h)
+    ratio = paper.Gamma5_Theta7(P, th6, ps6, T7)
+    ok = np.isfinite(ratio) & np.isfinite(dpsi)
+    assert ok.sum() > 10
+    np.testing.assert_allclose(ratio[ok], dpsi[ok], rtol=1e-5)
+    assert np.max(np.abs(ratio[ok] * dpsi[ok] - 1.0)) > 0.1        # not the inverse (the torque ratio)
+
+
+def test_Gamma5_Gamma6_is_the_velocity_ratio_of_printed_psi5():
+    """Eq. Gamma65 is dpsi5/dpsi6 of Eq. psi5 with the d, e, f of M_P65 (its d' equals its e)."""
+    ps6 = np.linspace(-0.6, 0.6, 25)
+    th6, th7 = 2.3, 1.9
+    h = 1e-6
+    dpsi = (paper.psi5_P65(P, th6, th7, ps6 + h) - paper.psi5_P65(P, th6, th7, ps6 - h)) / (2 * h)
+    ratio = paper.Gamma5_Gamma6(P, th6, th7, ps6)
+    ok = np.isfinite(ratio) & np.isfinite(dpsi)
+    assert ok.sum() > 10
+    np.testing.assert_allclose(ratio[ok], dpsi[ok], rtol=1e-5, atol=1e-9)

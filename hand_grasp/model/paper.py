@@ -387,3 +387,69 @@ def d0_gradient(p: FingerParams, theta1, psi1, psi2_):
     s1, c1, sp1, cp1, sp2, cp2 = (np.sin(theta1), np.cos(theta1), np.sin(psi1), np.cos(psi1),
                                   np.sin(psi2_), np.cos(psi2_))
     return (k * (cp2 * s1 * cp1 - sp2 * c1), -k * sp2 * s1 * sp1, k * (sp2 * c1 * cp1 - cp2 * s1))
+
+
+# --- Loop 2 torque ratios (RSSR, Mazzotti et al. 2017), as printed ---------------------------------
+
+
+def M_O75(theta6, psi6, l2):
+    """Eq. MO75: transfer matrix between the links O7 and P5, as printed."""
+    c6, s6, cp, sp = np.cos(theta6), np.sin(theta6), np.cos(psi6), np.sin(psi6)
+    z, o = np.zeros_like(c6), np.ones_like(c6)
+    return np.stack([np.stack([-c6, -s6 * cp, sp * s6, l2 * o], -1),
+                     np.stack([s6, -cp * c6, sp * c6, z], -1),
+                     np.stack([z, sp, cp, z], -1),
+                     np.stack([z, z, z, o], -1)], -2)
+
+
+def rssr_O75_def(p: FingerParams, theta6, psi6, theta7):
+    """d, e, f of Eq. psi5 for the RSSR (O7, P8, P9, P5) and their printed theta7-derivatives d', e', f'."""
+    M = M_O75(theta6, psi6, p.l2)
+    s11, s12, s21, s22, X01 = M[..., 0, 0], M[..., 0, 1], M[..., 1, 0], M[..., 1, 1], M[..., 0, 3]
+    a2, b2, c2 = p.a2, p.b2, p.c2
+    s7, c7 = np.sin(theta7), np.cos(theta7)
+    d = -2 * a2 * c2 * s21 * s7 + 2 * a2 * s11 * (X01 - c2 * c7)
+    e = -2 * a2 * c2 * s22 * s7 + 2 * a2 * s12 * (X01 - c2 * c7)
+    f = -X01 ** 2 + 2 * X01 * c2 * c7 - a2 ** 2 + b2 ** 2 - c2 ** 2
+    dp = 2 * a2 * c2 * s11 * s7 - 2 * a2 * c2 * s21 * c7
+    ep = 2 * a2 * c2 * s12 * s7 - 2 * a2 * c2 * s22 * c7
+    fp = -2 * X01 * c2 * s7
+    return d, e, f, dp, ep, fp
+
+
+def Gamma5_Theta7(p: FingerParams, theta6, psi6, theta7):
+    """Eq. moneq: Gamma5/Theta7 = (d' cos psi5 + e' sin psi5 - f') / (d sin psi5 - e cos psi5)."""
+    d, e, f, dp, ep, fp = rssr_O75_def(p, theta6, psi6, theta7)
+    ps5 = psi5_printed(d, e, f)
+    return (dp * np.cos(ps5) + ep * np.sin(ps5) - fp) / (d * np.sin(ps5) - e * np.cos(ps5))
+
+
+def psi5_O75(p: FingerParams, theta6, psi6, theta7):
+    """Eq. psi5 with the d, e, f of the RSSR (O7, P8, P9, P5)."""
+    d, e, f, *_ = rssr_O75_def(p, theta6, psi6, theta7)
+    return psi5_printed(d, e, f)
+
+
+def rssr_P65_def(p: FingerParams, theta6, theta7, psi6):
+    """d, e, f (and d', e') of the RSSR (P6, P8, P9, P5), Eqs. MP65 and Gamma65, as printed."""
+    lpp = l2_second(p, theta6, theta7)
+    Z = Z_P6P8(p, theta6, theta7)
+    d = 2 * Z * p.a2 * np.ones_like(psi6)
+    e = 2 * p.a2 * lpp * np.cos(psi6)
+    f = (-Z ** 2 - p.a2 ** 2 + p.b2 ** 2 - lpp ** 2) * np.ones_like(psi6)
+    dp = 2 * p.a2 * lpp * np.cos(psi6)
+    ep = -2 * p.a2 * lpp * np.sin(psi6)
+    return d, e, f, dp, ep
+
+
+def Gamma5_Gamma6(p: FingerParams, theta6, theta7, psi6):
+    """Eq. Gamma65: d e'/(d^2+e^2) - d' e' f / ((d^2+e^2) sqrt(d^2+e^2-f^2))."""
+    d, e, f, dp, ep = rssr_P65_def(p, theta6, theta7, psi6)
+    r2 = d ** 2 + e ** 2
+    with np.errstate(invalid='ignore'):
+        return d * ep / r2 - dp * ep * f / (r2 * np.sqrt(r2 - f ** 2))
+
+
+def psi5_P65(p: FingerParams, theta6, theta7, psi6):
+    d, e, f, *_ = rssr_P65_def(p, theta6, theta7, psi6)
+    return psi5_printed(d, e, f)
