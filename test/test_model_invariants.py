@@ -22,17 +22,18 @@ G = geometry(P, Q)
 OK = G.reason == 0
 
 
+def centre(q: np.ndarray) -> np.ndarray:
+    """m, position of C (it turns with theta1 about O1 = (0, 0, -h1)), shape q.shape[:-1] + (3,)."""
+    phi = q[..., 0] - H.theta1
+    return np.stack([np.sin(phi) * P.h1, np.zeros_like(phi), (np.cos(phi) - 1.0) * P.h1], -1)
+
+
 def test_grid_is_mostly_valid():
     assert OK.mean() > 0.8
 
 
 def test_spherical_fourbar_keeps_arcs_and_sphere():
-    u = [getattr(G, k).value() / P.r for k in ('O2', 'O3', 'O4', 'O5')]
-    c = np.array([0.0, 0.0, 0.0])
-    # C moves with theta1 about O1: rotate back by measuring relative to the rotated centre
-    O1 = np.array([0.0, 0.0, -P.h1])
-    phi = Q[..., 0] - H.theta1
-    cen = O1 + np.stack([np.sin(phi) * P.h1, np.zeros_like(phi), np.cos(phi) * P.h1], -1)
+    cen = centre(Q)
     u = [(getattr(G, k).value() - cen) / P.r for k in ('O2', 'O3', 'O4', 'O5')]
     for v in u:
         np.testing.assert_allclose(np.linalg.norm(v, axis=-1)[OK], 1.0, atol=1e-12)
@@ -41,13 +42,10 @@ def test_spherical_fourbar_keeps_arcs_and_sphere():
     np.testing.assert_allclose(dot(u[1], u[2]), np.cos(P.eta), atol=1e-12)     # O3O4 = eta
     np.testing.assert_allclose(dot(u[2], u[3]), np.cos(P.alpha), atol=1e-12)   # O4O5 = alpha
     np.testing.assert_allclose(dot(u[3], u[0]), np.cos(P.eta), atol=1e-12)     # O5O2 = eta
-    assert np.allclose(c, 0)
 
 
 def test_points_of_spherical_mechanism_on_their_spheres():
-    O1 = np.array([0.0, 0.0, -P.h1])
-    phi = Q[..., 0] - H.theta1
-    cen = O1 + np.stack([np.sin(phi) * P.h1, np.zeros_like(phi), np.cos(phi) * P.h1], -1)
+    cen = centre(Q)
     rad = lambda k: np.linalg.norm(getattr(G, k).value() - cen, axis=-1)[OK]  # noqa: E731
     np.testing.assert_allclose(rad('O6'), P.z1, atol=1e-12)                     # Eq. moneq4
     np.testing.assert_allclose(rad('P1'), P.r * np.cos(P.alpha / 2), atol=1e-12)

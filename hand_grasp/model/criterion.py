@@ -130,9 +130,8 @@ def evaluate(p: FingerParams, q: np.ndarray, f10: float | np.ndarray | None = No
     shape = np.broadcast_shapes(q.shape[:-1], f10a.shape)
     qf = np.broadcast_to(q, shape + (4,)).reshape(-1, 4)
     ff = np.broadcast_to(f10a, shape).reshape(-1)
+    # range(0, max(n, 1)) gives one (empty) block for n == 0, so the shapes below stay defined
     parts = [_evaluate(p, qf[i:i + CHUNK], ff[i:i + CHUNK]) for i in range(0, max(len(qf), 1), CHUNK)]
-    if len(qf) == 0:
-        parts = [_evaluate(p, qf, ff)]
 
     def cat(name: str, tail: tuple[int, ...]) -> np.ndarray:
         return np.concatenate([getattr(c, name) for c in parts]).reshape(shape + tail)

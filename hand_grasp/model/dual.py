@@ -183,11 +183,6 @@ class Vec3:
     def unit(self) -> 'Vec3':
         return self.scale(1.0 / self.norm())
 
-    def rotate(self, axis: 'Vec3', c: Dual, s: Dual) -> 'Vec3':
-        """Rodrigues rotation about the unit ``axis`` by the angle whose cosine/sine are c, s."""
-        k_dot = axis.dot(self)
-        return self.scale(c) + axis.cross(self).scale(s) + axis.scale(k_dot * (1.0 - c))
-
     def value(self) -> np.ndarray:
         """Values, shape S + (3,)."""
         return np.stack([self.x.v, self.y.v, self.z.v], axis=-1)

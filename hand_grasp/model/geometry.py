@@ -33,7 +33,7 @@ All functions are vectorized over leading axes and carry exact derivatives (forw
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import lru_cache
 from typing import TYPE_CHECKING
 
@@ -127,30 +127,19 @@ def layout(p: 'FingerParams') -> Layout:
     m34 = math.cos(x / 2) * X + math.sin(x / 2) * Z
     u3h, u4h = ce * m34 - se * Y, ce * m34 + se * Y
     sigma4 = float(np.sign(np.dot(u4h, np.cross(u3h, u5))))
-    pre = Layout(u2=u2, u5=u5, sigma4=sigma4, gamma5=0.0, sigma3=1.0, gamma2=0.0,
+    lay = Layout(u2=u2, u5=u5, sigma4=sigma4, gamma5=0.0, sigma3=1.0, gamma2=0.0,
                  p9=np.zeros(3), actuator_sign=1.0)
-    g = _geometry(p, pre, h.q, stop='loop2')
-    psi5h = float(g.psi5.v)
+    psi5h = float(_geometry(p, lay, h.q, stop='loop2').psi5.v)
     # Rocker arm P5P4 perpendicular to the ground line P5->C at home (best transmission angle).
-    gamma5 = math.pi / 2 - psi5h
-    pre = Layout(u2=u2, u5=u5, sigma4=sigma4, gamma5=gamma5, sigma3=1.0, gamma2=0.0,
-                 p9=np.zeros(3), actuator_sign=1.0)
-    g = _geometry(p, pre, h.q, stop='loop3')
-    p11 = g.P11.value()
-    p2 = g.P2.value()
-    n_pi = g.n_pi.value()
-    lever = (p11 - p2) / np.linalg.norm(p11 - p2)
-    # Actuator perpendicular to the lever P2P11 in plane Pi at home, anchored a0 away on the palm,
-    # on the side where pulling turns the lever the way the closing finger turns it.
-    w = np.cross(n_pi, lever)
-    p9 = p11 + p.a0 * w
-    pre = Layout(u2=u2, u5=u5, sigma4=sigma4, gamma5=gamma5, sigma3=1.0, gamma2=0.0,
-                 p9=p9, actuator_sign=1.0)
-    g = _geometry(p, pre, h.q)
-    dd0 = g.d0.d[..., 0]
-    actuator_sign = 1.0 if float(dd0) <= 0.0 else -1.0
-    return Layout(u2=u2, u5=u5, sigma4=sigma4, gamma5=gamma5, sigma3=1.0, gamma2=0.0,
-                  p9=p9, actuator_sign=actuator_sign)
+    lay = replace(lay, gamma5=math.pi / 2 - psi5h)
+    g = _geometry(p, lay, h.q, stop='loop3')
+    lever = g.P11.value() - g.P2.value()
+    lever /= np.linalg.norm(lever)
+    # Actuator perpendicular to the lever P2P11 in plane Pi at home, anchored a0 away on the palm.
+    lay = replace(lay, p9=g.P11.value() + p.a0 * np.cross(g.n_pi.value(), lever))
+    # f10 > 0 must close the finger: pull when closing theta1 shortens d0, push otherwise.
+    dd0 = float(_geometry(p, lay, h.q).d0.d[..., 0])
+    return replace(lay, actuator_sign=1.0 if dd0 <= 0.0 else -1.0)
 
 
 # ------------------------------------------------------------------------------------------------
