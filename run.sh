@@ -18,6 +18,11 @@ VENV="$ROOT/.venv"
 STAMPS="$VENV/.hand_grasp_stamps"
 PYTHON_BIN="${HAND_GRASP_PYTHON:-python3.11}"
 
+# Keep every cache and log inside the repository (nothing outside it is written).
+export PIP_CACHE_DIR="${PIP_CACHE_DIR:-$ROOT/.venv-cache/pip}"
+export MPLCONFIGDIR="${MPLCONFIGDIR:-$ROOT/.venv-cache/matplotlib}"
+export ROS_HOME="${ROS_HOME:-$ROOT/log/ros}"
+
 log() { printf '[run.sh] %s\n' "$*" >&2; }
 fail() { printf '[run.sh] FAILED at step "%s": %s\n' "$1" "$2" >&2; exit 1; }
 
