@@ -17,7 +17,6 @@ T2 = np.linspace(H.theta2 - 0.5, H.theta2 + 0.5, 41)     # theta2 sweep, other j
 QS = np.stack([np.full_like(T2, H.theta1), T2, np.full_like(T2, H.theta6), np.full_like(T2, H.theta7)], -1)
 G = geometry(P, QS)
 assert np.all(G.reason == 0)
-C = np.zeros(3)
 
 
 def _unit_vectors(g):
@@ -242,6 +241,15 @@ def test_d0_printed_is_a_distance():
 T7 = np.linspace(1.2, 2.6, 29)
 
 
+def _printed_ratio_vs_derivative(psi5_of, ratio: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(ratio, dpsi5/dx by central difference of the printed psi5) where both are defined (> 10 points)."""
+    h = 1e-6
+    dpsi = (psi5_of(x + h) - psi5_of(x - h)) / (2 * h)
+    ok = np.isfinite(ratio) & np.isfinite(dpsi)
+    assert ok.sum() > 10
+    return ratio[ok], dpsi[ok]
+
+
 def test_Gamma5_Theta7_is_the_velocity_ratio_of_printed_psi5():
     """Printed d', e', f' are the theta7-derivatives of d, e, f: the ratio is dpsi5/dtheta7 exactly.
 
@@ -249,22 +257,16 @@ def test_Gamma5_Theta7_is_the_velocity_ratio_of_printed_psi5():
     printed: the expression is a velocity ratio named as a torque ratio.
     """
     th6, ps6 = 2.6, 0.3
-    h = 1e-6
-    dpsi = (paper.psi5_O75(P, th6, ps6, T7 + h) - paper.psi5_O75(P, th6, ps6, T7 - h)) / (2 * h)
-    ratio = paper.Gamma5_Theta7(P, th6, ps6, T7)
-    ok = np.isfinite(ratio) & np.isfinite(dpsi)
-    assert ok.sum() > 10
-    np.testing.assert_allclose(ratio[ok], dpsi[ok], rtol=1e-5)
-    assert np.max(np.abs(ratio[ok] * dpsi[ok] - 1.0)) > 0.1        # not the inverse (the torque ratio)
+    ratio, dpsi = _printed_ratio_vs_derivative(lambda t7: paper.psi5_O75(P, th6, ps6, t7),
+                                               paper.Gamma5_Theta7(P, th6, ps6, T7), T7)
+    np.testing.assert_allclose(ratio, dpsi, rtol=1e-5)
+    assert np.max(np.abs(ratio * dpsi - 1.0)) > 0.1        # not the inverse (the torque ratio)
 
 
 def test_Gamma5_Gamma6_is_the_velocity_ratio_of_printed_psi5():
     """Eq. Gamma65 is dpsi5/dpsi6 of Eq. psi5 with the d, e, f of M_P65 (its d' equals its e)."""
     ps6 = np.linspace(-0.6, 0.6, 25)
     th6, th7 = 2.3, 1.9
-    h = 1e-6
-    dpsi = (paper.psi5_P65(P, th6, th7, ps6 + h) - paper.psi5_P65(P, th6, th7, ps6 - h)) / (2 * h)
-    ratio = paper.Gamma5_Gamma6(P, th6, th7, ps6)
-    ok = np.isfinite(ratio) & np.isfinite(dpsi)
-    assert ok.sum() > 10
-    np.testing.assert_allclose(ratio[ok], dpsi[ok], rtol=1e-5, atol=1e-9)
+    ratio, dpsi = _printed_ratio_vs_derivative(lambda x: paper.psi5_P65(P, th6, th7, x),
+                                               paper.Gamma5_Gamma6(P, th6, th7, ps6), ps6)
+    np.testing.assert_allclose(ratio, dpsi, rtol=1e-5, atol=1e-9)

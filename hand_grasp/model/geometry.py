@@ -162,7 +162,7 @@ class FingerGeometry:
     P4: Vec3 | None
     P5: Vec3
     P6: Vec3
-    P7: Vec3 | None
+    P7: Vec3
     P8: Vec3
     P9: Vec3 | None
     P11: Vec3 | None
@@ -172,7 +172,7 @@ class FingerGeometry:
     nu1: Dual                          # rad, angle P1-C-P6
     psi1: Dual                         # rad, turn of the P1 revolute (from the link-plane normal to n_Pi)
     psi6: Dual                         # rad, same for P6
-    psi5: Dual | None                  # rad, Loop 2 rocker angle
+    psi5: Dual                         # rad, Loop 2 rocker angle
     psi2: Dual | None                  # rad, Loop 3 lever angle
     theta3: Dual                       # rad, angle of the spherical quadrilateral at O3
     theta5: Dual                       # rad, angle at O5
@@ -197,6 +197,7 @@ def _signed_angle(a: Vec3, b: Vec3, axis: Vec3) -> Dual:
 
 
 def _geometry(p: 'FingerParams', lay: Layout, q: np.ndarray, stop: str | None = None) -> FingerGeometry:
+    """The geometry; ``stop`` = 'loop2' or 'loop3' ends after that loop (used by :func:`layout`)."""
     q = np.asarray(q, dtype=float)
     if q.shape[-1] != 4:
         raise ValueError(f'q must have shape (..., 4), got {q.shape}')
@@ -280,39 +281,38 @@ def _geometry(p: 'FingerParams', lay: Layout, q: np.ndarray, stop: str | None = 
     P5 = p6.scale(p.z1)
 
     # --- Loop 2: RSSR P5 (revolute, axis n_Pi) - P7 - P8 - O7 -----------------------------------
-    P3 = P4 = P7 = P9 = P11 = None
-    psi5 = psi2 = d0 = None
-    if stop != 'spherical':
-        e_r = -p6                          # P5 -> C
-        e_t = n_pi.cross(e_r)
-        D = P8 - P5
-        dd = D.dot(e_r)
-        ee = D.dot(e_t)
-        ck, sk = math.cos(KAPPA5), math.sin(KAPPA5)
-        ff = ((D.dot(D) + p.a2 ** 2 - p.b2 ** 2) * (0.5 / p.a2) - D.dot(n_pi) * sk) * (1.0 / ck)
-        rho = ad.sqrt(dd * dd + ee * ee)
-        ratio = ff / rho
-        reason |= np.where(np.abs(ratio.v) > 1.0, Reason.CLOSURE_LOOP2, 0).astype(np.uint16)
-        psi5 = ad.arctan2(ee, dd) - ad.arccos(ratio)       # Eq. psi5 branch ("atan2(e,d) - acos")
-        P7 = P5 + (e_r.scale(ad.cos(psi5) * ck) + e_t.scale(ad.sin(psi5) * ck) + n_pi.scale(sk)).scale(p.a2)
-        if stop != 'loop2':
-            # --- Loop 3: 4R in plane Pi: P5 - P4 - P3 - P2 ---------------------------------------
-            b5 = psi5 + lay.gamma5
-            P4 = P5 + (e_r.scale(ad.cos(b5)) + e_t.scale(ad.sin(b5))).scale(p.c1)
-            D3 = P4 - P2
-            L = D3.norm()
-            e3 = D3.scale(1.0 / L)
-            e3p = n_pi.cross(e3)
-            cb = (p.a1 ** 2 + L * L - p.b1 ** 2) / (L * (2.0 * p.a1))
-            reason |= np.where(np.abs(cb.v) > 1.0, Reason.CLOSURE_LOOP3, 0).astype(np.uint16)
-            beta = ad.arccos(cb)
-            lever3 = e3.scale(ad.cos(beta)) + e3p.scale(ad.sin(beta) * lay.sigma3)
-            P3 = P2 + lever3.scale(p.a1)
-            psi2 = _signed_angle(p1, lever3, n_pi)
-            # --- Loop 4: actuator lever P2P11 and prismatic P10 ----------------------------------
-            cg, sg = math.cos(lay.gamma2), math.sin(lay.gamma2)
-            lever11 = lever3.scale(cg) + n_pi.cross(lever3).scale(sg)
-            P11 = P2 + lever11.scale(p.c0)
+    P3 = P4 = P9 = P11 = None
+    psi2 = d0 = None
+    e_r = -p6                          # P5 -> C
+    e_t = n_pi.cross(e_r)
+    D = P8 - P5
+    dd = D.dot(e_r)
+    ee = D.dot(e_t)
+    ck, sk = math.cos(KAPPA5), math.sin(KAPPA5)
+    ff = ((D.dot(D) + p.a2 ** 2 - p.b2 ** 2) * (0.5 / p.a2) - D.dot(n_pi) * sk) * (1.0 / ck)
+    rho = ad.sqrt(dd * dd + ee * ee)
+    ratio = ff / rho
+    reason |= np.where(np.abs(ratio.v) > 1.0, Reason.CLOSURE_LOOP2, 0).astype(np.uint16)
+    psi5 = ad.arctan2(ee, dd) - ad.arccos(ratio)       # Eq. psi5 branch ("atan2(e,d) - acos")
+    P7 = P5 + (e_r.scale(ad.cos(psi5) * ck) + e_t.scale(ad.sin(psi5) * ck) + n_pi.scale(sk)).scale(p.a2)
+    if stop != 'loop2':
+        # --- Loop 3: 4R in plane Pi: P5 - P4 - P3 - P2 ---------------------------------------
+        b5 = psi5 + lay.gamma5
+        P4 = P5 + (e_r.scale(ad.cos(b5)) + e_t.scale(ad.sin(b5))).scale(p.c1)
+        D3 = P4 - P2
+        L = D3.norm()
+        e3 = D3.scale(1.0 / L)
+        e3p = n_pi.cross(e3)
+        cb = (p.a1 ** 2 + L * L - p.b1 ** 2) / (L * (2.0 * p.a1))
+        reason |= np.where(np.abs(cb.v) > 1.0, Reason.CLOSURE_LOOP3, 0).astype(np.uint16)
+        beta = ad.arccos(cb)
+        lever3 = e3.scale(ad.cos(beta)) + e3p.scale(ad.sin(beta) * lay.sigma3)
+        P3 = P2 + lever3.scale(p.a1)
+        psi2 = _signed_angle(p1, lever3, n_pi)
+        # --- Loop 4: actuator lever P2P11 and prismatic P10 ----------------------------------
+        cg, sg = math.cos(lay.gamma2), math.sin(lay.gamma2)
+        lever11 = lever3.scale(cg) + n_pi.cross(lever3).scale(sg)
+        P11 = P2 + lever11.scale(p.c0)
 
     # --- flexion theta1 about O1: everything above is in B1, turn it into F ---------------------
     O1 = np.array([0.0, 0.0, -p.h1])
