@@ -2,7 +2,7 @@
 
 Prints: configurations/s of evaluate() on 10^6 configurations, of a plain Python loop over the same
 function on 10^4 single configurations, their ratio, the peak memory of the vectorized run
-(tracemalloc, numpy allocations), and the time of a 200 x 200 stability map with its PNG.
+(tracemalloc, numpy allocations, in an untimed second run), and the time of a 200 x 200 stability map with its PNG.
 Targets (issue 3): >= 1e6 configurations/s on one core, ratio >= 100, map + PNG < 2 s.
 """
 from __future__ import annotations
@@ -34,13 +34,15 @@ def main() -> None:
     evaluate(p, configurations(p, 10))  # warm-up (layout cache)
 
     q = configurations(p, a.n)
-    tracemalloc.start()
     t0 = time.perf_counter()
     c = evaluate(p, q)
     dt_vec = time.perf_counter() - t0
+    rate_vec = a.n / dt_vec
+    # memory in a second run: tracemalloc slows every allocation, so it must not be in the timed one
+    tracemalloc.start()
+    evaluate(p, q)
     _, peak = tracemalloc.get_traced_memory()
     tracemalloc.stop()
-    rate_vec = a.n / dt_vec
 
     ql = configurations(p, a.n_loop, seed=1)
     t0 = time.perf_counter()

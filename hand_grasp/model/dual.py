@@ -18,81 +18,106 @@ import numpy as np
 Number = Union[float, np.ndarray]
 
 
+def _lead(g: np.ndarray, ndim: int) -> np.ndarray:
+    """Derivatives g (n,) + S viewed with ``ndim`` value axes (new axes inserted after n)."""
+    extra = ndim - (g.ndim - 1)
+    return g.reshape(g.shape[:1] + (1,) * extra + g.shape[1:]) if extra > 0 else g
+
+
 class Dual:
-    """Value ``v`` (shape S) with derivatives ``d`` (shape S + (n,))."""
+    """Value ``v`` (shape S) with derivatives ``d`` (shape S + (n,)).
 
-    __slots__ = ('v', 'd')
-    __array_priority__ = 1000  # so that ndarray op Dual defers to Dual
+    The derivatives are stored derivative-axis first, ``g`` of shape (n,) + S, so that every
+    product with a value broadcasts over contiguous rows (twice as fast as S + (n,));
+    ``d`` is the S + (n,) view of it.
+    """
 
-    def __init__(self, v: Number, d: np.ndarray) -> None:
+    __slots__ = ('v', 'g')
+    __array_ufunc__ = None  # ndarray op Dual returns NotImplemented, so Python calls Dual's reflected op
+
+    def __init__(self, v: Number, g: np.ndarray) -> None:
         self.v = np.asarray(v, dtype=float)
-        self.d = d
+        self.g = g
 
     # -- construction -------------------------------------------------------------------------
     @staticmethod
     def const(v: Number, n: int) -> 'Dual':
         v = np.asarray(v, dtype=float)
-        return Dual(v, np.zeros(v.shape + (n,)))
+        return Dual(v, np.zeros((n,) + v.shape))
 
     @staticmethod
     def seed(values: np.ndarray) -> list['Dual']:
         """Independent variables from ``values`` of shape S + (n,): one Dual per last-axis entry."""
         values = np.asarray(values, dtype=float)
         n = values.shape[-1]
-        eye = np.eye(n)
+        shape = values.shape[:-1]
         out = []
         for k in range(n):
-            d = np.broadcast_to(eye[k], values.shape[:-1] + (n,)).copy()
-            out.append(Dual(values[..., k], d))
+            g = np.zeros((n,) + shape)
+            g[k] = 1.0
+            out.append(Dual(values[..., k], g))
         return out
 
     @property
     def n(self) -> int:
-        return self.d.shape[-1]
+        return self.g.shape[0]
 
-    def _lift(self, other: Union['Dual', Number]) -> 'Dual':
-        if isinstance(other, Dual):
-            return other
-        return Dual(other, np.zeros(np.shape(other) + (self.n,)))
+    @property
+    def d(self) -> np.ndarray:
+        """Derivatives, shape S + (n,) (a view)."""
+        return np.moveaxis(self.g, 0, -1)
+
+    def _plain(self, o: Number) -> tuple[np.ndarray, np.ndarray]:
+        """(o as array, own derivatives broadcast to the result's number of value axes)."""
+        o = np.asarray(o, dtype=float)
+        return o, _lead(self.g, o.ndim)
 
     # -- arithmetic ---------------------------------------------------------------------------
     def __add__(self, o):
         if isinstance(o, Dual):
-            return Dual(self.v + o.v, self.d + o.d)
-        return Dual(self.v + o, self.d + np.zeros(np.shape(o) + (1,)))
+            return Dual(self.v + o.v, _lead(self.g, o.v.ndim) + _lead(o.g, self.v.ndim))
+        o, g = self._plain(o)
+        v = self.v + o
+        return Dual(v, np.broadcast_to(g, g.shape[:1] + v.shape))
 
     __radd__ = __add__
 
     def __neg__(self):
-        return Dual(-self.v, -self.d)
+        return Dual(-self.v, -self.g)
 
     def __sub__(self, o):
         if isinstance(o, Dual):
-            return Dual(self.v - o.v, self.d - o.d)
-        return Dual(self.v - o, self.d + np.zeros(np.shape(o) + (1,)))
+            return Dual(self.v - o.v, _lead(self.g, o.v.ndim) - _lead(o.g, self.v.ndim))
+        return self + (-np.asarray(o, dtype=float))
 
     def __rsub__(self, o):
         return (-self) + o
 
     def __mul__(self, o):
         if isinstance(o, Dual):
-            return Dual(self.v * o.v, self.d * o.v[..., None] + o.d * self.v[..., None])
-        o = np.asarray(o, dtype=float)
-        return Dual(self.v * o, self.d * o[..., None])
+            v = self.v * o.v
+            if self.g.shape == o.g.shape:      # the common case: one temporary less
+                g = self.g * o.v
+                g += o.g * self.v
+                return Dual(v, g)
+            return Dual(v, _lead(self.g, o.v.ndim) * o.v + _lead(o.g, self.v.ndim) * self.v)
+        o, g = self._plain(o)
+        return Dual(self.v * o, g * o)
 
     __rmul__ = __mul__
 
     def __truediv__(self, o):
         if isinstance(o, Dual):
             inv = 1.0 / o.v
-            return Dual(self.v * inv, (self.d - o.d * (self.v * inv)[..., None]) * inv[..., None])
-        o = np.asarray(o, dtype=float)
-        return Dual(self.v / o, self.d / o[..., None])
+            q = self.v * inv
+            return Dual(q, (_lead(self.g, o.v.ndim) - _lead(o.g, self.v.ndim) * q) * inv)
+        o, g = self._plain(o)
+        return Dual(self.v / o, g / o)
 
     def __rtruediv__(self, o):
         inv = 1.0 / self.v
         o = np.asarray(o, dtype=float)
-        return Dual(o * inv, -self.d * (o * inv * inv)[..., None])
+        return Dual(o * inv, _lead(self.g, o.ndim) * (-o * inv * inv))
 
     def __pow__(self, p: int):
         if p != 2:
@@ -100,7 +125,8 @@ class Dual:
         return self * self
 
     def __getitem__(self, idx):
-        return Dual(self.v[idx], self.d[idx])
+        idx = idx if isinstance(idx, tuple) else (idx,)
+        return Dual(self.v[idx], self.g[(slice(None),) + idx])
 
     def __repr__(self) -> str:
         return f'Dual(v={self.v!r}, d={self.d!r})'
@@ -109,41 +135,41 @@ class Dual:
 def where(cond: np.ndarray, a: Dual, b: Dual) -> Dual:
     """Branch selection per element (used for assembly modes chosen by a sign)."""
     cond = np.asarray(cond)
-    return Dual(np.where(cond, a.v, b.v), np.where(cond[..., None], a.d, b.d))
+    return Dual(np.where(cond, a.v, b.v), np.where(cond, a.g, b.g))
 
 
 def sqrt(x: Dual) -> Dual:
     s = np.sqrt(np.maximum(x.v, 0.0))
     with np.errstate(divide='ignore', invalid='ignore'):
         g = np.where(s > 0, 0.5 / np.where(s > 0, s, 1.0), 0.0)
-    return Dual(s, x.d * g[..., None])
+    return Dual(s, x.g * g)
 
 
 def sin(x: Dual) -> Dual:
-    return Dual(np.sin(x.v), x.d * np.cos(x.v)[..., None])
+    return Dual(np.sin(x.v), x.g * np.cos(x.v))
 
 
 def cos(x: Dual) -> Dual:
-    return Dual(np.cos(x.v), -x.d * np.sin(x.v)[..., None])
+    return Dual(np.cos(x.v), x.g * -np.sin(x.v))
 
 
 def arccos(x: Dual) -> Dual:
     """acos of ``x``; the caller checks |x| <= 1 (a value outside is evaluated at the clip)."""
     c = np.clip(x.v, -1.0, 1.0)
     s = np.sqrt(np.maximum(1.0 - c * c, 1e-300))
-    return Dual(np.arccos(c), -x.d / s[..., None])
+    return Dual(np.arccos(c), x.g * (-1.0 / s))
 
 
 def arcsin(x: Dual) -> Dual:
     c = np.clip(x.v, -1.0, 1.0)
     s = np.sqrt(np.maximum(1.0 - c * c, 1e-300))
-    return Dual(np.arcsin(c), x.d / s[..., None])
+    return Dual(np.arcsin(c), x.g * (1.0 / s))
 
 
 def arctan2(y: Dual, x: Dual) -> Dual:
     r2 = x.v * x.v + y.v * y.v
     r2 = np.where(r2 > 0, r2, 1.0)
-    return Dual(np.arctan2(y.v, x.v), (y.d * x.v[..., None] - x.d * y.v[..., None]) / r2[..., None])
+    return Dual(np.arctan2(y.v, x.v), (y.g * (x.v / r2)) - (x.g * (y.v / r2)))
 
 
 @dataclass(frozen=True)
