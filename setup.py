@@ -10,6 +10,7 @@ PACKAGE = 'hand_grasp'
 CONSOLE_SCRIPTS = [
     'stability_map = hand_grasp.cli.stability_map:main',
     'design_sweep = hand_grasp.cli.design_sweep:main',
+    'stability_monitor = hand_grasp.nodes.stability_monitor:main',
 ]
 
 setup(

@@ -16,3 +16,130 @@ def ros_env(domain_id: int) -> dict[str, str]:
     env['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
     env.setdefault('RMW_IMPLEMENTATION', 'rmw_fastrtps_cpp')
     return env
+
+
+def executable(name: str, package: str = 'hand_grasp') -> str:
+    """Path of an installed executable, resolved as `ros2 run PACKAGE NAME` does."""
+    from pathlib import Path
+
+    from ament_index_python.packages import get_package_prefix
+    path = Path(get_package_prefix(package)) / 'lib' / package / name
+    if not path.is_file():
+        raise FileNotFoundError(f'{path} (is the workspace built and sourced?)')
+    return str(path)
+
+
+class NodeProcess:
+    """Run an installed node as a subprocess on a ROS domain; stops it (SIGINT, then SIGKILL) on exit.
+
+    >>> with NodeProcess('stability_monitor', domain_id=42, params={'warn_margin': 0.05}) as proc: ...
+    """
+
+    def __init__(self, name: str, *, domain_id: int, params: dict | None = None, params_file: str | None = None,
+                 args: list[str] | None = None) -> None:
+        self.cmd = [executable(name), *(args or []), '--ros-args']
+        if params_file:
+            self.cmd += ['--params-file', params_file]
+        for k, v in (params or {}).items():
+            self.cmd += ['-p', f'{k}:={_ros_value(v)}']
+        self.env = ros_env(domain_id)
+        self.proc = None
+        self.log = None
+
+    def __enter__(self) -> 'NodeProcess':
+        import subprocess
+        import tempfile
+        self.log = tempfile.TemporaryFile(mode='w+')
+        self.proc = subprocess.Popen(self.cmd, env=self.env, stdout=self.log, stderr=subprocess.STDOUT)
+        return self
+
+    def alive(self) -> bool:
+        return self.proc is not None and self.proc.poll() is None
+
+    def output(self) -> str:
+        self.log.flush()
+        self.log.seek(0)
+        return self.log.read()
+
+    def stop(self, timeout: float = 10.0) -> int:
+        import signal
+        import subprocess
+        if self.proc.poll() is None:
+            self.proc.send_signal(signal.SIGINT)
+            try:
+                self.proc.wait(timeout=timeout)
+            except subprocess.TimeoutExpired:
+                self.proc.kill()
+                self.proc.wait()
+        return self.proc.returncode
+
+    def __exit__(self, *exc) -> None:
+        self.stop()
+        self.log.close()
+
+
+def _ros_value(v) -> str:
+    if isinstance(v, bool):
+        return 'true' if v else 'false'
+    if isinstance(v, (list, tuple)):
+        return '[' + ','.join(_ros_value(x) for x in v) + ']'
+    return repr(v) if isinstance(v, float) else str(v)
+
+
+class Collector:
+    """An in-process node on its own context that records messages of some topics.
+
+    >>> with Collector({'grasp_stability': GraspStability}) as c: c.wait(lambda: c.count('grasp_stability') > 0)
+    """
+
+    def __init__(self, topics: dict, *, domain_id: int | None = None, name: str = 'hand_grasp_test_collector') -> None:
+        import rclpy
+        from rclpy.executors import SingleThreadedExecutor
+        from rclpy.qos import QoSProfile, ReliabilityPolicy
+        self.ctx = rclpy.Context()
+        rclpy.init(context=self.ctx, domain_id=domain_id)
+        self.node = rclpy.create_node(name, context=self.ctx)
+        self.messages: dict[str, list] = {t: [] for t in topics}
+        qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+        for topic, mtype in topics.items():
+            self.node.create_subscription(mtype, topic, lambda m, t=topic: self.messages[t].append(m), qos)
+        self.executor = SingleThreadedExecutor(context=self.ctx)
+        self.executor.add_node(self.node)
+
+    def publisher(self, mtype, topic: str):
+        from rclpy.qos import QoSProfile, ReliabilityPolicy
+        return self.node.create_publisher(mtype, topic, QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE))
+
+    def count(self, topic: str) -> int:
+        return len(self.messages[topic])
+
+    def spin(self, seconds: float) -> None:
+        import time
+        end = time.monotonic() + seconds
+        while time.monotonic() < end:
+            self.executor.spin_once(timeout_sec=min(0.05, max(0.0, end - time.monotonic())))
+
+    def wait(self, condition, timeout: float = 15.0) -> bool:
+        """Spin until ``condition()`` holds or ``timeout`` s pass; returns whether it held."""
+        import time
+        end = time.monotonic() + timeout
+        while time.monotonic() < end:
+            if condition():
+                return True
+            self.executor.spin_once(timeout_sec=0.05)
+        return bool(condition())
+
+    def wait_for_subscribers(self, pub, n: int = 1, timeout: float = 15.0) -> bool:
+        return self.wait(lambda: pub.get_subscription_count() >= n, timeout)
+
+    def close(self) -> None:
+        import rclpy
+        self.executor.shutdown()
+        self.node.destroy_node()
+        rclpy.try_shutdown(context=self.ctx)
+
+    def __enter__(self) -> 'Collector':
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()

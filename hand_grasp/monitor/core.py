@@ -1,0 +1,272 @@
+"""Live grasp-stability monitoring, without ROS: parse joint states, evaluate the model, keep levels.
+
+The node (hand_grasp.nodes.stability_monitor) turns messages into :func:`parse_joint_state` calls
+and :class:`Monitor` results into GraspStability and DiagnosticArray messages. Every number is SI.
+"""
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass, field
+from typing import Sequence
+
+import numpy as np
+
+from hand_grasp.model import FingerParams, evaluate, home, reason_name
+from hand_grasp.model.limits import JOINT_NAMES, joint_limits, out_of_range
+from hand_grasp.model.reasons import SINGULAR_MASK
+
+N_FINGERS = 3
+_NAME = re.compile(r'^finger_(\d+)_(theta1|theta2|theta6|theta7|actuator)$')
+
+# Levels, as diagnostic_msgs/DiagnosticStatus.
+OK, WARN, ERROR, STALE = 0, 1, 2, 3
+LEVEL_NAMES = {OK: 'OK', WARN: 'WARN', ERROR: 'ERROR', STALE: 'STALE'}
+
+# FingerStability.status
+S_OK, S_EJECTION_RISK, S_SINGULAR, S_UNDEFINED, S_NO_DATA = 0, 1, 2, 3, 4
+
+
+def joint_name(finger: int, joint: str) -> str:
+    """Joint name as hand_sim publishes it, e.g. finger_2_theta6."""
+    return f'finger_{finger}_{joint}'
+
+
+@dataclass
+class FingerInput:
+    """One finger's measured state."""
+
+    q: np.ndarray | None               # rad, (4,): theta1, theta2, theta6, theta7; None when unusable
+    f10: float                         # N
+    f10_source: str                    # 'effort', 'actuator_force' or 'nominal'
+    error: str = ''                    # why the input is unusable ('' when usable)
+
+
+@dataclass
+class ParsedState:
+    fingers: list[FingerInput]
+    error: str = ''                    # a problem of the whole message (lengths, unknown names)
+
+
+def parse_joint_state(names: Sequence[str], position: Sequence[float], velocity: Sequence[float],
+                      effort: Sequence[float], *, actuator_force: Sequence[float] | None, nominal_f10: float,
+                      ignore_unknown: bool = False) -> ParsedState:
+    """Check a sensor_msgs/JointState's arrays and split them per finger.
+
+    ``actuator_force`` is the last valid command (1 or 3 values) used when the state carries no
+    actuator effort; without either the parameters' nominal f10 is used (and said so).
+    """
+    n = len(names)
+    problems: list[str] = []
+    if len(position) != n:
+        return ParsedState([FingerInput(None, 0.0, 'none', 'mismatched lengths') for _ in range(N_FINGERS)],
+                           f'position has {len(position)} values for {n} names')
+    for label, arr in (('velocity', velocity), ('effort', effort)):
+        if len(arr) not in (0, n):
+            return ParsedState([FingerInput(None, 0.0, 'none', 'mismatched lengths') for _ in range(N_FINGERS)],
+                               f'{label} has {len(arr)} values for {n} names')
+    if len(set(names)) != n:
+        dup = sorted({x for x in names if list(names).count(x) > 1})
+        problems.append(f'duplicate joint names: {", ".join(dup)}')
+    index: dict[tuple[int, str], int] = {}
+    unknown = []
+    for i, name in enumerate(names):
+        m = _NAME.match(name)
+        if m and 1 <= int(m.group(1)) <= N_FINGERS:
+            index[(int(m.group(1)), m.group(2))] = i
+        else:
+            unknown.append(name)
+    if unknown and not ignore_unknown:
+        problems.append(f'unknown joint names: {", ".join(unknown[:5])}' + (' ...' if len(unknown) > 5 else ''))
+    fingers = []
+    for k in range(1, N_FINGERS + 1):
+        missing = [joint_name(k, j) for j in JOINT_NAMES if (k, j) not in index]
+        if missing:
+            fingers.append(FingerInput(None, 0.0, 'none', f'missing joint(s) {", ".join(missing)}'))
+            continue
+        q = np.array([float(position[index[(k, j)]]) for j in JOINT_NAMES])
+        bad = [joint_name(k, j) for j, v in zip(JOINT_NAMES, q) if not math.isfinite(v)]
+        if bad:
+            fingers.append(FingerInput(None, 0.0, 'none', f'non-finite position of {", ".join(bad)}'))
+            continue
+        f10, source = _f10(k, index, effort, actuator_force, nominal_f10)
+        if not (math.isfinite(f10) and f10 >= 0.0):
+            fingers.append(FingerInput(None, 0.0, source, f'invalid actuator force {f10!r} N ({source})'))
+            continue
+        fingers.append(FingerInput(q, f10, source))
+    return ParsedState(fingers, '; '.join(problems))
+
+
+def _f10(k: int, index: dict, effort: Sequence[float], command: Sequence[float] | None,
+         nominal: float) -> tuple[float, str]:
+    i = index.get((k, 'actuator'))
+    if i is not None and len(effort) > i:
+        return float(effort[i]), 'effort'
+    if command:
+        return float(command[0] if len(command) == 1 else command[k - 1]), 'actuator_force'
+    return float(nominal), 'nominal'
+
+
+@dataclass
+class MonitorConfig:
+    warn_margin: float = 0.0       # N: a considered f_i below this is WARN (f_i < 0: ejection risk)
+    hysteresis: float = 0.01       # N: back to OK only when the margin exceeds warn_margin + hysteresis
+    debounce: int = 1              # evaluations a new OK/WARN level must persist before it is reported
+    stale_timeout: float = 1.0     # s without a joint state: STALE
+
+
+@dataclass
+class FingerResult:
+    finger: int
+    f: np.ndarray                  # N, (4,) (zeros where not computed)
+    considered: np.ndarray         # bool, (4,)
+    stable: bool
+    margin: float                  # N
+    status: int                    # S_* (FingerStability)
+    level: int                     # OK/WARN/ERROR/STALE (reported, after hysteresis and debounce)
+    message: str
+    q: np.ndarray | None
+    f10: float
+
+
+@dataclass
+class _Track:
+    level: int = STALE
+    candidate: int = STALE
+    count: int = 0
+
+
+@dataclass
+class GraspResult:
+    fingers: list[FingerResult]
+    stable: bool
+    grasp_mode: str
+    level: int
+    message: str
+    changed: bool                  # some reported level changed with this evaluation
+
+
+class Monitor:
+    """Evaluates the paper's criterion per finger and keeps each finger's reported level."""
+
+    def __init__(self, params: FingerParams, config: MonitorConfig, *, mode_threshold: float = 0.05) -> None:
+        self.params = params
+        self.config = config
+        self.mode_threshold = mode_threshold
+        self._home = home(params)
+        self._limits = joint_limits(params)
+        self._tracks = [_Track() for _ in range(N_FINGERS)]
+        self._grasp_level = STALE
+
+    # -- levels ---------------------------------------------------------------------------------
+    def _report(self, i: int, raw: int) -> int:
+        """Hysteresis is applied by the caller; here debounce: OK<->WARN must persist; ERROR is at once."""
+        t = self._tracks[i]
+        if raw in (ERROR, STALE) or t.level in (ERROR, STALE) or self.config.debounce <= 1:
+            t.level, t.candidate, t.count = raw, raw, 0
+            return raw
+        if raw == t.level:
+            t.candidate, t.count = raw, 0
+            return raw
+        if raw != t.candidate:
+            t.candidate, t.count = raw, 0
+        t.count += 1
+        if t.count >= self.config.debounce:
+            t.level, t.count = raw, 0
+        return t.level
+
+    # -- evaluation -----------------------------------------------------------------------------
+    def evaluate(self, state: ParsedState, contacts: np.ndarray | None = None) -> GraspResult:
+        """Criterion for every finger of ``state``. ``contacts``: bool (3, 4) closed contacts, or None (all)."""
+        before = [t.level for t in self._tracks] + [self._grasp_level]
+        considered = np.ones((N_FINGERS, 4), bool) if contacts is None else np.asarray(contacts, bool)
+        usable = [fi.q is not None for fi in state.fingers]
+        q = np.stack([fi.q if fi.q is not None else self._home.q for fi in state.fingers])
+        f10 = np.array([fi.f10 for fi in state.fingers])
+        crit = evaluate(self.params, q, f10)              # one vectorized call for the three fingers
+        oor = out_of_range(self.params, q)
+        results = []
+        for i, fi in enumerate(state.fingers):
+            k = i + 1
+            cons = considered[i]
+            src = f'f10 from {fi.f10_source}'
+            loc = 'nominal contact locations' + ('' if contacts is not None else ', all four contacts (no contact_forces)')
+            if not usable[i]:
+                res = self._result(k, np.zeros(4), cons, S_NO_DATA, ERROR, f'finger {k}: invalid input: {fi.error}',
+                                   None, fi.f10)
+            elif oor[i].any():
+                names = [f'{joint_name(k, j)} = {q[i, n]:.4f} rad outside [{self._limits[n, 0]:.4f}, '
+                         f'{self._limits[n, 1]:.4f}]' for n, j in enumerate(JOINT_NAMES) if oor[i, n]]
+                res = self._result(k, np.zeros(4), cons, S_UNDEFINED, ERROR,
+                                   f'finger {k}: out-of-range angle: {"; ".join(names)}', q[i], fi.f10)
+            elif not crit.valid[i]:
+                code = int(crit.reason[i])
+                status = S_SINGULAR if code & SINGULAR_MASK and not code & ~SINGULAR_MASK else S_UNDEFINED
+                word = 'singular' if status == S_SINGULAR else 'undefined'
+                res = self._result(k, np.zeros(4), cons, status, ERROR,
+                                   f'finger {k}: {word} configuration ({reason_name(code)})', q[i], fi.f10)
+            else:
+                f = crit.f[i]
+                res = self._judge(i, f, cons, q[i], fi.f10, f'{src}; {loc}')
+            res.level = self._report(i, res.level)
+            results.append(res)
+        stable = all(r.stable for r in results)
+        level = max(r.level for r in results)
+        msgs = [r.message for r in results if r.level != OK]
+        if state.error:
+            level = ERROR
+            msgs.insert(0, f'invalid joint state: {state.error}')
+        self._grasp_level = level
+        message = '; '.join(msgs) if msgs else 'all fingers stable'
+        after = [t.level for t in self._tracks] + [self._grasp_level]
+        return GraspResult(results, stable and not state.error, self.grasp_mode(q, usable), level, message,
+                           before != after)
+
+    def _judge(self, i: int, f: np.ndarray, cons: np.ndarray, q: np.ndarray, f10: float, note: str) -> FingerResult:
+        k = i + 1
+        if not cons.any():
+            return self._result(k, f, cons, S_OK, OK, f'finger {k}: no contact closed; {note}', q, f10,
+                                stable=True, margin=0.0)
+        margin = float(np.min(f[cons]))
+        stable = bool(np.all(f[cons] >= 0.0))
+        cfg = self.config
+        was_warn = self._tracks[i].level == WARN
+        threshold = cfg.warn_margin + (cfg.hysteresis if was_warn else 0.0)
+        low = [f'f{n + 1} = {f[n]:.4g} N' for n in range(4) if cons[n] and f[n] < threshold]
+        if low:
+            what = 'ejection risk' if not stable else f'margin below {threshold:.4g} N'
+            return self._result(k, f, cons, S_EJECTION_RISK, WARN, f'finger {k}: {what}: {", ".join(low)}; {note}',
+                                q, f10, stable=stable, margin=margin)
+        return self._result(k, f, cons, S_OK, OK, f'finger {k}: stable, margin {margin:.4g} N; {note}', q, f10,
+                            stable=stable, margin=margin)
+
+    @staticmethod
+    def _result(k, f, cons, status, level, message, q, f10, *, stable=False, margin=0.0) -> FingerResult:
+        return FingerResult(k, np.asarray(f, float), np.asarray(cons, bool), stable, margin, status, level,
+                            message, q, f10)
+
+    def grasp_mode(self, q: np.ndarray, usable: Sequence[bool]) -> str:
+        """From theta2 of fingers 2 and 3 (docs/sim.md): both turned + -> cylindrical, - -> spherical."""
+        if not (usable[1] and usable[2]):
+            return 'unknown'
+        d = q[1:3, 1] - self._home.theta2
+        if np.all(np.abs(d) < self.mode_threshold):
+            return 'neutral'
+        if np.all(d >= self.mode_threshold):
+            return 'cylindrical'
+        if np.all(d <= -self.mode_threshold):
+            return 'spherical'
+        return 'unknown'
+
+    def stale(self) -> GraspResult:
+        """Every finger STALE (no joint state for stale_timeout)."""
+        before = [t.level for t in self._tracks] + [self._grasp_level]
+        results = []
+        for i in range(N_FINGERS):
+            self._tracks[i] = _Track(STALE, STALE, 0)
+            results.append(self._result(i + 1, np.zeros(4), np.zeros(4, bool), S_NO_DATA, STALE,
+                                        f'finger {i + 1}: no joint state for {self.config.stale_timeout:g} s',
+                                        None, 0.0))
+        self._grasp_level = STALE
+        return GraspResult(results, False, 'unknown', STALE,
+                           f'no joint state for {self.config.stale_timeout:g} s', before != [STALE] * 4)

@@ -1,0 +1,42 @@
+"""Configurations for the monitor tests, chosen with the model (stable, unstable, undefined)."""
+from __future__ import annotations
+
+import numpy as np
+
+from hand_grasp.model import default_params_path, evaluate, home, load_params
+from hand_grasp.model.limits import out_of_range
+
+STABLE_PARAMS = default_params_path().parent / 'hand_stable.yaml'
+
+
+def cases():
+    """(params, q_stable, q_unstable, q_undefined), each q of shape (4,), inside the joint limits."""
+    p = load_params(STABLE_PARAMS)
+    h = home(p)
+    axes = [np.linspace(h.theta1, h.theta1 + 0.6, 7), np.linspace(h.theta2 - 0.6, h.theta2 + 0.6, 13),
+            np.linspace(h.theta6, h.theta6 + 1.4, 15), np.linspace(h.theta7, h.theta7 + 1.4, 15)]
+    q = np.stack(np.meshgrid(*axes, indexing='ij'), -1).reshape(-1, 4)
+    q = q[~out_of_range(p, q).any(-1)]
+    c = evaluate(p, q)
+    margin = np.where(c.valid, np.nan_to_num(np.min(c.f, -1), nan=-np.inf), -np.inf)
+    q_stable = q[np.argmax(margin)]
+    q_unstable = q[np.argmin(np.where(c.valid, margin, np.inf))]
+    # an undefined configuration inside the limits: Loop 2 opens with theta1 back and theta2 turned
+    q_undefined = h.q + np.array([-0.5, 0.6, 0.0, 1.8])
+    assert not evaluate(p, q_undefined).valid and not out_of_range(p, q_undefined).any()
+    assert margin.max() > 0
+    return p, q_stable, q_unstable, q_undefined
+
+
+def joint_state_arrays(qs, f10=1.0):
+    """names, positions, velocities, efforts of a JointState for three fingers at configurations qs (3, 4)."""
+    names, pos, eff = [], [], []
+    for i, q in enumerate(qs, start=1):
+        for j, v in zip(('theta1', 'theta2', 'theta6', 'theta7'), q):
+            names.append(f'finger_{i}_{j}')
+            pos.append(float(v))
+            eff.append(0.0)
+        names.append(f'finger_{i}_actuator')
+        pos.append(0.1)
+        eff.append(float(f10))
+    return names, pos, [0.0] * len(names), eff

@@ -1,0 +1,146 @@
+"""The monitor's logic without ROS: levels, reasons, hysteresis, and no second implementation of f."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from hand_grasp.model import evaluate
+from hand_grasp.monitor.core import (ERROR, OK, STALE, WARN, S_EJECTION_RISK, S_NO_DATA, S_OK, S_UNDEFINED, Monitor,
+                                     MonitorConfig, parse_joint_state)
+
+from monitor_cases import cases, joint_state_arrays
+
+P, Q_OK, Q_BAD, Q_UNDEF = cases()
+
+
+def run(qs, cfg=MonitorConfig(), mon=None, f10=1.0, **kw):
+    mon = mon or Monitor(P, cfg)
+    names, pos, vel, eff = joint_state_arrays(qs, f10)
+    for k, v in kw.items():
+        names, pos, vel, eff = v(names, pos, vel, eff)
+    st = parse_joint_state(names, pos, vel, eff, actuator_force=None, nominal_f10=P.f10)
+    return mon, mon.evaluate(st)
+
+
+def test_stable_grasp_is_ok_and_f_equals_model():
+    _, r = run([Q_OK] * 3, f10=2.0)
+    assert r.level == OK and r.stable
+    c = evaluate(P, np.stack([Q_OK] * 3), 2.0)
+    for i, fr in enumerate(r.fingers):
+        assert fr.status == S_OK and fr.level == OK
+        np.testing.assert_array_equal(fr.f, c.f[i])         # the same function, not a re-implementation
+        assert fr.margin == float(np.min(c.f[i]))
+
+
+def test_unstable_finger_warns_and_names_finger_and_force():
+    _, r = run([Q_OK, Q_BAD, Q_OK])
+    assert r.level == WARN and not r.stable
+    assert [f.level for f in r.fingers] == [OK, WARN, OK]
+    f = evaluate(P, Q_BAD).f
+    neg = [f'f{n + 1}' for n in range(4) if f[n] < 0]
+    assert r.fingers[1].status == S_EJECTION_RISK
+    assert 'finger 2' in r.fingers[1].message and all(n in r.fingers[1].message for n in neg)
+
+
+def test_undefined_configuration_is_error():
+    _, r = run([Q_UNDEF, Q_OK, Q_OK])
+    assert r.fingers[0].level == ERROR and r.fingers[0].status == S_UNDEFINED
+    assert 'undefined' in r.fingers[0].message and r.level == ERROR
+    assert np.all(np.isfinite(r.fingers[0].f))               # never published as NaN
+
+
+def test_out_of_range_angle_is_error():
+    q = Q_OK.copy()
+    q[2] += 5.0
+    _, r = run([Q_OK, q, Q_OK])
+    assert r.fingers[1].level == ERROR and 'finger_2_theta6' in r.fingers[1].message
+
+
+@pytest.mark.parametrize('mangle,expect', [
+    (lambda n, p, v, e: (n, p[:-1], v, e), 'position has'),
+    (lambda n, p, v, e: (n, p, v[:3], e), 'velocity has'),
+    (lambda n, p, v, e: (n, p, v, e[:2]), 'effort has'),
+    (lambda n, p, v, e: (n + ['wrist_joint'], p + [0.0], v + [0.0], e + [0.0]), 'unknown joint names: wrist_joint'),
+])
+def test_malformed_message_is_grasp_error(mangle, expect):
+    _, r = run([Q_OK] * 3, mangle=mangle)
+    assert r.level == ERROR and expect in r.message and not r.stable
+
+
+def test_nan_and_missing_joints_are_finger_errors():
+    def nan(n, p, v, e):
+        p = list(p)
+        p[n.index('finger_3_theta7')] = float('nan')
+        return n, p, v, e
+
+    def drop(n, p, v, e):
+        i = n.index('finger_1_theta2')
+        return n[:i] + n[i + 1:], p[:i] + p[i + 1:], v[:i] + v[i + 1:], e[:i] + e[i + 1:]
+
+    _, r = run([Q_OK] * 3, a=nan)
+    assert r.fingers[2].level == ERROR and 'finger_3_theta7' in r.fingers[2].message
+    assert r.fingers[2].status == S_NO_DATA
+    _, r = run([Q_OK] * 3, a=drop)
+    assert r.fingers[0].level == ERROR and 'missing joint(s) finger_1_theta2' in r.fingers[0].message
+    assert r.fingers[1].level == OK
+
+
+def test_hysteresis_keeps_warn_until_margin_clears():
+    c = evaluate(P, Q_OK)
+    m = float(np.min(c.f))
+    mon = Monitor(P, MonitorConfig(warn_margin=m * 1.01, hysteresis=m * 0.5))
+    _, r = run([Q_OK] * 3, mon=mon)
+    assert r.fingers[0].level == WARN                       # margin just below warn_margin
+    mon.config.warn_margin = m * 0.99                        # now above it, but within the hysteresis band
+    _, r = run([Q_OK] * 3, mon=mon)
+    assert r.fingers[0].level == WARN
+    mon.config.warn_margin = m * 0.4                         # clears warn_margin + hysteresis
+    _, r = run([Q_OK] * 3, mon=mon)
+    assert r.fingers[0].level == OK
+
+
+def test_debounce_delays_ok_warn_changes_not_errors():
+    mon = Monitor(P, MonitorConfig(debounce=3))
+    _, r = run([Q_OK] * 3, mon=mon)
+    assert r.fingers[1].level == OK
+    levels = [run([Q_OK, Q_BAD, Q_OK], mon=mon)[1].fingers[1].level for _ in range(3)]
+    assert levels == [OK, OK, WARN]
+    _, r = run([Q_OK, Q_UNDEF, Q_OK], mon=mon)
+    assert r.fingers[1].level == ERROR                       # at once
+
+
+def test_stale_and_change_flag():
+    mon, r = run([Q_OK] * 3)
+    assert r.changed
+    _, r2 = run([Q_OK] * 3, mon=mon)
+    assert not r2.changed
+    s = mon.stale()
+    assert s.level == STALE and s.changed and all(f.level == STALE for f in s.fingers)
+    assert not mon.stale().changed
+
+
+def test_contacts_considered_and_f10_sources():
+    mon = Monitor(P, MonitorConfig())
+    names, pos, vel, eff = joint_state_arrays([Q_BAD] * 3)
+    f = evaluate(P, Q_BAD).f
+    cons = np.tile(f >= 0, (3, 1))                            # only the contacts that push
+    st = parse_joint_state(names, pos, vel, [], actuator_force=[2.0, 3.0, 4.0], nominal_f10=1.0)
+    r = mon.evaluate(st, cons)
+    assert r.level == OK and [x.f10 for x in r.fingers] == [2.0, 3.0, 4.0]
+    assert 'actuator_force' in r.fingers[0].message
+    st = parse_joint_state(names, pos, vel, [], actuator_force=None, nominal_f10=1.5)
+    assert 'nominal' in mon.evaluate(st).fingers[0].message
+
+
+def test_grasp_mode_from_theta2():
+    mon = Monitor(P, MonitorConfig(), mode_threshold=0.05)
+    h = mon._home.q
+    q = np.tile(h, (3, 1))
+    assert mon.grasp_mode(q, [True] * 3) == 'neutral'
+    q[1:, 1] += 0.2
+    assert mon.grasp_mode(q, [True] * 3) == 'cylindrical'
+    q[1:, 1] -= 0.4
+    assert mon.grasp_mode(q, [True] * 3) == 'spherical'
+    q[1, 1] += 0.4
+    assert mon.grasp_mode(q, [True] * 3) == 'unknown'
+    assert mon.grasp_mode(q, [True, False, True]) == 'unknown'
