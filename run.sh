@@ -22,6 +22,7 @@ PYTHON_BIN="${HAND_GRASP_PYTHON:-python3.11}"
 export PIP_CACHE_DIR="${PIP_CACHE_DIR:-$ROOT/.venv-cache/pip}"
 export MPLCONFIGDIR="${MPLCONFIGDIR:-$ROOT/.venv-cache/matplotlib}"
 export ROS_HOME="${ROS_HOME:-$ROOT/log/ros}"
+export NUMBA_CACHE_DIR="${NUMBA_CACHE_DIR:-$ROOT/.venv-cache/numba}"
 
 log() { printf '[run.sh] %s\n' "$*" >&2; }
 fail() { printf '[run.sh] FAILED at step "%s": %s\n' "$1" "$2" >&2; exit 1; }
@@ -67,7 +68,7 @@ step_cmake_paths() {
   npinc="$(_ROS_WHEELS_BOOTSTRAP_COMPLETE=1 "$VENV/bin/python" -c 'import numpy; print(numpy.get_include())')" \
     || fail cmake_paths "query numpy's include dir"
   log "rewriting baked-in /opt/python paths in $VENV/share/*/cmake"
-  grep -rlF '/opt/python/cp311-cp311' "$VENV/share" --include='*.cmake' 2>/dev/null | while read -r f; do
+  { grep -rlF '/opt/python/cp311-cp311' "$VENV/share" --include='*.cmake' 2>/dev/null || true; } | while read -r f; do
     sed -i -e "s#/opt/python/cp311-cp311/lib/python3.11/site-packages/numpy/_core/include#${npinc}#g" \
            -e "s#/opt/python/cp311-cp311/include/python3.11#${pyinc}#g" "$f"
   done || fail cmake_paths "sed on the CMake export files"

@@ -1,6 +1,6 @@
 """Benchmark of the vectorized finger model (figures printed; nothing asserted).
 
-Prints: configurations/s of evaluate() on 10^6 configurations, of a plain Python loop over the same
+Prints: configurations/s of evaluate() on 10^6 configurations (best of three runs, and the first), of a plain Python loop over the same
 function on 10^4 single configurations, their ratio, the peak memory of the vectorized run
 (tracemalloc, numpy allocations, in an untimed second run), and the time of a 200 x 200 stability map with its PNG.
 Targets (issue 3): >= 1e6 configurations/s on one core, ratio >= 100, map + PNG < 2 s.
@@ -34,9 +34,12 @@ def main() -> None:
     evaluate(p, configurations(p, 10))  # warm-up (layout cache)
 
     q = configurations(p, a.n)
-    t0 = time.perf_counter()
-    c = evaluate(p, q)
-    dt_vec = time.perf_counter() - t0
+    times = []
+    for _ in range(3):   # the first run also pays the first touch of ~0.3 GB of output pages
+        t0 = time.perf_counter()
+        c = evaluate(p, q)
+        times.append(time.perf_counter() - t0)
+    dt_vec = min(times)
     rate_vec = a.n / dt_vec
     # memory in a second run: tracemalloc slows every allocation, so it must not be in the timed one
     tracemalloc.start()
@@ -59,8 +62,8 @@ def main() -> None:
         write_png(m, Path(d) / 'map.png')
         dt_map = time.perf_counter() - t0
 
-    print(f'vectorized: {a.n} configurations in {dt_vec:.3f} s = {rate_vec:,.0f} configurations/s '
-          f'(valid {c.valid.mean():.3f})')
+    print(f'vectorized: {a.n} configurations in {dt_vec:.3f} s = {rate_vec:,.0f} configurations/s, best of 3 '
+          f'(first run {times[0]:.3f} s = {a.n / times[0]:,.0f}/s; valid {c.valid.mean():.3f})')
     print(f'python loop: {a.n_loop} configurations in {dt_loop:.3f} s = {rate_loop:,.0f} configurations/s')
     print(f'ratio vectorized / loop: {rate_vec / rate_loop:,.0f}')
     print(f'peak traced memory of the vectorized run: {peak / 2**20:.1f} MiB')

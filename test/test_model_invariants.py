@@ -192,3 +192,16 @@ def test_broadcasting_shapes():
     c = evaluate(P, q[:, :, :, :1], f10=np.array([1.0, 2.0])[None, None, None, :])
     assert c.f.shape == (3, 3, 3, 2, 4) and c.J.shape == (3, 3, 3, 2, 4, 4)
     assert c.valid.shape == c.reason.shape == (3, 3, 3, 2)
+
+
+def test_pure_python_fallback_gives_the_same_numbers():
+    """Without numba (NUMBA_DISABLE_JIT=1) the kernel runs as plain Python with the same results."""
+    import json
+    import os
+    import subprocess
+    import sys
+    code = ('import json; from hand_grasp.model import FingerParams, evaluate, home; p = FingerParams(); '
+            'print(json.dumps(evaluate(p, home(p).q + 0.1).f.tolist()))')
+    out = subprocess.run([sys.executable, '-c', code], env=dict(os.environ, NUMBA_DISABLE_JIT='1'),
+                         capture_output=True, text=True, timeout=120, check=True).stdout
+    np.testing.assert_allclose(json.loads(out), evaluate(P, H.q + 0.1).f, rtol=1e-12)

@@ -19,12 +19,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .geometry import FingerGeometry, _geometry, layout
+from . import kernel
+from .geometry import FingerGeometry, layout, pack
 from .params import FingerParams
 from .reasons import Reason
 
 COND_MAX = 1e6       # cond_1(J) or cond_1(T) above this: reported SINGULAR_J / SINGULAR_T
-CHUNK = 4096         # configurations per vectorized block: cache-sized (2x faster than 65536), bounds memory
+CHUNK = 1 << 16      # configurations per block: bounds the peak memory of the vectorized post-processing
 
 
 @dataclass
@@ -58,7 +59,7 @@ def jacobian_J(g: FingerGeometry) -> np.ndarray:
 
 
 def transmission_T(g: FingerGeometry, actuator_sign: float) -> np.ndarray:
-    """T (..., 4, 4): row 0 = -s dd0/dq, rows 1..3 select theta2, theta6, theta7."""
+    """T (..., 4, 4): row 0 = -s dd0/dq, rows 1..3 select theta2, theta6, theta7 (as _evaluate builds it)."""
     grad = -actuator_sign * g.d0.d
     T = np.zeros(grad.shape[:-1] + (4, 4))
     T[..., 0, :] = grad
@@ -66,55 +67,22 @@ def transmission_T(g: FingerGeometry, actuator_sign: float) -> np.ndarray:
     return T
 
 
-def _inv_block(J: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Inverse of J = [[A, 0], [B, D]] (A 2x2, D lower triangular) and its determinant, vectorized.
-
-    J's zero block is structural: S1, S2 do not depend on theta6, theta7 and S3 not on theta7.
-    """
-    a, b, c, d = J[..., 0, 0], J[..., 0, 1], J[..., 1, 0], J[..., 1, 1]
-    detA = a * d - b * c
-    j33, j43, j44 = J[..., 2, 2], J[..., 3, 2], J[..., 3, 3]
-    det = detA * j33 * j44
-    with np.errstate(divide='ignore', invalid='ignore'):
-        Ai = np.stack([np.stack([d, -b], -1), np.stack([-c, a], -1)], -2) / detA[..., None, None]
-        Di = np.stack([np.stack([1 / j33, np.zeros_like(j33)], -1),
-                       np.stack([-j43 / (j33 * j44), 1 / j44], -1)], -2)
-        Bm = J[..., 2:, :2]
-        lower = -Di @ Bm @ Ai
-    inv = np.zeros_like(J)
-    inv[..., :2, :2] = Ai
-    inv[..., 2:, :2] = lower
-    inv[..., 2:, 2:] = Di
-    return inv, det
-
-
-def _norm1(M: np.ndarray) -> np.ndarray:
-    return np.max(np.sum(np.abs(M), axis=-2), axis=-1)
-
-
 def _evaluate(p: FingerParams, q: np.ndarray, f10: np.ndarray) -> Criterion:
     lay = layout(p)
     finite = np.all(np.isfinite(q), axis=-1)
     q_safe = np.where(finite[..., None], q, 0.0)
-    g = _geometry(p, lay, q_safe)
-    J = jacobian_J(g)
-    T = transmission_T(g, lay.actuator_sign)
-    reason = g.reason.copy()
+    _, ang, jt, reason = kernel.run(pack(p, lay), q_safe, full=False)
     reason |= np.where(~finite, Reason.NOT_FINITE, 0).astype(np.uint16)
-    Jinv, det = _inv_block(J)
-    with np.errstate(divide='ignore', invalid='ignore', over='ignore'):
-        cond_J = _norm1(J) * _norm1(Jinv)
-        t00 = T[..., 0, 0]
-        # T^-1 has entries -g_j / g_0: its 1-norm condition number in closed form.
-        cond_T = _norm1(T) * np.maximum(1.0, (1.0 + np.sum(np.abs(T[..., 0, 1:]), -1)) / np.abs(t00))
-    reason |= np.where(~(np.isfinite(cond_J) & (cond_J < COND_MAX)), Reason.SINGULAR_J, 0).astype(np.uint16)
-    reason |= np.where(~(np.isfinite(cond_T) & (cond_T < COND_MAX)), Reason.SINGULAR_T, 0).astype(np.uint16)
-    tau = T[..., 0, :] * f10[..., None]              # T^T t with t = [f10, 0, 0, 0]
-    f = np.einsum('...ji,...j->...i', Jinv, tau)     # J^-T tau
+    f = np.zeros((len(q), 4))
+    cond_J = np.zeros(len(q))
+    kernel.criterion(jt, ang, np.ascontiguousarray(f10, dtype=float), lay.actuator_sign, COND_MAX, f, cond_J, reason)
+    J = jt[:, :, 1:]
+    T = np.zeros(J.shape)
+    T[:, 0, :] = -lay.actuator_sign * ang[:, 7, 1:]
+    T[:, 1, 1] = T[:, 2, 2] = T[:, 3, 3] = 1.0
     valid = reason == 0
-    f = np.where(valid[..., None], f, np.nan)
     return Criterion(f=f, J=J, T=T, valid=valid, reason=reason, cond_J=cond_J,
-                     d0=np.where(valid, g.d0.v, np.nan))
+                     d0=np.where(valid, ang[:, 7, 0], np.nan))
 
 
 def evaluate(p: FingerParams, q: np.ndarray, f10: float | np.ndarray | None = None) -> Criterion:

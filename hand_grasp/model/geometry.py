@@ -28,7 +28,8 @@ docs/model.md; in short:
   along P2P3) and the prismatic actuator P10 between P11 and the palm point P9; its length
   is d0 (a0 at home).
 
-All functions are vectorized over leading axes and carry exact derivatives (forward-mode AD).
+All functions are vectorized over leading axes and carry exact derivatives: the computation itself is
+the compiled loop of kernel.py (dual numbers); this module builds the layout and wraps the results.
 """
 from __future__ import annotations
 
@@ -39,15 +40,14 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from . import dual as ad
+from . import kernel
 from .dual import Dual, Vec3
 from .reasons import Reason
 
 if TYPE_CHECKING:
     from .params import FingerParams
 
-# Tolerances of the validity mask (documented in docs/model.md).
-ASSEMBLY_TOL = 1e-6   # |sin| of the spherical four-bar's transmission below this: assembly-mode change
+ASSEMBLY_TOL = kernel.ASSEMBLY_TOL   # 1 - (u3.u5)^2 or z^2 below its square: assembly-mode change
 # The ball joint P7 of the Loop 2 rocker stands off plane Pi by a2 sin(KAPPA5), towards the
 # phalanges: with P7 in Pi the RSSR cannot close (P8 is 71 mm off Pi at home, b2 = 58 mm).
 KAPPA5 = math.pi / 4
@@ -129,10 +129,10 @@ def layout(p: 'FingerParams') -> Layout:
     sigma4 = float(np.sign(np.dot(u4h, np.cross(u3h, u5))))
     lay = Layout(u2=u2, u5=u5, sigma4=sigma4, gamma5=0.0, sigma3=1.0, gamma2=0.0,
                  p9=np.zeros(3), actuator_sign=1.0)
-    psi5h = float(_geometry(p, lay, h.q, stop='loop2').psi5.v)
+    psi5h = float(_geometry(p, lay, h.q).psi5.v)     # psi5 does not depend on gamma5, gamma2, P9
     # Rocker arm P5P4 perpendicular to the ground line P5->C at home (best transmission angle).
     lay = replace(lay, gamma5=math.pi / 2 - psi5h)
-    g = _geometry(p, lay, h.q, stop='loop3')
+    g = _geometry(p, lay, h.q)                       # P11 does not depend on P9
     lever = g.P11.value() - g.P2.value()
     lever /= np.linalg.norm(lever)
     # Actuator perpendicular to the lever P2P11 in plane Pi at home, anchored a0 away on the palm.
@@ -158,14 +158,14 @@ class FingerGeometry:
     O7: Vec3
     P1: Vec3
     P2: Vec3
-    P3: Vec3 | None
-    P4: Vec3 | None
+    P3: Vec3
+    P4: Vec3
     P5: Vec3
     P6: Vec3
     P7: Vec3
     P8: Vec3
-    P9: Vec3 | None
-    P11: Vec3 | None
+    P9: Vec3
+    P11: Vec3
     S: tuple[Vec3, Vec3, Vec3, Vec3]   # contact points S1..S4
     n: tuple[Vec3, Vec3, Vec3, Vec3]   # unit force directions of the finger on the workpiece
     n_pi: Vec3                         # unit normal of plane Pi = (P1, C, P6) (axis of V1)
@@ -173,172 +173,47 @@ class FingerGeometry:
     psi1: Dual                         # rad, turn of the P1 revolute (from the link-plane normal to n_Pi)
     psi6: Dual                         # rad, same for P6
     psi5: Dual                         # rad, Loop 2 rocker angle
-    psi2: Dual | None                  # rad, Loop 3 lever angle
+    psi2: Dual                         # rad, Loop 3 lever angle
     theta3: Dual                       # rad, angle of the spherical quadrilateral at O3
     theta5: Dual                       # rad, angle at O5
-    d0: Dual | None                    # m, actuator length |P9 P11|
+    d0: Dual                           # m, actuator length |P9 P11|
     reason: np.ndarray                 # Reason bit mask per configuration (0 = valid)
 
 
-def _rot_y(v: Vec3, c: Dual, s: Dual, origin: np.ndarray) -> Vec3:
-    """Rotate the point v about the axis through ``origin`` parallel to y_F (z_F turns towards x_F)."""
-    ox, oy, oz = origin
-    x, z = v.x - ox, v.z - oz
-    return Vec3(c * x + s * z + ox, v.y, c * z - s * x + oz)
+def pack(p: 'FingerParams', lay: Layout) -> np.ndarray:
+    """The parameter vector of the kernel (order kernel.PRM)."""
+    h = home(p)
+    vals = dict(r=p.r, z1=p.z1, alpha=p.alpha, eta=p.eta, l2=p.l2, c2=p.c2, k1=p.k1, k2=p.k2, k3=p.k3, k4=p.k4,
+                q1=p.q1, q2=p.q2, q3=p.q3, q4=p.q4, a1=p.a1, a2=p.a2, b1=p.b1, b2=p.b2, c0=p.c0, c1=p.c1,
+                delta7=p.delta7, h1=p.h1, theta1_home=h.theta1, m1=h.m1, m2=h.m2, kappa5=KAPPA5,
+                u2x=lay.u2[0], u2y=lay.u2[1], u2z=lay.u2[2], u5x=lay.u5[0], u5y=lay.u5[1], u5z=lay.u5[2],
+                sigma4=lay.sigma4, gamma5=lay.gamma5, sigma3=lay.sigma3, gamma2=lay.gamma2,
+                p9x=lay.p9[0], p9y=lay.p9[1], p9z=lay.p9[2])
+    return np.array([vals[k] for k in kernel.PRM], dtype=float)
 
 
-def _rot_y_dir(v: Vec3, c: Dual, s: Dual) -> Vec3:
-    return Vec3(c * v.x + s * v.z, v.y, c * v.z - s * v.x)
-
-
-def _signed_angle(a: Vec3, b: Vec3, axis: Vec3) -> Dual:
-    """Signed angle from a to b about the unit ``axis`` (a, b orthogonal to it or not)."""
-    return ad.arctan2(a.cross(b).dot(axis), a.dot(b))
-
-
-def _geometry(p: 'FingerParams', lay: Layout, q: np.ndarray, stop: str | None = None) -> FingerGeometry:
-    """The geometry; ``stop`` = 'loop2' or 'loop3' ends after that loop (used by :func:`layout`)."""
+def _geometry(p: 'FingerParams', lay: Layout, q: np.ndarray) -> FingerGeometry:
     q = np.asarray(q, dtype=float)
-    if q.shape[-1] != 4:
+    if q.shape[-1:] != (4,):
         raise ValueError(f'q must have shape (..., 4), got {q.shape}')
-    th1, th2, th6, th7 = Dual.seed(q)
-    n = 4
     shape = q.shape[:-1]
-    reason = np.zeros(shape, dtype=np.uint16)
-    hm = home(p)
-    r = p.r
-    ca, sa = math.cos(p.alpha), math.sin(p.alpha)
-    ce = math.cos(p.eta)
+    pts, ang, _, reason = kernel.run(pack(p, lay), q.reshape(-1, 4), full=True)
 
-    def const(v: np.ndarray) -> Vec3:
-        return Vec3.const(np.broadcast_to(v, shape + (3,)), n)
+    def vec(k: int) -> Vec3:
+        a = pts[:, k].reshape(shape + (3, 5))
+        return Vec3(a[..., 0], a[..., 1:])
 
-    u2, u5 = const(lay.u2), const(lay.u5)
+    def sca(k: int) -> Dual:
+        a = ang[:, k].reshape(shape + (5,))
+        return Dual(a[..., 0], a[..., 1:])
 
-    # --- spherical four-bar: O3 from theta2 ----------------------------------------------------
-    t25 = (u5 - u2.scale(ce)).scale(1.0 / math.sin(p.eta))       # tangent at O2 towards O5
-    w = -u2                                                      # axis O2 -> C
-    t23 = t25.scale(ad.cos(th2)) + w.cross(t25).scale(ad.sin(th2))
-    u3 = u2.scale(ca) + t23.scale(sa)
-    # O4: arc eta from O3 and arc alpha from O5, parallelogram assembly mode (sign sigma4).
-    g = u3.dot(u5)
-    one_g2 = 1.0 - g * g
-    bad_g = one_g2.v < ASSEMBLY_TOL ** 2
-    one_g2 = ad.where(bad_g, Dual.const(np.ones(shape), n), one_g2)
-    xa = (ce - g * ca) / one_g2
-    ya = (ca - g * ce) / one_g2
-    z2 = (1.0 - xa * xa - ya * ya - 2.0 * xa * ya * g) / one_g2
-    reason |= np.where(z2.v < 0, Reason.CLOSURE_SPHERICAL, 0).astype(np.uint16)
-    reason |= np.where(bad_g | (np.abs(z2.v) < ASSEMBLY_TOL ** 2), Reason.ASSEMBLY_MODE, 0).astype(np.uint16)
-    za = ad.sqrt(z2) * lay.sigma4
-    u4 = u3.scale(xa) + u5.scale(ya) + u3.cross(u5).scale(za)
-
-    O2, O3, O4, O5 = u2.scale(r), u3.scale(r), u4.scale(r), u5.scale(r)
-    # angles of the quadrilateral at O3 and O5 (for the paper's theta3, theta5)
-    t32 = (u2 - u3.scale(ca)).unit()
-    t34 = (u4 - u3.scale(ce)).unit()
-    theta3 = _signed_angle(t32, t34, -u3)
-    t52 = (u2 - u5.scale(ce)).unit()
-    t54 = (u4 - u5.scale(ca)).unit()
-    theta5 = _signed_angle(t52, t54, -u5)
-
-    # --- coupler, intermediate and distal phalanges ---------------------------------------------
-    O6 = (O3 + O4).scale(0.5)
-    yc = (u4 - u3).unit()
-    zc = -(u3 + u4).unit()
-    xc = yc.cross(zc)
-    d6 = zc.scale(ad.cos(th6)) + xc.scale(ad.sin(th6))
-    a7 = th6 + th7 + (p.delta7 - math.pi)
-    d7 = zc.scale(ad.cos(a7)) + xc.scale(ad.sin(a7))
-    a8 = a7 - p.delta7
-    e8 = zc.scale(ad.cos(a8)) + xc.scale(ad.sin(a8))
-    O7 = O6 + d6.scale(p.l2)
-    P8 = O7 + e8.scale(p.c2)
-    n3 = yc.cross(d6)
-    n4 = yc.cross(d7)
-    S3 = O6 + d6.scale(p.k3) + n3.scale(p.q3)
-    S4 = O7 + d7.scale(p.k4) + n4.scale(p.q4)
-
-    # --- contacts on the spherical links ------------------------------------------------------
-    p1 = (u2 + u3).unit()
-    p6 = (u5 + u4).unit()
-    b1 = u3.cross(u2).unit()
-    b2 = u4.cross(u5).unit()
-    n1 = p1.scale(math.cos(hm.m1)) + b1.scale(math.sin(hm.m1))
-    n2 = p6.scale(math.cos(hm.m2)) + b2.scale(math.sin(hm.m2))
-    S1 = O2 + (O3 - O2).unit().scale(p.k1) + n1.scale(p.q1)
-    S2 = O5 + (O4 - O5).unit().scale(p.k2) + n2.scale(p.q2)
-
-    # --- Loop 1: virtual mechanism (P1, V1, P6) -----------------------------------------------
-    P1 = (O2 + O3).scale(0.5)
-    P6 = (O4 + O5).scale(0.5)
-    n_pi = p1.cross(p6).unit()
-    cos_nu = p1.dot(p6)
-    nu1 = ad.arccos(cos_nu)
-    psi1 = _signed_angle(b1, n_pi, p1)
-    psi6 = _signed_angle(b2, n_pi, p6)
-    P2 = p1.scale(-p.z1)
-    P5 = p6.scale(p.z1)
-
-    # --- Loop 2: RSSR P5 (revolute, axis n_Pi) - P7 - P8 - O7 -----------------------------------
-    P3 = P4 = P9 = P11 = None
-    psi2 = d0 = None
-    e_r = -p6                          # P5 -> C
-    e_t = n_pi.cross(e_r)
-    D = P8 - P5
-    dd = D.dot(e_r)
-    ee = D.dot(e_t)
-    ck, sk = math.cos(KAPPA5), math.sin(KAPPA5)
-    ff = ((D.dot(D) + p.a2 ** 2 - p.b2 ** 2) * (0.5 / p.a2) - D.dot(n_pi) * sk) * (1.0 / ck)
-    rho = ad.sqrt(dd * dd + ee * ee)
-    ratio = ff / rho
-    reason |= np.where(np.abs(ratio.v) > 1.0, Reason.CLOSURE_LOOP2, 0).astype(np.uint16)
-    psi5 = ad.arctan2(ee, dd) - ad.arccos(ratio)       # Eq. psi5 branch ("atan2(e,d) - acos")
-    P7 = P5 + (e_r.scale(ad.cos(psi5) * ck) + e_t.scale(ad.sin(psi5) * ck) + n_pi.scale(sk)).scale(p.a2)
-    if stop != 'loop2':
-        # --- Loop 3: 4R in plane Pi: P5 - P4 - P3 - P2 ---------------------------------------
-        b5 = psi5 + lay.gamma5
-        P4 = P5 + (e_r.scale(ad.cos(b5)) + e_t.scale(ad.sin(b5))).scale(p.c1)
-        D3 = P4 - P2
-        L = D3.norm()
-        e3 = D3.scale(1.0 / L)
-        e3p = n_pi.cross(e3)
-        cb = (p.a1 ** 2 + L * L - p.b1 ** 2) / (L * (2.0 * p.a1))
-        reason |= np.where(np.abs(cb.v) > 1.0, Reason.CLOSURE_LOOP3, 0).astype(np.uint16)
-        beta = ad.arccos(cb)
-        lever3 = e3.scale(ad.cos(beta)) + e3p.scale(ad.sin(beta) * lay.sigma3)
-        P3 = P2 + lever3.scale(p.a1)
-        psi2 = _signed_angle(p1, lever3, n_pi)
-        # --- Loop 4: actuator lever P2P11 and prismatic P10 ----------------------------------
-        cg, sg = math.cos(lay.gamma2), math.sin(lay.gamma2)
-        lever11 = lever3.scale(cg) + n_pi.cross(lever3).scale(sg)
-        P11 = P2 + lever11.scale(p.c0)
-
-    # --- flexion theta1 about O1: everything above is in B1, turn it into F ---------------------
-    O1 = np.array([0.0, 0.0, -p.h1])
-    phi1 = th1 - hm.theta1
-    c1, s1 = ad.cos(phi1), ad.sin(phi1)
-
-    def P(v: Vec3 | None) -> Vec3 | None:
-        return None if v is None else _rot_y(v, c1, s1, O1)
-
-    def Dn(v: Vec3) -> Vec3:
-        return _rot_y_dir(v, c1, s1)
-
-    P11f = P(P11)
-    P9v = None
-    if P11f is not None:
-        P9v = const(lay.p9)
-        diff = P11f - P9v
-        d0 = diff.norm()
+    v = {name: vec(k) for k, name in enumerate(kernel.POINTS)}
+    a = {name: sca(k) for k, name in enumerate(kernel.ANGLES)}
     return FingerGeometry(
-        O1=const(O1), O2=P(O2), O3=P(O3), O4=P(O4), O5=P(O5), O6=P(O6), O7=P(O7),
-        P1=P(P1), P2=P(P2), P3=P(P3), P4=P(P4), P5=P(P5), P6=P(P6), P7=P(P7), P8=P(P8),
-        P9=P9v, P11=P11f,
-        S=(P(S1), P(S2), P(S3), P(S4)), n=(Dn(n1), Dn(n2), Dn(n3), Dn(n4)),
-        n_pi=Dn(n_pi), nu1=nu1, psi1=psi1, psi6=psi6, psi5=psi5, psi2=psi2,
-        theta3=theta3, theta5=theta5, d0=d0, reason=reason,
-    )
+        **{k: v[k] for k in ('O1', 'O2', 'O3', 'O4', 'O5', 'O6', 'O7', 'P1', 'P2', 'P3', 'P4', 'P5', 'P6', 'P7',
+                             'P8', 'P9', 'P11', 'n_pi')},
+        S=(v['S1'], v['S2'], v['S3'], v['S4']), n=(v['n1'], v['n2'], v['n3'], v['n4']),
+        **a, reason=reason.reshape(shape))
 
 
 def geometry(p: 'FingerParams', q: np.ndarray) -> FingerGeometry:
