@@ -11,6 +11,7 @@ CONSOLE_SCRIPTS = [
     'stability_map = hand_grasp.cli.stability_map:main',
     'design_sweep = hand_grasp.cli.design_sweep:main',
     'stability_monitor = hand_grasp.nodes.stability_monitor:main',
+    'hand_sim = hand_grasp.nodes.hand_sim:main',
 ]
 
 setup(

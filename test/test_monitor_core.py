@@ -137,10 +137,10 @@ def test_grasp_mode_from_theta2():
     h = mon._home.q
     q = np.tile(h, (3, 1))
     assert mon.grasp_mode(q, [True] * 3) == 'neutral'
-    q[1:, 1] += 0.2
+    q[1:, 1] -= 0.2                 # theta2 below home turns fingers 2, 3 towards the cylindrical arrangement
     assert mon.grasp_mode(q, [True] * 3) == 'cylindrical'
-    q[1:, 1] -= 0.4
+    q[1:, 1] += 0.4
     assert mon.grasp_mode(q, [True] * 3) == 'spherical'
-    q[1, 1] += 0.4
+    q[1, 1] -= 0.4                  # finger 2 cylindrical, finger 3 spherical
     assert mon.grasp_mode(q, [True] * 3) == 'unknown'
     assert mon.grasp_mode(q, [True, False, True]) == 'unknown'

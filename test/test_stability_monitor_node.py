@@ -16,12 +16,16 @@ P, Q_OK, Q_BAD, Q_UNDEF = cases()
 OK, WARN, ERROR, STALE = (DiagnosticStatus.OK, DiagnosticStatus.WARN, DiagnosticStatus.ERROR, DiagnosticStatus.STALE)
 
 
+_TAG = iter(range(1_000_000))
+
+
 def js(qs, mangle=None) -> JointState:
+    """A joint state whose frame_id is unique, so that replies to it can be told from older ones."""
     names, pos, vel, eff = joint_state_arrays(qs)
     if mangle:
         names, pos, vel, eff = mangle(names, pos, vel, eff)
     m = JointState(name=names, position=pos, velocity=vel, effort=eff)
-    m.header.frame_id = 'hand'
+    m.header.frame_id = f'hand-{next(_TAG)}'
     return m
 
 
@@ -42,24 +46,31 @@ def monitor():
     assert proc.proc.returncode == 0, proc.output()
 
 
-def send_until(c, pub, msg, pred, timeout=10.0):
-    """Publish msg every cycle until pred(latest grasp_stability, latest diagnostics) holds."""
-    start_g, start_d = c.count('grasp_stability'), c.count('/diagnostics')
+def send_until(c, pub, msg, pred, timeout=15.0):
+    """Publish msg until pred(reply, diagnostics) holds for a grasp_stability replying to it."""
+    start_g = c.count('grasp_stability')
+    start_d = [None]
 
     def ok():
         pub.publish(msg)
-        g = c.messages['grasp_stability'][start_g:]
-        d = statuses(c, start_d)
-        return bool(g and d and pred(g[-1], d[-1]))
-    return c.wait(ok, timeout)
+        g = [x for x in c.messages['grasp_stability'][start_g:] if x.header.frame_id == msg.header.frame_id]
+        if not g:
+            return False
+        if start_d[0] is None:          # diagnostics that follow the first reply
+            start_d[0] = max(c.count('/diagnostics') - 1, 0)
+        d = statuses(c, start_d[0])
+        return bool(d and pred(g[-1], d[-1]))
+    held = c.wait(ok, timeout)
+    c.last_reply = [x for x in c.messages['grasp_stability'] if x.header.frame_id == msg.header.frame_id][-1:]
+    return held
 
 
 def test_stable_grasp_is_ok(monitor):
     proc, c, pub = monitor
     assert send_until(c, pub, js([Q_OK] * 3),
                       lambda g, d: g.stable and d['hand_grasp: grasp stability'].level == OK), proc.output()
-    g = c.messages['grasp_stability'][-1]
-    assert g.header.frame_id == 'hand' and len(g.fingers) == 3
+    g = c.last_reply[0]
+    assert g.header.frame_id.startswith('hand-') and len(g.fingers) == 3
     assert all(f.status == FingerStability.OK and f.margin > 0 for f in g.fingers)
     d = statuses(c, c.count('/diagnostics') - 1)[0]
     st = d['hand_grasp: finger 1 stability']
@@ -72,7 +83,7 @@ def test_unstable_finger_warns_naming_it(monitor):
     proc, c, pub = monitor
     assert send_until(c, pub, js([Q_OK, Q_BAD, Q_OK]),
                       lambda g, d: d['hand_grasp: finger 2 stability'].level == WARN), proc.output()
-    g = c.messages['grasp_stability'][-1]
+    g = c.last_reply[0]
     assert not g.stable and g.fingers[1].status == FingerStability.EJECTION_RISK
     d = statuses(c, c.count('/diagnostics') - 1)[0]
     msg = d['hand_grasp: finger 2 stability'].message
@@ -84,7 +95,7 @@ def test_undefined_configuration_is_error(monitor):
     proc, c, pub = monitor
     assert send_until(c, pub, js([Q_UNDEF, Q_OK, Q_OK]),
                       lambda g, d: d['hand_grasp: finger 1 stability'].level == ERROR), proc.output()
-    g = c.messages['grasp_stability'][-1]
+    g = c.last_reply[0]
     assert g.fingers[0].status == FingerStability.UNDEFINED and list(g.fingers[0].f) == [0.0] * 4
 
 

@@ -169,6 +169,7 @@ class FingerGeometry:
     S: tuple[Vec3, Vec3, Vec3, Vec3]   # contact points S1..S4
     n: tuple[Vec3, Vec3, Vec3, Vec3]   # unit force directions of the finger on the workpiece
     n_pi: Vec3                         # unit normal of plane Pi = (P1, C, P6) (axis of V1)
+    d7: Vec3                           # unit direction of the distal phalanx
     nu1: Dual                          # rad, angle P1-C-P6
     psi1: Dual                         # rad, turn of the P1 revolute (from the link-plane normal to n_Pi)
     psi6: Dual                         # rad, same for P6
@@ -211,7 +212,7 @@ def _geometry(p: 'FingerParams', lay: Layout, q: np.ndarray) -> FingerGeometry:
     a = {name: sca(k) for k, name in enumerate(kernel.ANGLES)}
     return FingerGeometry(
         **{k: v[k] for k in ('O1', 'O2', 'O3', 'O4', 'O5', 'O6', 'O7', 'P1', 'P2', 'P3', 'P4', 'P5', 'P6', 'P7',
-                             'P8', 'P9', 'P11', 'n_pi')},
+                             'P8', 'P9', 'P11', 'n_pi', 'd7')},
         S=(v['S1'], v['S2'], v['S3'], v['S4']), n=(v['n1'], v['n2'], v['n3'], v['n4']),
         **a, reason=reason.reshape(shape))
 

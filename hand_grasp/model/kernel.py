@@ -28,7 +28,7 @@ except ImportError:  # pragma: no cover - exercised only where numba is missing
 _CACHE = os.environ.get('HAND_GRASP_NUMBA_CACHE', '1') != '0'
 
 POINTS = ('O1', 'O2', 'O3', 'O4', 'O5', 'O6', 'O7', 'P1', 'P2', 'P3', 'P4', 'P5', 'P6', 'P7', 'P8', 'P9',
-          'P11', 'S1', 'S2', 'S3', 'S4', 'n1', 'n2', 'n3', 'n4', 'n_pi')
+          'P11', 'S1', 'S2', 'S3', 'S4', 'n1', 'n2', 'n3', 'n4', 'n_pi', 'd7')
 ANGLES = ('nu1', 'psi1', 'psi6', 'psi5', 'psi2', 'theta3', 'theta5', 'd0')
 
 # reason bits (must equal reasons.Reason)
@@ -349,8 +349,9 @@ def finger(prm, q, full, pts, ang, jt, reason):
                     rot_y(O7, c1_, s1_, 0.0, oz), rot_y(P1, c1_, s1_, 0.0, oz), rot_y(P2, c1_, s1_, 0.0, oz),
                     rot_y(P3, c1_, s1_, 0.0, oz), rot_y(P4, c1_, s1_, 0.0, oz), rot_y(P5, c1_, s1_, 0.0, oz),
                     rot_y(P6, c1_, s1_, 0.0, oz), rot_y(P7, c1_, s1_, 0.0, oz), rot_y(P8, c1_, s1_, 0.0, oz),
-                    p9, P11f, S1f, S2f, S3f, S4f, n1f, n2f, n3f, n4f, rot_y_dir(n_pi, c1_, s1_))
-            for k in range(26):
+                    p9, P11f, S1f, S2f, S3f, S4f, n1f, n2f, n3f, n4f, rot_y_dir(n_pi, c1_, s1_),
+                    rot_y_dir(d7, c1_, s1_))
+            for k in range(27):
                 _store_vec(pts, i, k, vals[k])
             t32 = vunit(vsub(u2, vscalef(u3, ca)))
             t34 = vunit(vsub(u4, vscalef(u3, ce)))

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import math
 import re
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Sequence
 
 import numpy as np
@@ -15,6 +15,7 @@ import numpy as np
 from hand_grasp.model import FingerParams, evaluate, home, reason_name
 from hand_grasp.model.limits import JOINT_NAMES, joint_limits, out_of_range
 from hand_grasp.model.reasons import SINGULAR_MASK
+from hand_grasp.sim.hand import THETA2_SIGNS
 
 N_FINGERS = 3
 _NAME = re.compile(r'^finger_(\d+)_(theta1|theta2|theta6|theta7|actuator)$')
@@ -246,10 +247,10 @@ class Monitor:
                             message, q, f10)
 
     def grasp_mode(self, q: np.ndarray, usable: Sequence[bool]) -> str:
-        """From theta2 of fingers 2 and 3 (docs/sim.md): both turned + -> cylindrical, - -> spherical."""
+        """From theta2 of fingers 2 and 3 and the hand's THETA2_SIGNS (docs/sim.md)."""
         if not (usable[1] and usable[2]):
             return 'unknown'
-        d = q[1:3, 1] - self._home.theta2
+        d = (q[1:3, 1] - self._home.theta2) * np.asarray(THETA2_SIGNS[1:3])
         if np.all(np.abs(d) < self.mode_threshold):
             return 'neutral'
         if np.all(d >= self.mode_threshold):

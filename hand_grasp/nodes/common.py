@@ -62,11 +62,16 @@ def declare(node, specs: Sequence[Param]) -> dict[str, Any]:
             p = node.declare_parameter(s.name, s.default, d)
         except ParameterException as exc:
             raise StartupError(f"parameter '{s.name}': {exc}") from None
-        values[s.name] = p.value
-        if type(p.value) is not type(s.default) and not (isinstance(s.default, float) and isinstance(p.value, int)):
-            raise StartupError(f"parameter '{s.name}': expected {type(s.default).__name__}, got {p.value!r}")
-        if isinstance(s.default, float):
-            values[s.name] = float(p.value)
+        value = p.value
+        if isinstance(s.default, list):
+            if not all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in value):
+                raise StartupError(f"parameter '{s.name}': expected a list of numbers, got {value!r}")
+            value = [float(x) for x in value]
+        elif isinstance(s.default, float) and isinstance(value, int) and not isinstance(value, bool):
+            value = float(value)
+        elif type(value) is not type(s.default):
+            raise StartupError(f"parameter '{s.name}': expected {type(s.default).__name__}, got {value!r}")
+        values[s.name] = value
     return values
 
 

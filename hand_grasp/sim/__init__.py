@@ -1,0 +1,1 @@
+"""The hand (numpy only): three fingers on a palm, workpieces, contacts, quasi-static stepping."""

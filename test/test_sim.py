@@ -1,0 +1,149 @@
+"""The quasi-static hand (no ROS): free closing, shape adaptation, equality with the model, release."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from hand_grasp.model import FingerParams, evaluate
+from hand_grasp.sim.hand import THETA2_SIGNS
+from hand_grasp.sim.quasistatic import ACTIVE_GAP, HandSim, SimConfig
+from hand_grasp.sim.workpiece import Workpiece, WorkpieceError
+
+from monitor_cases import cases
+
+P = FingerParams()
+DT = 1e-3
+PENETRATION_TOL = 2e-4     # m, documented in docs/sim.md
+
+
+def close(sim: HandSim, f10, steps=3000):
+    first = {}
+    min_gap = np.inf
+    for n in range(steps):
+        st = sim.step(f10, DT)
+        min_gap = min(min_gap, float(np.min(st.gap)))
+        for i, k in zip(*np.nonzero(st.in_contact)):
+            first.setdefault((int(i), int(k)), n)
+        assert np.all(st.force >= 0.0)
+    return st, first, min_gap
+
+
+def test_no_workpiece_spring_balance_monotonic_in_f10():
+    finals = []
+    for f10 in (0.5, 1.0, 2.0, 3.0):
+        sim = HandSim(P)
+        st, first, _ = close(sim, f10, 4000)
+        assert not first and np.all(st.force == 0.0)
+        assert np.max(np.abs(st.qdot)) < 1e-3                      # at rest: the spring balance
+        finals.append(st.q[0])
+    finals = np.array(finals)
+    assert np.all(np.diff(finals[:, 0]) > 0)                        # theta1 closes further with f10
+    assert np.all(np.diff(finals[:, 2]) > 0) and np.all(np.diff(finals[:, 3]) > 0)
+
+
+def test_cylinder_sequential_contacts_theta2_cylindrical_forces_nonnegative():
+    sim = HandSim(P, workpiece=Workpiece.make('cylinder'))
+    st, first, min_gap = close(sim, 2.0)
+    assert len(set(first.values())) > 1                             # contacts appear in sequence
+    for i in range(3):
+        mine = {k: n for (f, k), n in first.items() if f == i}
+        assert mine, f'finger {i + 1} never touches'
+        if 3 in mine:                                               # the distal phalanx closes last
+            assert mine[3] >= max(n for k, n in mine.items() if k < 3)
+    d2 = (st.q[:, 1] - sim.home.theta2) * np.asarray(THETA2_SIGNS)
+    assert d2[1] > 0.01 and d2[2] > 0.01                            # fingers 2, 3 turn towards cylindrical
+    assert np.all(st.force >= 0) and st.force.sum() > 0
+    assert min_gap > -PENETRATION_TOL
+
+
+def test_sphere_turns_fingers_towards_spherical():
+    """Relative to closing on nothing (the actuator's own theta2 torque turns them towards cylindrical)."""
+    free = HandSim(P)
+    st_free, _, _ = close(free, 2.0)
+    sim = HandSim(P, workpiece=Workpiece.make('sphere'))
+    st, first, min_gap = close(sim, 2.0)
+    s = np.asarray(THETA2_SIGNS)
+    d_free = (st_free.q[:, 1] - free.home.theta2) * s
+    d_sph = (st.q[:, 1] - sim.home.theta2) * s
+    assert d_sph[1] < d_free[1] - 0.005 and d_sph[2] < d_free[2] - 0.005
+    cyl = HandSim(P, workpiece=Workpiece.make('cylinder'))
+    st_cyl, _, _ = close(cyl, 2.0)
+    d_cyl = (st_cyl.q[:, 1] - cyl.home.theta2) * s
+    assert d_sph[1] < d_cyl[1] and d_sph[2] < d_cyl[2]
+    assert min_gap > -PENETRATION_TOL
+
+
+class Bumps:
+    """A test workpiece: small spheres tangent to the link faces at given points (sdf = min over them)."""
+
+    def __init__(self, points: np.ndarray, normals: np.ndarray, radius: float = 0.004) -> None:
+        self.type = 'bumps'
+        self.c = (points + radius * normals).reshape(-1, 3)
+        self.r = radius
+
+    def sdf(self, pts: np.ndarray) -> np.ndarray:
+        d = np.linalg.norm(pts[..., None, :] - self.c, axis=-1) - self.r
+        return np.min(d, axis=-1)
+
+
+def _bumped(q, params):
+    sim = HandSim(params, SimConfig(stiffness=(0.0, 0.0, 0.0, 0.0)))
+    sim.set_configuration(q)
+    st = sim.state                      # no contact: positions are the nominal contact points
+    sim.set_workpiece(Bumps(st.position, st.normal))
+    return sim
+
+
+def test_zero_springs_four_contacts_equal_model_f_and_scale_with_f10():
+    params, q_ok, _, _ = cases()
+    sim = _bumped(q_ok, params)
+    for f10 in (3.0, 6.0):
+        for _ in range(300):
+            st = sim.step(f10, DT)
+        assert np.all(st.in_contact)
+        assert np.max(np.abs(st.qdot)) < 1e-6
+        np.testing.assert_allclose(st.q, np.tile(q_ok, (3, 1)), atol=1e-4)
+        model = evaluate(params, st.q, f10).f
+        np.testing.assert_allclose(st.force, model, rtol=0.01)
+    # linear in f10 (the last two steady states)
+    f3 = evaluate(params, st.q, 3.0).f
+    np.testing.assert_allclose(st.force, 2.0 * f3, rtol=0.01)
+
+
+def test_contact_with_negative_model_force_releases():
+    params, _, q_bad, _ = cases()
+    f_model = evaluate(params, q_bad, 3.0).f
+    assert np.any(f_model < 0)
+    sim = _bumped(q_bad, params)
+    for _ in range(300):
+        st = sim.step(3.0, DT)
+    neg = f_model < 0
+    assert np.all(st.force >= 0)
+    assert np.all(st.force[:, neg] == 0.0) and np.all(~st.in_contact[:, neg])
+    assert np.all(st.gap[:, neg] > 0.0)            # the link left the workpiece
+
+
+def test_reset_and_workpiece_validation():
+    sim = HandSim(P, workpiece=Workpiece.make('box'))
+    close(sim, 2.0, 500)
+    sim.reset()
+    np.testing.assert_array_equal(sim.q, np.tile(sim.q_rest, (3, 1)))
+    assert np.all(sim.state.force == 0)
+    with pytest.raises(WorkpieceError, match="'workpiece.size'"):
+        Workpiece.make('sphere', [0.01, 0.02])
+    with pytest.raises(WorkpieceError, match="'workpiece.type'"):
+        Workpiece.make('torus')
+    with pytest.raises(WorkpieceError, match="'workpiece.pose'"):
+        Workpiece.make('box', None, [0, 0, 0])
+    with pytest.raises(ValueError, match="'sim.damping'"):
+        HandSim(P, SimConfig(damping=(0.0, 1.0, 1.0, 1.0)))
+    assert ACTIVE_GAP > 0
+
+
+def test_workpiece_sdf():
+    s = Workpiece.make('sphere', [0.02], [0.1, 0, 0, 0, 0, 0])
+    np.testing.assert_allclose(s.sdf(np.array([[0.1, 0, 0.05], [0.1, 0, 0]])), [0.03, -0.02])
+    c = Workpiece.make('cylinder', [0.01, 0.1], [0, 0, 0, np.pi / 2, 0, 0])   # axis along y
+    np.testing.assert_allclose(c.sdf(np.array([[0.03, 0.0, 0.0], [0.0, 0.08, 0.0]])), [0.02, 0.03], atol=1e-12)
+    b = Workpiece.make('box', [0.02, 0.04, 0.06], [0.0] * 6)
+    np.testing.assert_allclose(b.sdf(np.array([[0.0, 0.0, 0.05], [0.0, 0.0, 0.0]])), [0.02, -0.01], atol=1e-12)
