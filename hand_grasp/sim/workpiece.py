@@ -19,7 +19,7 @@ DEFAULT_POSE = {
     'none': (0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
     'sphere': (0.0, 0.0, 0.045, 0.0, 0.0, 0.0),
     'cylinder': (0.0, 0.0, 0.045, math.pi / 2, 0.0, 0.0),   # axis along y_H, between fingers 2 and 3
-    'box': (0.0, 0.0, 0.075, 0.0, 0.0, 0.0),
+    'box': (0.0, 0.0, 0.045, 0.0, 0.0, 0.0),
 }
 DEFAULT_SIZE = {'none': (), 'sphere': (0.03,), 'cylinder': (0.025, 0.12), 'box': (0.05, 0.05, 0.05)}
 

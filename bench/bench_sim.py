@@ -1,0 +1,70 @@
+"""Benchmarks of hand_sim (figures printed; nothing asserted).
+
+1. Simulation steps per second of the quasi-static hand (three fingers closing on the default
+   cylinder), in-process. Target (issue 4): >= 5,000 steps/s (5x real time at 1 kHz).
+2. Latency from an actuator_force message to the first contact_forces that reflects it (median,
+   p99) over DDS with the installed node. Target: p99 < 5 ms.
+3. CPU share of the node at the default rates (from /proc, over a few seconds).
+"""
+from __future__ import annotations
+
+import os
+import time
+
+import numpy as np
+
+
+def steps_per_second(n: int = 3000) -> float:
+    from hand_grasp.model import FingerParams
+    from hand_grasp.sim.quasistatic import HandSim
+    from hand_grasp.sim.workpiece import Workpiece
+    sim = HandSim(FingerParams(), workpiece=Workpiece.make('cylinder'))
+    for _ in range(50):
+        sim.step(2.0, 1e-3)
+    t0 = time.perf_counter()
+    for _ in range(n):
+        sim.step(2.0, 1e-3)
+    return n / (time.perf_counter() - t0)
+
+
+def cpu_seconds(pid: int) -> float:
+    with open(f'/proc/{pid}/stat') as fh:
+        fields = fh.read().rsplit(')', 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf('SC_CLK_TCK')
+
+
+def main() -> None:
+    from std_msgs.msg import Float64MultiArray
+
+    from hand_grasp.testing.ros import Collector, NodeProcess, isolated_domain_id
+    from hand_grasp_msgs.msg import ContactForces
+
+    print(f'simulation: {steps_per_second():,.0f} steps/s (three fingers, cylinder)')
+    domain = isolated_domain_id(11)
+    with NodeProcess('hand_sim', domain_id=domain, params={'workpiece.type': 'cylinder'}) as proc, \
+            Collector({'contact_forces': ContactForces}, domain_id=domain) as c:
+        pub = c.publisher(Float64MultiArray, 'actuator_force')
+        c.wait_for_subscribers(pub)
+        c.wait(lambda: c.count('contact_forces') > 10)
+        lat = []
+        value = 1.0
+        for _ in range(200):
+            value = 1.0 if value != 1.0 else 1.5
+            n = c.count('contact_forces')
+            t0 = time.perf_counter()
+            pub.publish(Float64MultiArray(data=[value]))
+            ok = c.wait(lambda: any(m.actuator_force[0] == value for m in c.messages['contact_forces'][n:]), 2.0)
+            if ok:
+                lat.append((time.perf_counter() - t0) * 1e3)
+            c.spin(0.005)
+        lat = np.array(lat)
+        print(f'actuator_force -> contact_forces latency: median {np.median(lat):.2f} ms, '
+              f'p99 {np.percentile(lat, 99):.2f} ms ({len(lat)} of 200 commands)')
+        c0, t0 = cpu_seconds(proc.proc.pid), time.monotonic()
+        c.spin(5.0)
+        share = (cpu_seconds(proc.proc.pid) - c0) / (time.monotonic() - t0)
+        print(f'CPU share of hand_sim at 1 kHz simulation / 100 Hz publication: {100 * share:.0f} % of one core')
+
+
+if __name__ == '__main__':
+    main()

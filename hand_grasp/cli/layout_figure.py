@@ -1,0 +1,89 @@
+"""layout_figure: top view of the hand layout (fingers, closing directions, grasp modes) as a PNG.
+
+Draws, seen from z_H, the three fingers' points C (G1, G2, G3) and their closing directions in the
+neutral posture and with theta2 turned by -+0.25 rad (towards the cylindrical and the spherical
+arrangements), and the closed fingers around the default cylinder and sphere. Used for docs/sim.md.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from hand_grasp.model import FingerParams, geometry, home
+from hand_grasp.sim.hand import THETA2_SIGNS, HandLayout
+from hand_grasp.sim.quasistatic import HandSim
+from hand_grasp.sim.workpiece import Workpiece
+
+
+def finger_polyline(p: FingerParams, hand: HandLayout, i: int, q: np.ndarray) -> np.ndarray:
+    """Hand-frame points C, O6, O7, tip of finger i at q, shape (4, 3)."""
+    g = geometry(p, q)
+    tip = g.O7.value() + p.l3 * g.d7.value()
+    pts_f = np.stack([np.zeros(3), g.O6.value(), g.O7.value(), tip])
+    G, R = hand.base(i)
+    return G + pts_f @ R.T
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog='layout_figure', description=__doc__)
+    ap.add_argument('png', type=Path)
+    a = ap.parse_args(argv)
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+
+    p, hand = FingerParams(), HandLayout()
+    h = home(p)
+    fig, axes = plt.subplots(1, 3, figsize=(13, 4.6), dpi=100)
+    ax = axes[0]
+    for mode, d, style in (('neutral', 0.0, '-'), ('cylindrical', 0.25, '--'), ('spherical', -0.25, ':')):
+        for i in (1, 2, 3):
+            q = h.q.copy()
+            q[0] += 0.6
+            if i != 1:                  # sign * (theta2 - home) > 0: towards cylindrical
+                q[1] += d * THETA2_SIGNS[i - 1]
+            line = finger_polyline(p, hand, i, q)
+            ax.plot(line[:, 0] * 1e3, line[:, 1] * 1e3, style, color=f'C{i - 1}',
+                    label=f'finger {i}, {mode}' if i == 2 else None)
+    for i in (1, 2, 3):
+        G, _ = hand.base(i)
+        ax.plot(G[0] * 1e3, G[1] * 1e3, 'ko')
+        ax.annotate(f'G{i}', (G[0] * 1e3, G[1] * 1e3), textcoords='offset points', xytext=(5, 5))
+    ax.set_title('top view: theta2 turns the closing planes of fingers 2, 3')
+    ax.legend(fontsize=7, loc='lower left')
+    for ax, wp in zip(axes[1:], (Workpiece.make('cylinder'), Workpiece.make('sphere'))):
+        sim = HandSim(p, workpiece=wp)
+        for _ in range(2500):
+            st = sim.step(2.0, 1e-3)
+        for i in (1, 2, 3):
+            line = finger_polyline(p, hand, i, st.q[i - 1])
+            ax.plot(line[:, 0] * 1e3, line[:, 1] * 1e3, '-o', color=f'C{i - 1}', ms=3, label=f'finger {i}')
+            pts = st.position[i - 1][st.in_contact[i - 1]]
+            ax.plot(pts[:, 0] * 1e3, pts[:, 1] * 1e3, 'k*', ms=9)
+        c = wp.pose[:2]
+        if wp.type == 'sphere':
+            ax.add_patch(plt.Circle((c[0] * 1e3, c[1] * 1e3), wp.size[0] * 1e3, fill=False, color='0.4'))
+        else:
+            r, length = wp.size
+            ax.add_patch(plt.Rectangle(((c[0] - r) * 1e3, (c[1] - length / 2) * 1e3), 2 * r * 1e3, length * 1e3,
+                                       fill=False, color='0.4'))
+        d2 = (st.q[:, 1] - h.theta2) * np.asarray(THETA2_SIGNS)
+        ax.set_title(f'closed on the {wp.type} (f10 = 2 N); contacts *\n'
+                     f'theta2 towards cylindrical: {np.round(d2, 3).tolist()} rad')
+        ax.legend(fontsize=7, loc='lower left')
+    for ax in axes:
+        ax.set_aspect('equal')
+        ax.set_xlabel('x_H (mm)')
+        ax.set_ylabel('y_H (mm)')
+        ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(a.png)
+    print(f'wrote {a.png}')
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
