@@ -18,14 +18,19 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from hand_grasp.model import FingerParams, geometry, home, layout
+from hand_grasp.model import FingerParams, home, kernel, layout
+from hand_grasp.model.geometry import pack
 from hand_grasp.model.kernel import njit
 from hand_grasp.model.limits import joint_limits
 
 from .hand import N_FINGERS, HandLayout
 from .workpiece import Workpiece
 
-# Links carrying the contacts S1..S4: (base point, far point or direction, length attribute)
+# Indices of the kernel's points (kernel.POINTS) used for the links carrying S1..S4
+_O2, _O3, _O4, _O5, _O6, _O7 = (kernel.POINTS.index(x) for x in ('O2', 'O3', 'O4', 'O5', 'O6', 'O7'))
+_D7 = kernel.POINTS.index('d7')
+_BASE = np.array([_O2, _O5, _O6, _O7])
+_N = np.array([kernel.POINTS.index(x) for x in ('n1', 'n2', 'n3', 'n4')])
 N_SAMPLES = 33                # points per link face where the gap is sampled (refined by a parabola)
 ACTIVE_GAP = 0.004            # m: contacts closer than this enter the complementarity problem
 
@@ -124,6 +129,61 @@ def solve_lcp(A, b, active, f):
     return best <= 1e-9
 
 
+@njit(cache=True)
+def _face_samples(base, d, n, L, half, G, R, out):
+    """Points of each link face's centre line in the hand frame: out (3, 4, S, 3)."""
+    S = out.shape[2]
+    for f in range(out.shape[0]):
+        for k in range(4):
+            for s in range(S):
+                t = L[k] * s / (S - 1)
+                for a in range(3):
+                    acc = G[f, a]
+                    for b in range(3):
+                        pb = base[f, k, b, 0] + t * d[f, k, b, 0] + half * n[f, k, b]
+                        acc += R[f, a, b] * pb
+                    out[f, k, s, a] = acc
+
+
+@njit(cache=True)
+def _closest(base, d, n, L, half, G, R, sdf, k_nominal, k_out, point, nominal, normal, J):
+    """Contact location k (parabola through the sampled minimum), points, normals and J rows there."""
+    S = sdf.shape[2]
+    for f in range(sdf.shape[0]):
+        for k in range(4):
+            j = 0
+            for s in range(1, S):
+                if sdf[f, k, s] < sdf[f, k, j]:
+                    j = s
+            frac = j / (S - 1)
+            if 0 < j < S - 1:
+                y0, y1, y2 = sdf[f, k, j - 1], sdf[f, k, j], sdf[f, k, j + 1]
+                den = y0 - 2.0 * y1 + y2
+                off = 0.5 * (y0 - y2) / den if den > 0.0 and math.isfinite(den) else 0.0
+                off = min(1.0, max(-1.0, off))
+                frac = min(1.0, max(0.0, (j + off) / (S - 1)))
+            kk = frac * L[k]
+            k_out[f, k] = kk
+            for a in range(3):
+                acc_p = G[f, a]
+                acc_n = G[f, a]
+                acc_v = 0.0
+                for b in range(3):
+                    fb = base[f, k, b, 0] + kk * d[f, k, b, 0] + half * n[f, k, b]
+                    nb = base[f, k, b, 0] + k_nominal[k] * d[f, k, b, 0] + half * n[f, k, b]
+                    acc_p += R[f, a, b] * fb
+                    acc_n += R[f, a, b] * nb
+                    acc_v += R[f, a, b] * n[f, k, b]
+                point[f, k, a] = acc_p
+                nominal[f, k, a] = acc_n
+                normal[f, k, a] = acc_v
+            for c in range(4):          # J[k, c] = n . d(base + kk dir)/dq_c
+                acc = 0.0
+                for b in range(3):
+                    acc += n[f, k, b] * (base[f, k, b, 1 + c] + kk * d[f, k, b, 1 + c])
+                J[f, k, c] = acc
+
+
 @dataclass
 class HandState:
     """Published state of the hand (hand frame H, SI)."""
@@ -155,6 +215,9 @@ class HandSim:
         self.limits = joint_limits(params)
         self.G, self.R = hand.bases()
         self._lay = layout(params)
+        self._prm = pack(params, self._lay)
+        self._L = np.array([params.l1, params.l1, params.l2, params.l3])
+        self._k_nominal = np.array([params.k1, params.k2, params.k3, params.k4])
         self.K = np.asarray(config.stiffness, float)
         self.Cinv = 1.0 / np.asarray(config.damping, float)
         self.q_rest = np.clip(self.home.q + np.asarray(config.rest_offset), self.limits[:, 0], self.limits[:, 1])
@@ -189,43 +252,27 @@ class HandSim:
     # -- geometry of the links in the hand frame -----------------------------------------------------
     def _links(self, q: np.ndarray) -> dict:
         """Contact faces of the 4 links of each finger, their gaps and J at the closest points."""
-        p = self.params
-        g = geometry(p, q)                                    # (3,) fingers at once
-        L = np.array([p.l1, p.l1, p.l2, p.l3])
-        base = np.stack([g.O2.value(), g.O5.value(), g.O6.value(), g.O7.value()], 1)          # (3, 4, 3)
-        base_j = np.stack([g.O2.jac(), g.O5.jac(), g.O6.jac(), g.O7.jac()], 1)                 # (3, 4, 3, 4)
-        dirs = np.stack([(g.O3.value() - g.O2.value()) / p.l1, (g.O4.value() - g.O5.value()) / p.l1,
-                         (g.O7.value() - g.O6.value()) / p.l2, g.d7.value()], 1)
-        dirs_j = np.stack([(g.O3.jac() - g.O2.jac()) / p.l1, (g.O4.jac() - g.O5.jac()) / p.l1,
-                           (g.O7.jac() - g.O6.jac()) / p.l2, g.d7.jac()], 1)
-        n = np.stack([x.value() for x in g.n], 1)                                             # (3, 4, 3)
+        pts, ang, _, reason = kernel.run(self._prm, q, full=True)      # the model, all three fingers
+        base = pts[:, _BASE]                                            # (3, 4, 3, 5): O2, O5, O6, O7
+        d = np.empty_like(base)                                         # link directions
+        d[:, 0] = (pts[:, _O3] - pts[:, _O2]) / self._L[0]
+        d[:, 1] = (pts[:, _O4] - pts[:, _O5]) / self._L[1]
+        d[:, 2] = (pts[:, _O7] - pts[:, _O6]) / self._L[2]
+        d[:, 3] = pts[:, _D7]
+        n = np.ascontiguousarray(pts[:, _N][..., 0])                    # (3, 4, 3) force directions
+        base, d = np.ascontiguousarray(base), np.ascontiguousarray(d)
         half = self.config.link_thickness / 2
-        s = np.linspace(0.0, 1.0, N_SAMPLES)
-        pts_f = base[:, :, None] + (s[:, None] * L[:, None, None])[None] * dirs[:, :, None] + half * n[:, :, None]
-        pts_h = self.G[:, None, None] + np.einsum('fij,fksj->fksi', self.R, pts_f)             # (3, 4, S, 3)
-        sdf = self.workpiece.sdf(pts_h)                                                       # (3, 4, S)
-        j = np.argmin(sdf, -1)
-        # parabolic refinement of the minimum between the neighbouring samples
-        jj = np.clip(j, 1, N_SAMPLES - 2)
-        y0, y1, y2 = (np.take_along_axis(sdf, (jj + d)[..., None], -1)[..., 0] for d in (-1, 0, 1))
-        with np.errstate(invalid='ignore', divide='ignore'):
-            den = y0 - 2 * y1 + y2
-            off = np.where(np.isfinite(den) & (den > 0), 0.5 * (y0 - y2) / den, 0.0)
-        off = np.clip(off, -1.0, 1.0)
-        frac = np.clip((jj + off) / (N_SAMPLES - 1), 0.0, 1.0)
-        frac = np.where((j == 0) | (j == N_SAMPLES - 1), j / (N_SAMPLES - 1), frac)
-        k = frac * L                                                                           # (3, 4)
-        point_f = base + k[..., None] * dirs + half * n
-        point_h = self.G[:, None] + np.einsum('fij,fkj->fki', self.R, point_f)
-        gap = self.workpiece.sdf(point_h)
-        gap = np.minimum(gap, np.min(sdf, -1))
-        Sj = base_j + k[..., None, None] * dirs_j                                              # (3, 4, 3, 4)
-        J = np.einsum('fki,fkij->fkj', n, Sj)                                                  # (3, 4, 4)
-        normal_h = np.einsum('fij,fkj->fki', self.R, n)
-        nominal_k = np.array([p.k1, p.k2, p.k3, p.k4])
-        nominal_h = self.G[:, None] + np.einsum('fij,fkj->fki', self.R, base + nominal_k[:, None] * dirs + half * n)
-        return dict(gap=gap, k=k, J=J, point=point_h, normal=normal_h, nominal=nominal_h, d0=g.d0.v,
-                    g=-self._lay.actuator_sign * g.d0.d, valid=g.reason == 0)
+        samples = np.empty((N_FINGERS, 4, N_SAMPLES, 3))
+        _face_samples(base, d, n, self._L, half, self.G, self.R, samples)
+        sdf = self.workpiece.sdf(samples)
+        k, point, nominal, normal, J = (np.empty((N_FINGERS, 4)), np.empty((N_FINGERS, 4, 3)),
+                                        np.empty((N_FINGERS, 4, 3)), np.empty((N_FINGERS, 4, 3)),
+                                        np.empty((N_FINGERS, 4, 4)))
+        _closest(base, d, n, self._L, half, self.G, self.R, np.ascontiguousarray(sdf), self._k_nominal,
+                 k, point, nominal, normal, J)
+        gap = np.minimum(self.workpiece.sdf(point), np.min(sdf, -1))
+        return dict(gap=gap, k=k, J=J, point=point, normal=normal, nominal=nominal, d0=ang[:, 7, 0].copy(),
+                    g=-self._lay.actuator_sign * ang[:, 7, 1:], valid=reason == 0)
 
     # -- stepping ------------------------------------------------------------------------------------
     def step(self, f10: np.ndarray, dt: float) -> HandState:

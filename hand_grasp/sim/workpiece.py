@@ -10,6 +10,8 @@ from typing import Sequence
 
 import numpy as np
 
+from hand_grasp.model.kernel import njit
+
 TYPES = ('none', 'sphere', 'cylinder', 'box')
 SIZE_LEN = {'none': (0,), 'sphere': (1,), 'cylinder': (2,), 'box': (3,)}
 SIZE_DOC = {'none': '[]', 'sphere': '[radius]', 'cylinder': '[radius, length]', 'box': '[x, y, z]'}
@@ -69,13 +71,33 @@ class Workpiece:
         points = np.asarray(points, dtype=float)
         if self.type == 'none':
             return np.full(points.shape[:-1], np.inf)
-        local = (points - np.asarray(self.pose[:3])) @ self.rotation      # R^T (p - c)
-        if self.type == 'sphere':
-            return np.linalg.norm(local, axis=-1) - self.size[0]
-        if self.type == 'cylinder':               # axis along the local z
-            r, length = self.size
-            d = np.stack([np.hypot(local[..., 0], local[..., 1]) - r, np.abs(local[..., 2]) - length / 2], -1)
-        else:
-            d = np.abs(local) - np.asarray(self.size) / 2
-        outside = np.linalg.norm(np.maximum(d, 0.0), axis=-1)
-        return outside + np.minimum(np.max(d, axis=-1), 0.0)
+        flat = np.ascontiguousarray(points.reshape(-1, 3))
+        out = np.empty(len(flat))
+        size = np.zeros(3)
+        size[:len(self.size)] = self.size
+        _sdf(TYPES.index(self.type), np.asarray(self.pose[:3], float), np.ascontiguousarray(self.rotation), size,
+             flat, out)
+        return out.reshape(points.shape[:-1])
+
+
+@njit(cache=True)
+def _sdf(kind, centre, rot, size, pts, out):
+    """Signed distances of pts (N, 3): kind 1 sphere [r], 2 cylinder [r, length] (local z axis), 3 box."""
+    for i in range(pts.shape[0]):
+        # local = R^T (p - c)
+        dx, dy, dz = pts[i, 0] - centre[0], pts[i, 1] - centre[1], pts[i, 2] - centre[2]
+        lx = rot[0, 0] * dx + rot[1, 0] * dy + rot[2, 0] * dz
+        ly = rot[0, 1] * dx + rot[1, 1] * dy + rot[2, 1] * dz
+        lz = rot[0, 2] * dx + rot[1, 2] * dy + rot[2, 2] * dz
+        if kind == 1:
+            out[i] = math.sqrt(lx * lx + ly * ly + lz * lz) - size[0]
+            continue
+        if kind == 2:
+            a = math.sqrt(lx * lx + ly * ly) - size[0]
+            b = abs(lz) - size[1] / 2
+            outside = math.sqrt(max(a, 0.0) ** 2 + max(b, 0.0) ** 2)
+            out[i] = outside + min(max(a, b), 0.0)
+            continue
+        a, b, c = abs(lx) - size[0] / 2, abs(ly) - size[1] / 2, abs(lz) - size[2] / 2
+        outside = math.sqrt(max(a, 0.0) ** 2 + max(b, 0.0) ** 2 + max(c, 0.0) ** 2)
+        out[i] = outside + min(max(a, max(b, c)), 0.0)
