@@ -12,6 +12,8 @@ CONSOLE_SCRIPTS = [
     'design_sweep = hand_grasp.cli.design_sweep:main',
     'stability_monitor = hand_grasp.nodes.stability_monitor:main',
     'hand_sim = hand_grasp.nodes.hand_sim:main',
+    'bag_recorder = hand_grasp.nodes.bag_recorder:main',
+    'bag_player = hand_grasp.nodes.bag_player:main',
 ]
 
 setup(

@@ -87,12 +87,13 @@ def _ros_value(v) -> str:
 
 
 class Collector:
-    """An in-process node on its own context that records messages of some topics.
+    """An in-process node on its own context that records messages of some topics (raw: CDR bytes).
 
     >>> with Collector({'grasp_stability': GraspStability}) as c: c.wait(lambda: c.count('grasp_stability') > 0)
     """
 
-    def __init__(self, topics: dict, *, domain_id: int | None = None, name: str = 'hand_grasp_test_collector') -> None:
+    def __init__(self, topics: dict, *, domain_id: int | None = None, name: str = 'hand_grasp_test_collector',
+                 raw: bool = False) -> None:
         import rclpy
         from rclpy.executors import SingleThreadedExecutor
         from rclpy.qos import QoSProfile, ReliabilityPolicy
@@ -102,7 +103,7 @@ class Collector:
         self.messages: dict[str, list] = {t: [] for t in topics}
         qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
         for topic, mtype in topics.items():
-            self.node.create_subscription(mtype, topic, lambda m, t=topic: self.messages[t].append(m), qos)
+            self.node.create_subscription(mtype, topic, lambda m, t=topic: self.messages[t].append(m), qos, raw=raw)
         self.executor = SingleThreadedExecutor(context=self.ctx)
         self.executor.add_node(self.node)
 
@@ -143,3 +144,4 @@ class Collector:
 
     def __exit__(self, *exc) -> None:
         self.close()
+

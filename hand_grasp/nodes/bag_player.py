@@ -1,0 +1,131 @@
+"""bag_player: replay a rosbag2 MCAP bag with its recorded timing.
+
+    bag_player DIR [--rate R] [--loop] [--topics T ...] [--clock HZ] [--start-offset S]
+               [--delay S] [--keep-going]
+
+Publishes the serialized messages as recorded (no deserialization), each topic with the QoS its
+publishers offered, at the recorded times scaled by 1/--rate; publishes /clock (rosgraph_msgs/Clock,
+the bag's time) at --clock Hz when asked; exits when done, or loops. A damaged bag is an error
+naming the file and the problem; --keep-going plays what can be read.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+
+import numpy as np
+
+from hand_grasp.bag.format import BagError, open_bag
+from hand_grasp.bag.msgtypes import message_class
+
+
+def parse(argv: list[str]) -> argparse.Namespace:
+    ap = argparse.ArgumentParser(prog='bag_player', description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument('bag', help='bag directory')
+    ap.add_argument('--rate', type=float, default=1.0, help='playback speed factor (> 0)')
+    ap.add_argument('--loop', action='store_true', help='start again at the end, until interrupted')
+    ap.add_argument('--topics', nargs='+', default=None, help='only these topics')
+    ap.add_argument('--clock', type=float, default=0.0, metavar='HZ', help='publish /clock at HZ (0: no)')
+    ap.add_argument('--start-offset', type=float, default=0.0, metavar='S', help='skip the first S s of the bag')
+    ap.add_argument('--delay', type=float, default=0.5, metavar='S', help='wait S s after creating publishers')
+    ap.add_argument('--keep-going', action='store_true', help='play what can be read of a damaged bag')
+    a = ap.parse_args(argv)
+    if not a.rate > 0:
+        ap.error('--rate must be > 0')
+    if a.clock < 0 or a.start_offset < 0 or a.delay < 0:
+        ap.error('--clock, --start-offset and --delay must be >= 0')
+    return a
+
+
+def qos_profile(offered: list[dict]):
+    from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+    rel = bool(offered) and all(q.get('reliability') == 'reliable' for q in offered)
+    tl = bool(offered) and all(q.get('durability') == 'transient_local' for q in offered)
+    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
+                      reliability=ReliabilityPolicy.RELIABLE if rel or not offered else ReliabilityPolicy.BEST_EFFORT,
+                      durability=DurabilityPolicy.TRANSIENT_LOCAL if tl else DurabilityPolicy.VOLATILE)
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv if argv is None else argv
+    ros_at = argv.index('--ros-args') if '--ros-args' in argv else len(argv)
+    a = parse(argv[1:ros_at])
+    try:
+        bag = open_bag(a.bag, strict=not a.keep_going)
+    except BagError as exc:
+        print(f'bag_player: error: {exc}', file=sys.stderr)
+        return 1
+    for p in bag.problems:
+        print(f'bag_player: warning: {p}; playing what was read', file=sys.stderr)
+    topics = {t if t.startswith('/') else '/' + t for t in a.topics} if a.topics else None
+    msgs = bag.messages(topics)
+    if not msgs:
+        print(f'bag_player: nothing to play in {a.bag}', file=sys.stderr)
+        return 1
+    t0 = msgs[0].log_time + int(a.start_offset * 1e9)
+    msgs = [m for m in msgs if m.log_time >= t0]
+
+    import rclpy
+    from rclpy.executors import ExternalShutdownException
+    from rosgraph_msgs.msg import Clock
+
+
+    rclpy.init(args=['bag_player', *argv[ros_at:]])
+    node = rclpy.create_node('bag_player')
+    pubs = {}
+    for topic, (msgtype, offered) in bag.topics.items():
+        if topics is not None and topic not in topics:
+            continue
+        try:
+            pubs[topic] = node.create_publisher(message_class(msgtype), topic, qos_profile(offered))
+        except (ImportError, AttributeError, ValueError) as exc:
+            print(f'bag_player: error: {bag.directory}: topic {topic} has type {msgtype!r} that this '
+                  f'installation cannot publish ({exc})', file=sys.stderr)
+            node.destroy_node()
+            rclpy.try_shutdown()
+            return 1
+    clock_pub = node.create_publisher(Clock, '/clock', 10) if a.clock > 0 else None
+    errors: list[float] = []
+    count = 0
+    try:
+        time.sleep(a.delay)
+        while True:
+            start = time.monotonic()
+            next_clock = start
+            for m in msgs:
+                due = start + (m.log_time - t0) * 1e-9 / a.rate
+                while True:
+                    now = time.monotonic()
+                    if clock_pub is not None and now >= next_clock:
+                        bag_ns = t0 + int((now - start) * a.rate * 1e9)
+                        c = Clock()
+                        c.clock.sec, c.clock.nanosec = divmod(bag_ns, 1_000_000_000)
+                        clock_pub.publish(c)
+                        next_clock += 1.0 / a.clock
+                    if now >= due:
+                        break
+                    time.sleep(min(due - now, (next_clock - now) if clock_pub else 1.0, 0.01))
+                pubs[m.topic].publish(m.data)
+                errors.append(time.monotonic() - due)
+                count += 1
+                if not rclpy.ok():
+                    raise ExternalShutdownException()
+            if not a.loop:
+                break
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        time.sleep(0.2)              # let the last messages leave before the publishers go
+        node.destroy_node()
+        rclpy.try_shutdown()
+    e = np.array(errors) * 1e3
+    if len(e):
+        print(f'played {count} messages of {len(pubs)} topic(s) from {a.bag}; timing error median '
+              f'{np.median(e):.3f} ms, p99 {np.percentile(e, 99):.3f} ms')
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,59 @@
+"""Subprocess of test_bags.py: publish joint_states and contact_forces at a rate, print what was sent.
+
+    python ros_load_publisher.py RATE_HZ SECONDS [MIN_SUBSCRIBERS]
+
+Waits for MIN_SUBSCRIBERS (default 1) on both topics, publishes, then prints
+'sent <joint_states> <contact_forces> <monotonic start> <monotonic end>'; keeps running (idle) until
+killed if the environment variable HOLD is set.
+"""
+from __future__ import annotations
+
+import os
+import sys
+import time
+
+import rclpy
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from sensor_msgs.msg import JointState
+
+from hand_grasp_msgs.msg import ContactForces, FingerContact
+
+
+def main() -> None:
+    rate, seconds = float(sys.argv[1]), float(sys.argv[2])
+    need = int(sys.argv[3]) if len(sys.argv) > 3 else 1
+    rclpy.init()
+    node = rclpy.create_node('load_publisher')
+    qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+    pj = node.create_publisher(JointState, 'joint_states', qos)
+    pc = node.create_publisher(ContactForces, 'contact_forces', qos)
+    while pj.get_subscription_count() < need or pc.get_subscription_count() < need:
+        rclpy.spin_once(node, timeout_sec=0.05)
+    time.sleep(0.5)
+    js = JointState(name=[f'finger_{i}_theta{j}' for i in (1, 2, 3) for j in (1, 2, 6, 7)],
+                    position=[0.1] * 12, velocity=[0.0] * 12, effort=[0.0] * 12)
+    cf = ContactForces(actuator_force=[1.0] * 3, finger_status=[0] * 3,
+                       contacts=[FingerContact(finger=i, contact=k) for i in (1, 2, 3) for k in (1, 2, 3, 4)])
+    nj = nc = 0
+    t0 = time.monotonic()
+    period = 1.0 / rate
+    while time.monotonic() - t0 < seconds:
+        js.position[0] = float(nj)
+        pj.publish(js)
+        nj += 1
+        if nj % 2 == 0:
+            pc.publish(cf)
+            nc += 1
+        wait = t0 + nj * period - time.monotonic()
+        if wait > 0:
+            time.sleep(wait)
+    print(f'sent {nj} {nc} {t0} {time.monotonic()}', flush=True)
+    while os.environ.get('HOLD'):
+        time.sleep(0.1)
+    time.sleep(1.0)
+    node.destroy_node()
+    rclpy.try_shutdown()
+
+
+if __name__ == '__main__':
+    main()

@@ -1,0 +1,83 @@
+"""Regression by replay: the golden bags' inputs through stability_monitor give the recorded outputs."""
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+from diagnostic_msgs.msg import DiagnosticArray
+from rclpy.serialization import deserialize_message
+
+from hand_grasp.bag.format import open_bag
+from hand_grasp.testing.replay import replay
+from hand_grasp_msgs.msg import GraspStability
+
+ROOT = Path(__file__).resolve().parents[1]
+DATA = ROOT / 'test' / 'data'
+GOLDEN = sorted(p for p in DATA.iterdir() if p.is_dir() and p.name.startswith('golden_'))
+OUT = {'/grasp_stability': GraspStability, '/diagnostics': DiagnosticArray}
+
+
+def levels(diag_msgs: list[DiagnosticArray]) -> list[tuple[str, bytes]]:
+    """The sequence of (status name, level) changes."""
+    last: dict[str, bytes] = {}
+    out = []
+    for a in diag_msgs:
+        for s in a.status:
+            if last.get(s.name) != s.level:
+                last[s.name] = s.level
+                out.append((s.name, s.level))
+    return out
+
+
+def run(golden: Path, offset: int):
+    sc = yaml.safe_load((golden.parent / f'{golden.name}.yaml').read_text())
+    res = replay(golden, nodes=[('stability_monitor', {'params_file': str(ROOT / sc['params_file'])})],
+                 inputs=sc['inputs'], outputs=OUT, step_topic='/joint_states', reply_topic='/grasp_stability',
+                 domain_id=int(os.environ['ROS_DOMAIN_ID']) + offset)
+    assert res.timeouts == 0
+    gs = [deserialize_message(d, GraspStability) for d in res.messages['/grasp_stability']]
+    dg = [deserialize_message(d, DiagnosticArray) for d in res.messages['/diagnostics']]
+    return gs, dg
+
+
+def recorded(golden: Path):
+    bag = open_bag(golden)
+    gs = [deserialize_message(m.data, GraspStability) for m in bag.messages(['/grasp_stability'])]
+    dg = [deserialize_message(m.data, DiagnosticArray) for m in bag.messages(['/diagnostics'])]
+    return gs, dg
+
+
+def test_golden_bags_exist_and_are_small():
+    assert len(GOLDEN) >= 2
+    for g in GOLDEN:
+        size = sum(f.stat().st_size for f in g.iterdir())
+        assert size < 400_000, (g, size)
+
+
+@pytest.mark.parametrize('golden', GOLDEN, ids=lambda p: p.name)
+def test_replay_reproduces_recorded_outputs_exactly_and_twice(golden):
+    want_gs, want_dg = recorded(golden)
+    assert len(want_gs) > 50
+    first = run(golden, 20)
+    second = run(golden, 21)
+    for got_gs, got_dg in (first, second):
+        assert len(got_gs) == len(want_gs)
+        for a, b in zip(got_gs, want_gs):
+            assert a == b                                 # every field, floats bitwise
+        assert levels(got_dg) == levels(want_dg)
+    assert first[0] == second[0]
+    verdicts = {f.stable for g in want_gs for f in g.fingers if any(f.contact_considered)}
+    assert verdicts, 'no contact considered in the golden bag'
+    # the monitor's f equals the model at the recorded joint states
+    from hand_grasp.model import evaluate, load_params
+    sc = yaml.safe_load((golden.parent / f'{golden.name}.yaml').read_text())
+    p = load_params(ROOT / sc['params_file'])
+    js = [m for m in open_bag(golden).messages(['/joint_states'])]
+    from sensor_msgs.msg import JointState
+    j = deserialize_message(js[-1].data, JointState)
+    q = np.array(j.position).reshape(3, 5)[:, :4]
+    f10 = np.array(j.effort).reshape(3, 5)[:, 4]
+    np.testing.assert_allclose([f.f for f in want_gs[-1].fingers], evaluate(p, q, f10).f, rtol=1e-12)

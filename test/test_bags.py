@@ -1,0 +1,229 @@
+"""bag_recorder and bag_player: rosbag2 layout, signals, crash recovery, faults, interop."""
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+import yaml
+from sensor_msgs.msg import JointState
+
+from hand_grasp.bag.format import BagError, BagWriter, open_bag, read_metadata_record, repair
+from hand_grasp.testing.ros import Collector, executable, ros_env
+
+HERE = Path(__file__).resolve().parent
+MSG_DIR = HERE.parent / 'msg_defs' / 'msg'
+
+
+def domain(k: int) -> int:
+    return int(os.environ['ROS_DOMAIN_ID']) + 30 + k
+
+
+def record(tmp_path: Path, k: int, *, rate=1000.0, seconds=2.0, stop=signal.SIGINT, args=(), hold=False):
+    """Recorder + load publisher; stop the recorder with ``stop``. Returns (bag dir, recorder output, sent)."""
+    out = tmp_path / f'bag{k}'
+    env = ros_env(domain(k))
+    rec = subprocess.Popen([executable('bag_recorder'), '-o', str(out), '--topics', 'joint_states', 'contact_forces',
+                            *args], env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    penv = dict(env, HOLD='1') if hold else env
+    pub = subprocess.Popen([sys.executable, str(HERE / 'ros_load_publisher.py'), str(rate), str(seconds)],
+                           env=penv, stdout=subprocess.PIPE, text=True)
+    line = pub.stdout.readline().split()
+    sent = (int(line[1]), int(line[2]), float(line[3]), float(line[4]))
+    time.sleep(0.5)
+    rec.send_signal(stop)
+    try:
+        text = rec.communicate(timeout=30)[0]
+    finally:
+        pub.kill()
+        pub.wait()
+    return out, text, sent, rec.returncode
+
+
+def decode_all(bag_dir: Path) -> int:
+    from rosbags.highlevel import AnyReader
+    from rosbags.typesys import Stores, get_types_from_msg, get_typestore
+    ts = get_typestore(Stores.ROS2_JAZZY)
+    for f in sorted(MSG_DIR.glob('*.msg')):
+        ts.register(get_types_from_msg(f.read_text(), f'hand_grasp_msgs/msg/{f.stem}'))
+    n = 0
+    with AnyReader([bag_dir], default_typestore=ts) as r:
+        for c, _, raw in r.messages():
+            r.deserialize(raw, c.msgtype)
+            n += 1
+    return n
+
+
+@pytest.mark.parametrize('stop', [signal.SIGINT, signal.SIGTERM], ids=['SIGINT', 'SIGTERM'])
+def test_record_under_load_finalizes_on_signal_with_no_loss(tmp_path, stop):
+    out, text, (nj, nc, _, _), rc = record(tmp_path, 0 if stop == signal.SIGINT else 1, stop=stop)
+    assert rc == 0, text
+    assert f'/joint_states: received {nj}, written {nj}, lost 0' in text, text
+    assert f'/contact_forces: received {nc}, written {nc}, lost 0' in text, text
+    meta = yaml.safe_load((out / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
+    assert meta['version'] == 9 and meta['storage_identifier'] == 'mcap' and meta['message_count'] == nj + nc
+    topics = {t['topic_metadata']['name']: t for t in meta['topics_with_message_count']}
+    assert topics['/joint_states']['message_count'] == nj
+    assert topics['/contact_forces']['topic_metadata']['type'] == 'hand_grasp_msgs/msg/ContactForces'
+    assert topics['/joint_states']['topic_metadata']['serialization_format'] == 'cdr'
+    assert topics['/joint_states']['topic_metadata']['offered_qos_profiles'][0]['reliability'] == 'reliable'
+    assert meta['relative_file_paths'] == [f'{out.name}_0.mcap'] and meta['duration']['nanoseconds'] > 0
+    # the MCAP file: ros2 profile, ros2msg schemas with dependencies, cdr, summary, embedded metadata
+    from mcap.reader import make_reader
+    with open(out / f'{out.name}_0.mcap', 'rb') as fh:
+        r = make_reader(fh)
+        assert r.get_header().profile == 'ros2'
+        s = r.get_summary()
+        assert s.statistics.message_count == nj + nc and s.statistics.chunk_count >= 2 and s.chunk_indexes
+        schema = {x.name: x for x in s.schemas.values()}['hand_grasp_msgs/msg/ContactForces']
+        assert schema.encoding == 'ros2msg' and b'MSG: hand_grasp_msgs/FingerContact' in schema.data
+        assert all(c.message_encoding == 'cdr' for c in s.channels.values())
+    assert 'serialized_metadata' in read_metadata_record(out / f'{out.name}_0.mcap')
+    # interop: every message decodes with rosbags and with mcap-ros2-support
+    assert decode_all(out) == nj + nc
+    from mcap_ros2.reader import read_ros2_messages
+    assert sum(1 for _ in read_ros2_messages(str(out / f'{out.name}_0.mcap'))) == nj + nc
+
+
+def test_sigkill_loses_at_most_the_flush_interval_and_repair_rebuilds(tmp_path):
+    out, text, (nj, nc, t0, t1), rc = record(tmp_path, 2, rate=500.0, seconds=3.0, stop=signal.SIGKILL,
+                                             args=('--flush-interval', '0.5'), hold=True)
+    assert rc == -signal.SIGKILL
+    assert not (out / 'metadata.yaml').exists()
+    with pytest.raises(BagError, match='metadata.yaml: missing'):
+        open_bag(out)
+    partial = open_bag(out, strict=False)
+    assert partial.problems and ('no summary' in partial.problems[0] or 'truncated' in partial.problems[0])
+    r = subprocess.run([executable('bag_recorder'), '--repair', str(out)], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0, r.stderr
+    bag = open_bag(out)                           # strict: now complete
+    got = len(bag.messages())
+    # killed 0.5 s after the publisher finished; a chunk is written at least every 0.5 s
+    assert got == nj + nc or got >= 0.9 * (nj + nc)
+    assert decode_all(out) == got
+    assert list(out.glob('*.damaged'))
+
+
+def test_split_by_size(tmp_path):
+    out, text, (nj, nc, _, _), rc = record(tmp_path, 3, rate=500.0, seconds=1.5, args=('--max-size', '60000'))
+    assert rc == 0, text
+    meta = yaml.safe_load((out / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
+    assert len(meta['relative_file_paths']) >= 2
+    assert meta['relative_file_paths'][1] == f'{out.name}_1.mcap'
+    assert sum(f['message_count'] for f in meta['files']) == nj + nc == meta['message_count']
+    assert len(open_bag(out).messages()) == nj + nc
+    assert decode_all(out) == nj + nc
+
+
+def _small_bag(tmp_path: Path, name='b', n=200) -> Path:
+    from rosbags.typesys import Stores, get_typestore
+    ts = get_typestore(Stores.ROS2_JAZZY)
+    JS, H, T = (ts.types[x] for x in ('sensor_msgs/msg/JointState', 'std_msgs/msg/Header', 'builtin_interfaces/msg/Time'))
+    import numpy as np
+    w = BagWriter(tmp_path / name, chunk_size=2000)
+    w.add_topic('/joint_states', 'sensor_msgs/msg/JointState')
+    for i in range(n):
+        msg = JS(header=H(stamp=T(sec=i, nanosec=0), frame_id='hand'), name=['a'], position=np.array([float(i)]),
+                 velocity=np.array([], float), effort=np.array([], float))
+        w.write('/joint_states', bytes(ts.serialize_cdr(msg, 'sensor_msgs/msg/JointState')), 1_000_000_000 + i * 5_000_000)
+    w.close()
+    return tmp_path / name
+
+
+def test_damaged_bags_are_clear_errors_never_tracebacks(tmp_path):
+    bag = _small_bag(tmp_path)
+    mcap = bag / 'b_0.mcap'
+    data = bytearray(mcap.read_bytes())
+    mid = len(data) // 2
+    data[mid:mid + 16] = b'\xff' * 16                 # corrupt a chunk in the middle
+    mcap.write_bytes(bytes(data))
+    with pytest.raises(BagError, match=r'b_0\.mcap: (corrupt chunk|truncated or damaged)'):
+        open_bag(bag)
+    r = subprocess.run([executable('bag_player'), str(bag), '--delay', '0'], capture_output=True, text=True,
+                       timeout=60, env=ros_env(domain(4)))
+    assert r.returncode == 1 and 'b_0.mcap' in r.stderr and 'Traceback' not in r.stderr
+    r = subprocess.run([executable('bag_player'), str(bag), '--delay', '0', '--keep-going', '--rate', '100'],
+                       capture_output=True, text=True, timeout=60, env=ros_env(domain(4)))
+    assert r.returncode == 0 and 'warning' in r.stderr and 'played' in r.stdout, r.stderr
+    played = int(r.stdout.split('played ')[1].split()[0])
+    assert 0 < played < 200
+    # truncated file
+    bag2 = _small_bag(tmp_path, 'c')
+    m2 = bag2 / 'c_0.mcap'
+    m2.write_bytes(m2.read_bytes()[: m2.stat().st_size // 3])
+    with pytest.raises(BagError, match=r'c_0\.mcap: truncated'):
+        open_bag(bag2)
+    # missing directory, missing listed file
+    with pytest.raises(BagError, match='no such bag directory'):
+        open_bag(tmp_path / 'nope')
+    (bag2 / 'c_0.mcap').unlink()
+    with pytest.raises(BagError, match='listed in metadata.yaml but missing'):
+        open_bag(bag2)
+
+
+def test_unknown_type_is_reported(tmp_path):
+    from mcap.writer import Writer
+    d = tmp_path / 'u'
+    d.mkdir()
+    with open(d / 'u_0.mcap', 'wb') as fh:
+        w = Writer(fh)
+        w.start(profile='ros2')
+        sid = w.register_schema('foo_msgs/msg/Bar', 'ros2msg', b'int32 x')
+        cid = w.register_channel('/bar', 'cdr', sid)
+        w.add_message(cid, 1, b'\x00\x01\x00\x00\x05\x00\x00\x00', 1)
+        w.finish()
+    repair(d)                                   # writes metadata.yaml: the type stays unknown
+    with pytest.raises(BagError, match=r'unknown message type\(s\) foo_msgs/msg/Bar'):
+        open_bag(d, strict=True)
+    r = subprocess.run([executable('bag_player'), str(d), '--delay', '0'], capture_output=True, text=True,
+                       timeout=60, env=ros_env(domain(5)))
+    assert r.returncode == 1 and 'foo_msgs/msg/Bar' in r.stderr and 'Traceback' not in r.stderr
+
+
+def test_unwritable_output_fails_at_once(tmp_path):
+    ro = tmp_path / 'ro'
+    ro.mkdir()
+    ro.chmod(0o500)
+    try:
+        if os.access(ro, os.W_OK):            # root ignores the mode: use a path under a file instead
+            target = tmp_path / 'afile'
+            target.write_text('x')
+            out = target / 'bag'
+        else:
+            out = ro / 'bag'
+        t = time.monotonic()
+        r = subprocess.run([executable('bag_recorder'), '-o', str(out)], capture_output=True, text=True, timeout=30)
+        assert r.returncode == 1 and 'cannot create the bag directory' in r.stderr and time.monotonic() - t < 20
+    finally:
+        ro.chmod(0o700)
+    with pytest.raises(BagError, match='not empty'):
+        BagWriter(tmp_path)
+
+
+def test_bag_written_by_rosbags_plays_with_bag_player(tmp_path):
+    import numpy as np
+    from rosbags.rosbag2 import StoragePlugin, Writer
+    from rosbags.typesys import Stores, get_typestore
+    ts = get_typestore(Stores.ROS2_JAZZY)
+    JS, H, T = (ts.types[x] for x in ('sensor_msgs/msg/JointState', 'std_msgs/msg/Header', 'builtin_interfaces/msg/Time'))
+    d = tmp_path / 'rb'
+    n = 50
+    with Writer(d, version=9, storage_plugin=StoragePlugin.MCAP) as w:
+        conn = w.add_connection('/joint_states', 'sensor_msgs/msg/JointState', typestore=ts)
+        for i in range(n):
+            msg = JS(header=H(stamp=T(sec=0, nanosec=i), frame_id='x'), name=['a'], position=np.array([float(i)]),
+                     velocity=np.array([], float), effort=np.array([], float))
+            w.write(conn, 2_000_000_000 + i * 10_000_000, ts.serialize_cdr(msg, 'sensor_msgs/msg/JointState'))
+    dom = domain(6)
+    with Collector({'/joint_states': JointState}, domain_id=dom) as c:
+        p = subprocess.Popen([executable('bag_player'), str(d), '--delay', '1.0', '--clock', '50'],
+                             env=ros_env(dom), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        assert c.wait(lambda: c.count('/joint_states') >= n, 20)
+        out, err = p.communicate(timeout=20)
+    assert p.returncode == 0, err
+    assert [m.position[0] for m in c.messages['/joint_states']] == [float(i) for i in range(n)]
+    assert f'played {n} messages' in out
