@@ -62,8 +62,8 @@ def decode_all(bag_dir: Path) -> int:
 def test_record_under_load_finalizes_on_signal_with_no_loss(tmp_path, stop):
     out, text, (nj, nc, _, _), rc = record(tmp_path, 0 if stop == signal.SIGINT else 1, stop=stop)
     assert rc == 0, text
-    assert f'/joint_states: received {nj}, written {nj}, lost 0' in text, text
-    assert f'/contact_forces: received {nc}, written {nc}, lost 0' in text, text
+    assert f'/joint_states: received {nj}, written {nj}, lost 0 (dropped in transport: 0)' in text, text
+    assert f'/contact_forces: received {nc}, written {nc}, lost 0 (dropped in transport: 0)' in text, text
     meta = yaml.safe_load((out / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
     assert meta['version'] == 9 and meta['storage_identifier'] == 'mcap' and meta['message_count'] == nj + nc
     topics = {t['topic_metadata']['name']: t for t in meta['topics_with_message_count']}

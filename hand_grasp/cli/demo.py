@@ -2,7 +2,8 @@
 
 Writes under --out (default ./out): stability maps (CSV + PNG) of config/hand.yaml (the paper's
 Table, at home theta1, theta7) and of config/hand_stable.yaml (distal closed by 0.8 rad, where its
-stable region crosses the map), and a design sweep around the Table; prints the figures.
+stable region crosses the map), a design sweep around the Table, and the simulated hand closing on
+a cylinder and on a sphere judged by the monitor's logic; prints the figures.
 """
 from __future__ import annotations
 
@@ -13,6 +14,32 @@ from pathlib import Path
 from hand_grasp.model import default_params_path, home, load_params
 
 from . import design_sweep, stability_map
+
+
+def simulate(params, wp_type: str, f10: float = 2.0, seconds: float = 2.5, dt: float = 1e-3) -> None:
+    """Quasi-static closing (hand_grasp.sim) judged by the monitor's logic (hand_grasp.monitor), no ROS."""
+    import numpy as np
+
+    from hand_grasp.monitor.core import Monitor, MonitorConfig, parse_joint_state
+    from hand_grasp.sim.hand import THETA2_SIGNS
+    from hand_grasp.sim.quasistatic import HandSim
+    from hand_grasp.sim.workpiece import Workpiece
+
+    sim = HandSim(params, workpiece=Workpiece.make(wp_type))
+    first: dict[tuple[int, int], float] = {}
+    for _ in range(int(seconds / dt)):
+        st = sim.step(f10, dt)
+        for i, k in zip(*np.nonzero(st.in_contact)):
+            first.setdefault((int(i) + 1, int(k) + 1), st.t)
+    order = ', '.join(f'finger {i} S{k} at {t * 1e3:.0f} ms' for (i, k), t in sorted(first.items(), key=lambda x: x[1]))
+    print(f'contacts: {order or "none"}')
+    d2 = (st.q[:, 1] - sim.home.theta2) * np.asarray(THETA2_SIGNS)
+    print(f'theta2 turned towards the cylindrical arrangement (rad): {np.round(d2, 4).tolist()}')
+    print(f'contact forces (N): {np.round(st.force, 4).tolist()}')
+    names = [f'finger_{i}_{j}' for i in (1, 2, 3) for j in ('theta1', 'theta2', 'theta6', 'theta7')]
+    state = parse_joint_state(names, st.q.ravel().tolist(), [], [], actuator_force=[f10], nominal_f10=f10)
+    res = Monitor(params, MonitorConfig()).evaluate(state, st.in_contact)
+    print(f'monitor: grasp {"stable" if res.stable else "NOT stable"}, mode {res.grasp_mode}; {res.message}')
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -26,6 +53,9 @@ def main(argv: list[str] | None = None) -> int:
         print(f'== stability map, {name}.yaml ==')
         stability_map.main(['--params', str(cfg / f'{name}.yaml'), '--csv', str(a.out / f'map_{name}.csv'),
                             '--png', str(a.out / f'map_{name}.png'), *extra])
+    for wp_type in ('cylinder', 'sphere'):
+        print(f'== hand closing on the default {wp_type} (config/hand_stable.yaml, f10 = 2 N, 2.5 s) ==')
+        simulate(load_params(cfg / 'hand_stable.yaml'), wp_type)
     print('== design sweep around the Table (delta7 x c2) ==')
     design_sweep.main(['--params', str(cfg / 'hand.yaml'), '--sweep', 'delta7', '0.5', '2.0', '7',
                        '--sweep', 'c2', '0.008', '0.024', '5', '--csv', str(a.out / 'design_sweep.csv'),

@@ -7,7 +7,9 @@
 Finalizes the bag on SIGINT and SIGTERM; closes and writes a chunk at least every --flush-interval
 seconds, so that after SIGKILL the .mcap reads back up to its last complete chunk (then
 `bag_recorder --repair DIR` rewrites its summary, indexes and metadata.yaml). Prints, at exit, the
-messages received and written per topic, and any loss.
+messages received and written per topic, and any loss: messages received but not written, and,
+for a topic with a single publisher, the samples the transport dropped (gaps in the publication
+sequence numbers). Exits 1 on any loss or write error.
 """
 from __future__ import annotations
 
@@ -81,11 +83,20 @@ def main(argv: list[str] | None = None) -> int:
     wanted = None if a.all else [n if n.startswith('/') else '/' + n for n in (a.topics or DEFAULT_TOPICS)]
     received: dict[str, int] = {}
     written: dict[str, int] = {}
+    gaps: dict[str, int] = {}           # samples the transport dropped (publication sequence gaps)
+    last_seq: dict[str, int] = {}
+    single: dict[str, bool] = {}        # a single publisher: its sequence numbers reveal drops
     subs = {}
     failure: list[str] = []
 
-    def on_message(topic: str, data: bytes) -> None:
+    def on_message(topic: str, data: bytes, info: dict) -> None:
         received[topic] += 1
+        seq = info.get('publication_sequence_number')
+        if seq is not None and single[topic]:
+            prev = last_seq.get(topic)
+            if prev is not None and seq > prev + 1:
+                gaps[topic] += seq - prev - 1
+            last_seq[topic] = seq
         if failure:
             return
         try:
@@ -114,11 +125,16 @@ def main(argv: list[str] | None = None) -> int:
                 node.get_logger().warn(f'not recording {topic}: {exc}', once=True)
                 subs[topic] = None
                 continue
-            received[topic] = written[topic] = 0
-            subs[topic] = node.create_subscription(mtype, topic, lambda d, t=topic: on_message(t, d), qos, raw=True)
+            received[topic] = written[topic] = gaps[topic] = 0
+            single[topic] = len(infos) == 1
+            subs[topic] = node.create_subscription(mtype, topic, lambda d, i, t=topic: on_message(t, d, i), qos,
+                                                   raw=True)
             node.get_logger().info(f'recording {topic} ({types[0]}, {"reliable" if rel else "best effort"})')
 
     def flush() -> None:
+        for topic in list(single):          # sequence numbers are per publisher: only trust a single one
+            if single[topic] and node.count_publishers(topic) != 1:
+                single[topic] = False
         if failure:
             return
         try:
@@ -145,9 +161,10 @@ def main(argv: list[str] | None = None) -> int:
             meta = None
         node.destroy_node()
         rclpy.try_shutdown()
-    lost = {t: received[t] - written[t] for t in received}
+    lost = {t: received[t] - written[t] + gaps[t] for t in received}
     for t in sorted(received):
-        print(f'{t}: received {received[t]}, written {written[t]}, lost {lost[t]}')
+        print(f'{t}: received {received[t]}, written {written[t]}, lost {lost[t]} '
+              f'(dropped in transport: {gaps[t] if single[t] else "unknown, several publishers"})')
     if meta is not None:
         info = meta['rosbag2_bagfile_information']
         print(f'wrote {a.output}: {info["message_count"]} messages, {len(info["files"])} file(s), '

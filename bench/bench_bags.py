@@ -1,0 +1,86 @@
+"""Benchmarks of bag_recorder and bag_player (figures printed; nothing asserted).
+
+Recorder: a publisher process sends joint_states (and contact_forces at half the rate) at
+increasing rates for --seconds each; prints messages/s and MB/s written, the loss counted by the
+recorder, its CPU share and peak memory (VmHWM). Target (issue 6): >= 10,000 joint_states/s for
+60 s with none lost (run with --seconds 60). Player: timing error of the publications against the
+recorded timestamps (median, p99), from the player's own report.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import yaml
+
+HERE = Path(__file__).resolve().parent
+
+
+def vm_hwm_kib(pid: int) -> int:
+    with open(f'/proc/{pid}/status') as fh:
+        for line in fh:
+            if line.startswith('VmHWM:'):
+                return int(line.split()[1])
+    return 0
+
+
+def cpu_s(pid: int) -> float:
+    with open(f'/proc/{pid}/stat') as fh:
+        f = fh.read().rsplit(')', 1)[1].split()
+    return (int(f[11]) + int(f[12])) / os.sysconf('SC_CLK_TCK')
+
+
+def main() -> None:
+    from hand_grasp.testing.ros import executable, isolated_domain_id, ros_env
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument('--rates', type=float, nargs='+', default=[1000, 5000, 10000])
+    ap.add_argument('--seconds', type=float, default=10.0)
+    a = ap.parse_args()
+    tmp = Path(tempfile.mkdtemp())
+    last_bag = None
+    for k, rate in enumerate(a.rates):
+        env = ros_env(isolated_domain_id(40 + k))
+        out = tmp / f'r{k}'
+        rec = subprocess.Popen([executable('bag_recorder'), '-o', str(out), '--topics', 'joint_states',
+                                'contact_forces'], env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        pub = subprocess.Popen([sys.executable, str(HERE.parent / 'test' / 'ros_load_publisher.py'), str(rate),
+                                str(a.seconds)], env=env, stdout=subprocess.PIPE, text=True)
+        c0 = None
+        line = ''
+        while pub.poll() is None or not line:
+            if c0 is None:
+                time.sleep(0.5)
+                c0, t0 = cpu_s(rec.pid), time.monotonic()
+            line = pub.stdout.readline()
+            if line:
+                break
+        sent = line.split()
+        cpu = (cpu_s(rec.pid) - c0) / (time.monotonic() - t0)
+        time.sleep(0.5)
+        hwm = vm_hwm_kib(rec.pid)
+        rec.send_signal(signal.SIGINT)
+        text = rec.communicate(timeout=60)[0]
+        pub.kill()
+        meta = yaml.safe_load((out / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
+        size = sum(p.stat().st_size for p in out.glob('*.mcap'))
+        secs = float(sent[4]) - float(sent[3])
+        lost = [ln for ln in text.splitlines() if 'lost' in ln and ': received' in ln]
+        print(f'rate {rate:6.0f} joint_states/s: sent {sent[1]} + {sent[2]} in {secs:.1f} s, written '
+              f'{meta["message_count"]} ({meta["message_count"] / secs:,.0f} msg/s, {size / secs / 1e6:.2f} MB/s); '
+              f'{"; ".join(x.split(": ", 1)[1].split(", ")[-1] + " (" + x.split(":")[0] + ")" for x in lost)}; '
+              f'recorder CPU {100 * cpu:.0f} %, peak memory {hwm / 1024:.0f} MiB')
+        last_bag = out
+    env = ros_env(isolated_domain_id(60))
+    r = subprocess.run([executable('bag_player'), str(last_bag), '--delay', '0.5'], env=env, capture_output=True,
+                       text=True, timeout=600)
+    print('player:', r.stdout.strip().splitlines()[-1] if r.stdout.strip() else r.stderr.strip()[-300:])
+
+
+if __name__ == '__main__':
+    main()
