@@ -60,7 +60,7 @@ def decode_all(bag_dir: Path) -> int:
 
 @pytest.mark.parametrize('stop', [signal.SIGINT, signal.SIGTERM], ids=['SIGINT', 'SIGTERM'])
 def test_record_under_load_finalizes_on_signal_with_no_loss(tmp_path, stop):
-    out, text, (nj, nc, _, _), rc = record(tmp_path, 0 if stop == signal.SIGINT else 1, stop=stop)
+    out, text, (nj, nc, _, _), rc = record(tmp_path, 0 if stop == signal.SIGINT else 1, rate=500.0, stop=stop)
     assert rc == 0, text
     assert f'/joint_states: received {nj}, written {nj}, lost 0 (dropped in transport: 0)' in text, text
     assert f'/contact_forces: received {nc}, written {nc}, lost 0 (dropped in transport: 0)' in text, text

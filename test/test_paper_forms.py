@@ -270,3 +270,100 @@ def test_Gamma5_Gamma6_is_the_velocity_ratio_of_printed_psi5():
     ratio, dpsi = _printed_ratio_vs_derivative(lambda x: paper.psi5_P65(P, th6, th7, x),
                                                paper.Gamma5_Gamma6(P, th6, th7, ps6), ps6)
     np.testing.assert_allclose(ratio, dpsi, rtol=1e-5, atol=1e-9)
+
+
+# --- Loop 3: the planar 4R solutions, checked as loop closures and by their velocity ratios ----------
+
+PSI5P = np.linspace(-2.6, -0.4, 23)     # crank angles psi'5 for which the printed 4R closes
+
+
+def _rot(v, a):
+    c, s = np.cos(a), np.sin(a)
+    return np.stack([c * v[..., 0] - s * v[..., 1], s * v[..., 0] + c * v[..., 1]], -1)
+
+
+def _fourbar(ground, crank, coupler, rocker, crank_angle, coupler_angle):
+    """Planar 4R P5 (0, 0) - P4 (crank) - P3 (coupler) - P2 (ground, 0): residual |P3 - P2| - rocker.
+
+    The coupler angle is measured from the crank's direction (the frame the printed A, B, C use).
+    """
+    p4 = crank * np.stack([np.cos(crank_angle), np.sin(crank_angle)], -1)
+    u = _rot(np.stack([np.cos(coupler_angle), np.sin(coupler_angle)], -1), crank_angle)
+    p3 = p4 + coupler * u
+    return np.linalg.norm(p3 - np.stack([ground, np.zeros_like(ground)], -1), axis=-1) - rocker, p3
+
+
+def test_psi4_agrees_as_fourbar_closure():
+    """Eq. moneq7 solves the 4R (ground l'1, crank c1 at psi'5, coupler b1, rocker a1), coupler angle from the crank."""
+    l1p = paper.l1_prime(P, G.nu1.v[20])
+    psi4 = paper.psi4(P, PSI5P, l1p)
+    ok = np.isfinite(psi4)
+    assert ok.sum() > 10
+    res, _ = _fourbar(np.full_like(PSI5P, l1p), P.c1, P.b1, P.a1, PSI5P, psi4)
+    np.testing.assert_allclose(res[ok], 0.0, atol=1e-12)
+
+
+def test_psi4_prime_agrees_as_fourbar_closure():
+    """Eq. psi'4: the same 4R with ground z1 and crank c'1 at nu'1."""
+    c1p = paper.c1_prime(P, 0.9)
+    nu1p = np.linspace(0.3, 2.8, 26)
+    psi4p = paper.psi4_prime(P, nu1p, c1p)
+    ok = np.isfinite(psi4p)
+    assert ok.sum() > 10
+    res, _ = _fourbar(np.full_like(nu1p, paper.z1(P)), c1p, P.b1, P.a1, nu1p, psi4p)
+    np.testing.assert_allclose(res[ok], 0.0, atol=1e-12)
+
+
+def _rocker_angle(ground, crank_angle, coupler_angle):
+    _, p3 = _fourbar(ground, P.c1, P.b1, P.a1, crank_angle, coupler_angle)
+    return np.arctan2(p3[..., 1], p3[..., 0] - ground)
+
+
+def test_Gamma2_Gamma5_agrees_as_inverse_velocity_ratio():
+    """h2 / (h2 + l'1) equals dpsi'5/dphi2, the torque ratio Gamma2/Gamma5 of the 4R by virtual power."""
+    l1p = paper.l1_prime(P, G.nu1.v[20])
+    g = np.full_like(PSI5P, l1p)
+    h = 1e-6
+    phi = lambda a: _rocker_angle(g, a, paper.psi4(P, a, l1p))  # noqa: E731
+    dphi = (phi(PSI5P + h) - phi(PSI5P - h)) / (2 * h)
+    ratio = paper.Gamma2_Gamma5(paper.h2(P, paper.psi4(P, PSI5P, l1p), PSI5P), l1p)
+    ok = np.isfinite(ratio) & np.isfinite(dphi)
+    assert ok.sum() > 10
+    np.testing.assert_allclose(ratio[ok], dphi[ok], rtol=1e-5)
+
+
+def test_psi2_prime_uses_l1_where_the_ground_l1_prime_is_meant_fails():
+    """Eq. moneq9 closes the 4R of ground l1 (61 mm); the loop's ground is l'1 = |P5 P2| (75 mm here)."""
+    l1p = paper.l1_prime(P, G.nu1.v[20])
+    psi2p = paper.psi2_prime(P, PSI5P)
+    ok = np.isfinite(psi2p)
+    assert ok.sum() > 5
+    # psi'2 as printed is the angle of the lever a1 at P2 of the 4R with ground l1 (from the line P2 -> P5)
+    def closure(ground, angle):
+        p3 = np.stack([ground + P.a1 * np.cos(np.pi - angle), P.a1 * np.sin(np.pi - angle)], -1)
+        p4 = P.c1 * np.stack([np.cos(PSI5P), np.sin(PSI5P)], -1)
+        return np.abs(np.linalg.norm(p3 - p4, axis=-1) - P.b1)
+    own = np.minimum(closure(P.l1, psi2p), closure(P.l1, -psi2p))
+    np.testing.assert_allclose(own[ok], 0.0, atol=1e-9)          # consistent with its own ground l1
+    meant = np.minimum(closure(l1p, psi2p), closure(l1p, -psi2p))
+    assert np.median(meant[ok]) > 1e-3                            # but not with the loop's ground l'1
+    assert abs(l1p - P.l1) > 0.01
+
+
+
+def test_Gamma2_N1_agrees_with_its_sign_convention():
+    """-h1 / (h1 + z1) equals -dphi2/dnu'1 of the 4R (V1, P4, P3, P2): Eq. moneq8ter's minus is the
+    opposite sense of nu'1 (Eq. nu'1 has -nu1)."""
+    c1p = paper.c1_prime(P, 0.9)
+    z = paper.z1(P)
+    nu1p = np.linspace(0.3, 2.8, 26)
+    h = 1e-6
+
+    def phi(a):
+        _, p3 = _fourbar(np.full_like(a, z), c1p, P.b1, P.a1, a, paper.psi4_prime(P, a, c1p))
+        return np.arctan2(p3[..., 1], p3[..., 0] - z)
+    dphi = (phi(nu1p + h) - phi(nu1p - h)) / (2 * h)
+    ratio = paper.Gamma2_N1(P, paper.h1(c1p, paper.psi4_prime(P, nu1p, c1p), nu1p))
+    ok = np.isfinite(ratio) & np.isfinite(dphi)
+    assert ok.sum() > 10
+    np.testing.assert_allclose(ratio[ok], -dphi[ok], rtol=1e-5)
