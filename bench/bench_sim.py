@@ -3,7 +3,8 @@
 1. Simulation steps per second of the quasi-static hand (three fingers closing on the default
    cylinder), in-process. Target (issue 4): >= 5,000 steps/s (5x real time at 1 kHz).
 2. Latency from an actuator_force message to the first contact_forces that reflects it (median,
-   p99) over DDS with the installed node. Target: p99 < 5 ms.
+   p99) over DDS with the installed node: until the benchmark receives it back, and until the node
+   published it (its header stamp, same clock). Target: p99 < 5 ms.
 3. CPU share of the node at the default rates (from /proc, over a few seconds).
 """
 from __future__ import annotations
@@ -46,20 +47,25 @@ def main() -> None:
         pub = c.publisher(Float64MultiArray, 'actuator_force')
         c.wait_for_subscribers(pub)
         c.wait(lambda: c.count('contact_forces') > 10)
-        lat = []
+        lat, pub_lat = [], []
         value = 1.0
+        clock = c.node.get_clock()
         for _ in range(200):
             value = 1.0 if value != 1.0 else 1.5
             n = c.count('contact_forces')
             t0 = time.perf_counter()
+            sent_ns = clock.now().nanoseconds
             pub.publish(Float64MultiArray(data=[value]))
             ok = c.wait(lambda: any(m.actuator_force[0] == value for m in c.messages['contact_forces'][n:]), 2.0)
             if ok:
                 lat.append((time.perf_counter() - t0) * 1e3)
+                m = next(m for m in c.messages['contact_forces'][n:] if m.actuator_force[0] == value)
+                pub_lat.append((m.header.stamp.sec * 1e9 + m.header.stamp.nanosec - sent_ns) * 1e-6)
             c.spin(0.005)
-        lat = np.array(lat)
-        print(f'actuator_force -> contact_forces latency: median {np.median(lat):.2f} ms, '
-              f'p99 {np.percentile(lat, 99):.2f} ms ({len(lat)} of 200 commands)')
+        lat, pub_lat = np.array(lat), np.array(pub_lat)
+        print(f'actuator_force -> contact_forces latency, received back: median {np.median(lat):.2f} ms, '
+              f'p99 {np.percentile(lat, 99):.2f} ms; to its publication (header stamp): median '
+              f'{np.median(pub_lat):.2f} ms, p99 {np.percentile(pub_lat, 99):.2f} ms ({len(lat)} of 200 commands)')
         c0, t0 = cpu_seconds(proc.proc.pid), time.monotonic()
         c.spin(5.0)
         share = (cpu_seconds(proc.proc.pid) - c0) / (time.monotonic() - t0)
