@@ -71,13 +71,23 @@ def test_replay_reproduces_recorded_outputs_exactly_and_twice(golden):
     assert first[0] == second[0]
     verdicts = {f.stable for g in want_gs for f in g.fingers if any(f.contact_considered)}
     assert verdicts, 'no contact considered in the golden bag'
-    # the monitor's f equals the model at the recorded joint states
-    from hand_grasp.model import evaluate, load_params
+    # the monitor's f equals the model at the recorded joint state, with the contacts (closed, and
+    # where) of the contact_forces replayed just before it
+    from hand_grasp.model import evaluate_at, load_params
+    from hand_grasp.monitor.core import Monitor, MonitorConfig
+    from hand_grasp_msgs.msg import ContactForces
+    from sensor_msgs.msg import JointState
     sc = yaml.safe_load((golden.parent / f'{golden.name}.yaml').read_text())
     p = load_params(ROOT / sc['params_file'])
-    js = [m for m in open_bag(golden).messages(['/joint_states'])]
-    from sensor_msgs.msg import JointState
-    j = deserialize_message(js[-1].data, JointState)
+    inputs = open_bag(golden).messages(['/joint_states', '/contact_forces'])
+    last_js = max(i for i, m in enumerate(inputs) if m.topic == '/joint_states')
+    cf_msg = [m for m in inputs[:last_js] if m.topic == '/contact_forces'][-1]
+    j = deserialize_message(inputs[last_js].data, JointState)
+    cf = deserialize_message(cf_msg.data, ContactForces)
     q = np.array(j.position).reshape(3, 5)[:, :4]
     f10 = np.array(j.effort).reshape(3, 5)[:, 4]
-    np.testing.assert_allclose([f.f for f in want_gs[-1].fingers], evaluate(p, q, f10).f, rtol=1e-12)
+    closed = np.array([x.in_contact for x in cf.contacts]).reshape(3, 4)
+    pts = np.array([(x.position.x, x.position.y, x.position.z) for x in cf.contacts]).reshape(3, 4, 3)
+    k = Monitor(p, MonitorConfig()).contact_locations(q, pts, closed)
+    np.testing.assert_allclose([f.f for f in want_gs[-1].fingers], evaluate_at(p, q, k, f10).f, rtol=1e-12)
+    assert [list(f.contact_considered) for f in want_gs[-1].fingers] == closed.tolist()

@@ -14,7 +14,8 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 from std_srvs.srv import Trigger
 
-from hand_grasp.model import FingerParams, evaluate, load_params
+from hand_grasp.model import FingerParams, evaluate, evaluate_at, load_params
+from hand_grasp.monitor.core import Monitor, MonitorConfig
 from hand_grasp.sim.quasistatic import HandSim
 from hand_grasp.testing.ros import Collector, NodeProcess
 from hand_grasp_msgs.msg import ContactForces, FingerStability, GraspStability
@@ -128,18 +129,33 @@ def test_with_stability_monitor_the_monitor_follows_the_model():
         assert c.wait(lambda: c.count('grasp_stability') > 5, 20), mon_proc.output()
         command(c, pub, [2.0], lambda: c.count('grasp_stability') > 150, 30)
         by_stamp = {(m.header.stamp.sec, m.header.stamp.nanosec): m for m in c.messages['joint_states']}
+        cfs = sorted(c.messages['contact_forces'], key=lambda m: (m.header.stamp.sec, m.header.stamp.nanosec))
+        mon = Monitor(p, MonitorConfig())
         checked = 0
         kinds = set()
         for g in c.messages['grasp_stability']:
-            js = by_stamp.get((g.header.stamp.sec, g.header.stamp.nanosec))
+            stamp = (g.header.stamp.sec, g.header.stamp.nanosec)
+            js = by_stamp.get(stamp)
             if js is None:
                 continue
             q = np.array(js.position).reshape(3, 5)[:, :4]
             f10 = np.array(js.effort).reshape(3, 5)[:, 4]
-            crit = evaluate(p, q, f10)
+            # the monitor used one of the last contact_forces (they race with the joint states),
+            # or none yet (all four contacts at their nominal locations)
+            cands = [x for x in cfs if (x.header.stamp.sec, x.header.stamp.nanosec) <= stamp][-4:]
+            expected = [(np.ones((3, 4), bool), evaluate(p, q, f10))]
+            for cf in cands:
+                closed = np.array([x.in_contact for x in cf.contacts]).reshape(3, 4)
+                pts = np.array([(x.position.x, x.position.y, x.position.z) for x in cf.contacts]).reshape(3, 4, 3)
+                expected.append((closed, evaluate_at(p, q, mon.contact_locations(q, pts, closed), f10)))
+            got = np.array([fs.f for fs in g.fingers])
+            cons_got = np.array([fs.contact_considered for fs in g.fingers])
+            match = [crit for closed, crit in expected if np.array_equal(closed, cons_got)
+                     and np.allclose(got, crit.f, rtol=1e-9, atol=1e-12)]
+            assert match, (stamp, got, [e[1].f for e in expected])
+            crit = match[0]
             for i, fs in enumerate(g.fingers):
                 cons = np.array(fs.contact_considered)
-                np.testing.assert_allclose(fs.f, crit.f[i], rtol=1e-9, atol=1e-12)
                 if cons.any():
                     model_stable = bool(np.all(crit.f[i][cons] >= 0))
                     assert fs.stable == model_stable

@@ -205,3 +205,17 @@ def test_pure_python_fallback_gives_the_same_numbers():
     out = subprocess.run([sys.executable, '-c', code], env=dict(os.environ, NUMBA_DISABLE_JIT='1'),
                          capture_output=True, text=True, timeout=120, check=True).stdout
     np.testing.assert_allclose(json.loads(out), evaluate(P, H.q + 0.1).f, rtol=1e-12)
+
+
+def test_evaluate_at_nominal_locations_equals_evaluate_and_locations_matter():
+    from hand_grasp.model import evaluate_at
+    q = grid(3).reshape(-1, 4)
+    k_nom = np.array([P.k1, P.k2, P.k3, P.k4])
+    a, b = evaluate(P, q), evaluate_at(P, q, k_nom)
+    np.testing.assert_array_equal(a.valid, b.valid)
+    np.testing.assert_allclose(b.f[b.valid], a.f[a.valid], rtol=1e-12, atol=1e-15)
+    c = evaluate_at(P, q, k_nom * np.array([1.0, 1.0, 1.5, 0.5]))
+    assert np.max(np.abs(c.f[c.valid] - a.f[a.valid])) > 1e-3
+    # and it equals the model with those k as parameters
+    p2 = P.with_(k3=P.k3 * 1.5, k4=P.k4 * 0.5)
+    np.testing.assert_allclose(c.f[c.valid], evaluate(p2, q).f[c.valid], rtol=1e-10, atol=1e-13)

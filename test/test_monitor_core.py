@@ -144,3 +144,25 @@ def test_grasp_mode_from_theta2():
     q[1, 1] -= 0.4                  # finger 2 cylindrical, finger 3 spherical
     assert mon.grasp_mode(q, [True] * 3) == 'unknown'
     assert mon.grasp_mode(q, [True, False, True]) == 'unknown'
+
+
+def test_measured_contact_locations_enter_J():
+    """With contact positions (hand_sim's), J uses the measured locations: the monitor finds the
+    simulator's own k along each link, and f = evaluate_at(q, k)."""
+    from hand_grasp.model import evaluate_at
+    from hand_grasp.sim.quasistatic import HandSim
+    from hand_grasp.sim.workpiece import Workpiece
+    sim = HandSim(P, workpiece=Workpiece.make('cylinder'))
+    for _ in range(1500):
+        st = sim.step(2.0, 1e-3)
+    assert st.in_contact.any()
+    mon = Monitor(P, MonitorConfig())
+    k = mon.contact_locations(st.q, st.position, st.in_contact)
+    np.testing.assert_allclose(k[st.in_contact], st.k[st.in_contact], atol=1e-9)
+    names, pos, vel, eff = joint_state_arrays(st.q, 2.0)
+    parsed = parse_joint_state(names, pos, vel, eff, actuator_force=None, nominal_f10=1.0)
+    r = mon.evaluate(parsed, st.in_contact, st.position)
+    np.testing.assert_allclose([f.f for f in r.fingers], evaluate_at(P, st.q, k, 2.0).f, rtol=1e-12)
+    assert 'contact locations from contact_forces' in r.fingers[0].message
+    nominal = mon.evaluate(parsed, st.in_contact)
+    assert np.max(np.abs(np.array([f.f for f in r.fingers]) - np.array([f.f for f in nominal.fingers]))) > 1e-4

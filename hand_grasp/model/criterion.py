@@ -108,6 +108,33 @@ def evaluate(p: FingerParams, q: np.ndarray, f10: float | np.ndarray | None = No
                      reason=cat('reason', ()), cond_J=cat('cond_J', ()), d0=cat('d0', ()))
 
 
+def evaluate_at(p: FingerParams, q: np.ndarray, k: np.ndarray, f10: float | np.ndarray | None = None) -> Criterion:
+    """The criterion with the contacts at k (N, 4) m along their links (e.g. measured), q (N, 4) rad.
+
+    With k = (k1, k2, k3, k4) of the parameters it equals :func:`evaluate`.
+    """
+    from .links import jacobian_at, links_from_points
+    q = np.atleast_2d(np.asarray(q, dtype=float))
+    k = np.broadcast_to(np.asarray(k, dtype=float), q.shape)
+    f10a = np.broadcast_to(np.asarray(p.f10 if f10 is None else f10, dtype=float), q.shape[:1])
+    lay = layout(p)
+    finite = np.all(np.isfinite(q), axis=-1) & np.all(np.isfinite(k), axis=-1)
+    q_safe = np.where(finite[:, None], q, 0.0)
+    pts, ang, jt, reason = kernel.run(pack(p, lay), q_safe, full=True)
+    reason |= np.where(~finite, Reason.NOT_FINITE, 0).astype(np.uint16)
+    jt[:, :, 1:] = jacobian_at(links_from_points(p, pts), np.where(finite[:, None], k, 0.0))
+    f = np.zeros((len(q), 4))
+    cond_J = np.zeros(len(q))
+    kernel.criterion(jt, ang, np.ascontiguousarray(f10a), lay.actuator_sign, COND_MAX, f, cond_J, reason)
+    J = jt[:, :, 1:]
+    T = np.zeros(J.shape)
+    T[:, 0, :] = -lay.actuator_sign * ang[:, 7, 1:]
+    T[:, 1, 1] = T[:, 2, 2] = T[:, 3, 3] = 1.0
+    valid = reason == 0
+    return Criterion(f=f, J=J, T=T, valid=valid, reason=reason, cond_J=cond_J,
+                     d0=np.where(valid, ang[:, 7, 0], np.nan))
+
+
 def f_printed_inverse(J: np.ndarray, T: np.ndarray, f10: float) -> np.ndarray:
     """The paper's printed form f = J^-T T^-T t with this T, kept to show that it fails virtual power."""
     t = np.zeros(T.shape[:-1])

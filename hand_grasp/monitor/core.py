@@ -12,10 +12,12 @@ from typing import Sequence
 
 import numpy as np
 
-from hand_grasp.model import FingerParams, evaluate, home, reason_name
+from hand_grasp.model import FingerParams, evaluate, evaluate_at, home, kernel, reason_name
+from hand_grasp.model.geometry import layout, pack
+from hand_grasp.model.links import links_from_points, locate
 from hand_grasp.model.limits import JOINT_NAMES, joint_limits, out_of_range
 from hand_grasp.model.reasons import SINGULAR_MASK
-from hand_grasp.sim.hand import THETA2_SIGNS
+from hand_grasp.sim.hand import THETA2_SIGNS, HandLayout
 
 N_FINGERS = 3
 _NAME = re.compile(r'^finger_(\d+)_(theta1|theta2|theta6|theta7|actuator)$')
@@ -150,8 +152,11 @@ class GraspResult:
 class Monitor:
     """Evaluates the paper's criterion per finger and keeps each finger's reported level."""
 
-    def __init__(self, params: FingerParams, config: MonitorConfig, *, mode_threshold: float = 0.05) -> None:
+    def __init__(self, params: FingerParams, config: MonitorConfig, *, mode_threshold: float = 0.05,
+                 hand: HandLayout = HandLayout()) -> None:
         self.params = params
+        self.G, self.R = hand.bases()
+        self._k_nominal = np.array([params.k1, params.k2, params.k3, params.k4])
         self.config = config
         self.mode_threshold = mode_threshold
         self._home = home(params)
@@ -177,21 +182,40 @@ class Monitor:
         return t.level
 
     # -- evaluation -----------------------------------------------------------------------------
-    def evaluate(self, state: ParsedState, contacts: np.ndarray | None = None) -> GraspResult:
-        """Criterion for every finger of ``state``. ``contacts``: bool (3, 4) closed contacts, or None (all)."""
+    def contact_locations(self, q: np.ndarray, positions: np.ndarray, closed: np.ndarray) -> np.ndarray:
+        """k (3, 4) m: measured contact points (hand frame, (3, 4, 3)) projected on their links at q;
+        the nominal k where a contact is open."""
+        pts, _, _, _ = kernel.run(pack(self.params, layout(self.params)), q, full=True)
+        local = np.einsum('fji,fkj->fki', self.R, positions - self.G[:, None])      # R^T (p - G)
+        k = locate(links_from_points(self.params, pts), local)
+        return np.where(closed, k, self._k_nominal)
+
+    def evaluate(self, state: ParsedState, contacts: np.ndarray | None = None,
+                 positions: np.ndarray | None = None) -> GraspResult:
+        """Criterion for every finger of ``state``.
+
+        contacts: bool (3, 4) closed contacts, or None (all four considered); positions: the measured
+        contact points (3, 4, 3) m in the hand frame, or None (the nominal locations k1..k4).
+        """
         before = [t.level for t in self._tracks] + [self._grasp_level]
         considered = np.ones((N_FINGERS, 4), bool) if contacts is None else np.asarray(contacts, bool)
         usable = [fi.q is not None for fi in state.fingers]
         q = np.stack([fi.q if fi.q is not None else self._home.q for fi in state.fingers])
         f10 = np.array([fi.f10 for fi in state.fingers])
-        crit = evaluate(self.params, q, f10)              # one vectorized call for the three fingers
+        if positions is not None and contacts is not None:
+            k = self.contact_locations(q, np.asarray(positions, float), considered)
+            crit = evaluate_at(self.params, q, k, f10)     # J at the measured contact locations
+        else:
+            crit = evaluate(self.params, q, f10)           # one vectorized call for the three fingers
         oor = out_of_range(self.params, q)
         results = []
         for i, fi in enumerate(state.fingers):
             k = i + 1
             cons = considered[i]
             src = f'f10 from {fi.f10_source}'
-            loc = 'nominal contact locations' + ('' if contacts is not None else ', all four contacts (no contact_forces)')
+            loc = ('contact locations from contact_forces' if positions is not None and contacts is not None else
+                   'nominal contact locations' + ('' if contacts is not None else
+                                                  ', all four contacts (no contact_forces)'))
             if not usable[i]:
                 res = self._result(k, np.zeros(4), cons, S_NO_DATA, ERROR, f'finger {k}: invalid input: {fi.error}',
                                    None, fi.f10)

@@ -13,15 +13,16 @@ from std_msgs.msg import Float64MultiArray
 
 from hand_grasp.monitor.core import (ERROR, LEVEL_NAMES, N_FINGERS, GraspResult, Monitor, MonitorConfig,
                                      parse_joint_state)
+from hand_grasp.sim.hand import HandLayout
 from hand_grasp_msgs.msg import ContactForces, FingerStability, GraspStability
 
-from .common import Param, declare, finger_params, finger_params_spec, run
+from .common import Param, StartupError, declare, finger_params, finger_params_spec, run
 
 SUMMARY = __doc__
 TOPICS = """topics:
   subscribes joint_states (sensor_msgs/msg/JointState): finger_<i>_theta1|theta2|theta6|theta7 (rad),
              finger_<i>_actuator effort = f10 (N), i = 1..3
-  subscribes contact_forces (hand_grasp_msgs/msg/ContactForces): closed contacts (optional)
+  subscribes contact_forces (hand_grasp_msgs/msg/ContactForces): closed contacts and where (optional)
   subscribes actuator_force (std_msgs/msg/Float64MultiArray): f10 when joint states carry no effort
   publishes  grasp_stability (hand_grasp_msgs/msg/GraspStability), one per processed joint state
   publishes  /diagnostics (diagnostic_msgs/msg/DiagnosticArray): one status per finger and one for the grasp"""
@@ -38,6 +39,10 @@ SPECS = [
     Param('hardware_id', 'hand_grasp', 'hardware_id of the diagnostic statuses'),
     Param('ignore_unknown_joints', False, 'accept joint states that carry other joints too'),
     Param('mode_threshold', 0.05, 'rad: |theta2 - home| of fingers 2, 3 below which the grasp is neutral', 0.0, 3.0),
+    Param('hand.palm_radius', HandLayout().palm_radius, 'm, the hand layout that places the measured contacts',
+          0.001, 1.0, read_only=True),
+    Param('hand.finger_spacing', HandLayout().finger_spacing, 'm, distance between fingers 2 and 3', 0.001, 1.0,
+          read_only=True),
 ] + finger_params_spec()
 
 
@@ -51,9 +56,14 @@ class StabilityMonitorNode(Node):
         self.params = finger_params(v)
         cfg = MonitorConfig(warn_margin=v['warn_margin'], hysteresis=v['hysteresis'], debounce=v['debounce'],
                             stale_timeout=v['stale_timeout'])
-        self.monitor = Monitor(self.params, cfg, mode_threshold=v['mode_threshold'])
+        try:
+            hand = HandLayout(v['hand.palm_radius'], v['hand.finger_spacing'])
+            hand.validate()
+        except ValueError as exc:
+            raise StartupError(str(exc)) from None
+        self.monitor = Monitor(self.params, cfg, mode_threshold=v['mode_threshold'], hand=hand)
         self.command: list[float] | None = None                 # last valid actuator_force, N
-        self.contacts: tuple[np.ndarray, float] | None = None   # closed contacts (3, 4), receive time (s)
+        self.contacts: tuple[np.ndarray, np.ndarray, float] | None = None   # closed (3, 4), points (3, 4, 3), time
         self.last_js: float | None = None                       # s, receive time of the last joint state
         self.last_pub: float | None = None
         self.last_result: GraspResult | None = None
@@ -81,20 +91,25 @@ class StabilityMonitorNode(Node):
 
     def on_contacts(self, msg: ContactForces) -> None:
         closed = np.zeros((N_FINGERS, 4), bool)
+        points = np.zeros((N_FINGERS, 4, 3))
         for c in msg.contacts:
             if 1 <= c.finger <= N_FINGERS and 1 <= c.contact <= 4:
                 closed[c.finger - 1, c.contact - 1] = bool(c.in_contact)
-        self.contacts = (closed, self.now())
+                points[c.finger - 1, c.contact - 1] = (c.position.x, c.position.y, c.position.z)
+        if not np.all(np.isfinite(points)):
+            self.get_logger().warn('contact_forces ignored: non-finite contact position', throttle_duration_sec=1.0)
+            return
+        self.contacts = (closed, points, self.now())
 
     def on_joint_state(self, msg: JointState) -> None:
         now = self.now()
         self.last_js = now
         parsed = parse_joint_state(msg.name, msg.position, msg.velocity, msg.effort, actuator_force=self.command,
                                    nominal_f10=self.params.f10, ignore_unknown=self.v['ignore_unknown_joints'])
-        contacts = None
-        if self.contacts is not None and now - self.contacts[1] <= self.v['contact_timeout']:
-            contacts = self.contacts[0]
-        res = self.monitor.evaluate(parsed, contacts)
+        contacts = positions = None
+        if self.contacts is not None and now - self.contacts[2] <= self.v['contact_timeout']:
+            contacts, positions = self.contacts[0], self.contacts[1]
+        res = self.monitor.evaluate(parsed, contacts, positions)
         self.last_result = res
         if res.level == ERROR:
             self.get_logger().error(res.message, throttle_duration_sec=1.0)

@@ -22,15 +22,11 @@ from hand_grasp.model import FingerParams, home, kernel, layout
 from hand_grasp.model.geometry import pack
 from hand_grasp.model.kernel import njit
 from hand_grasp.model.limits import joint_limits
+from hand_grasp.model.links import lengths, links_from_points
 
 from .hand import N_FINGERS, HandLayout
 from .workpiece import Workpiece
 
-# Indices of the kernel's points (kernel.POINTS) used for the links carrying S1..S4
-_O2, _O3, _O4, _O5, _O6, _O7 = (kernel.POINTS.index(x) for x in ('O2', 'O3', 'O4', 'O5', 'O6', 'O7'))
-_D7 = kernel.POINTS.index('d7')
-_BASE = np.array([_O2, _O5, _O6, _O7])
-_N = np.array([kernel.POINTS.index(x) for x in ('n1', 'n2', 'n3', 'n4')])
 N_SAMPLES = 33                # points per link face where the gap is sampled (refined by a parabola)
 ACTIVE_GAP = 0.004            # m: contacts closer than this enter the complementarity problem
 
@@ -216,7 +212,7 @@ class HandSim:
         self.G, self.R = hand.bases()
         self._lay = layout(params)
         self._prm = pack(params, self._lay)
-        self._L = np.array([params.l1, params.l1, params.l2, params.l3])
+        self._L = lengths(params)
         self._k_nominal = np.array([params.k1, params.k2, params.k3, params.k4])
         self.K = np.asarray(config.stiffness, float)
         self.Cinv = 1.0 / np.asarray(config.damping, float)
@@ -253,14 +249,8 @@ class HandSim:
     def _links(self, q: np.ndarray) -> dict:
         """Contact faces of the 4 links of each finger, their gaps and J at the closest points."""
         pts, ang, _, reason = kernel.run(self._prm, q, full=True)      # the model, all three fingers
-        base = pts[:, _BASE]                                            # (3, 4, 3, 5): O2, O5, O6, O7
-        d = np.empty_like(base)                                         # link directions
-        d[:, 0] = (pts[:, _O3] - pts[:, _O2]) / self._L[0]
-        d[:, 1] = (pts[:, _O4] - pts[:, _O5]) / self._L[1]
-        d[:, 2] = (pts[:, _O7] - pts[:, _O6]) / self._L[2]
-        d[:, 3] = pts[:, _D7]
-        n = np.ascontiguousarray(pts[:, _N][..., 0])                    # (3, 4, 3) force directions
-        base, d = np.ascontiguousarray(base), np.ascontiguousarray(d)
+        ln = links_from_points(self.params, pts)
+        base, d, n = ln.base, ln.dir, ln.n
         half = self.config.link_thickness / 2
         samples = np.empty((N_FINGERS, 4, N_SAMPLES, 3))
         _face_samples(base, d, n, self._L, half, self.G, self.R, samples)

@@ -2,10 +2,10 @@ rosbag2_bagfile_information:
   version: 9
   storage_identifier: mcap
   duration:
-    nanoseconds: 3214650579
+    nanoseconds: 3279082115
   starting_time:
-    nanoseconds_since_epoch: 1797167468686947165
-  message_count: 422
+    nanoseconds_since_epoch: 1797169116528348517
+  message_count: 426
   topics_with_message_count:
   - topic_metadata:
       name: /actuator_force
@@ -50,7 +50,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 137
+    message_count: 135
   - topic_metadata:
       name: /joint_states
       type: sensor_msgs/msg/JointState
@@ -72,7 +72,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 136
+    message_count: 139
   - topic_metadata:
       name: /grasp_stability
       type: hand_grasp_msgs/msg/GraspStability
@@ -94,7 +94,7 @@ rosbag2_bagfile_information:
           nsec: 4294967295
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 136
+    message_count: 139
   - topic_metadata:
       name: /diagnostics
       type: diagnostic_msgs/msg/DiagnosticArray
@@ -124,9 +124,9 @@ rosbag2_bagfile_information:
   files:
   - path: golden_cylinder_stable_0.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797167468686947165
+      nanoseconds_since_epoch: 1797169116528348517
     duration:
-      nanoseconds: 3214650579
-    message_count: 422
+      nanoseconds: 3279082115
+    message_count: 426
   custom_data: null
   ros_distro: jazzy

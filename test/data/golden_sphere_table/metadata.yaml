@@ -2,10 +2,10 @@ rosbag2_bagfile_information:
   version: 9
   storage_identifier: mcap
   duration:
-    nanoseconds: 3174760426
+    nanoseconds: 3150780564
   starting_time:
-    nanoseconds_since_epoch: 1797167478160579046
-  message_count: 416
+    nanoseconds_since_epoch: 1797169126422214822
+  message_count: 415
   topics_with_message_count:
   - topic_metadata:
       name: /actuator_force
@@ -50,7 +50,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 135
+    message_count: 134
   - topic_metadata:
       name: /joint_states
       type: sensor_msgs/msg/JointState
@@ -124,9 +124,9 @@ rosbag2_bagfile_information:
   files:
   - path: golden_sphere_table_0.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797167478160579046
+      nanoseconds_since_epoch: 1797169126422214822
     duration:
-      nanoseconds: 3174760426
-    message_count: 416
+      nanoseconds: 3150780564
+    message_count: 415
   custom_data: null
   ros_distro: jazzy
