@@ -12,6 +12,7 @@ from rcl_interfaces.msg import ParameterType, ParameterValue
 from rcl_interfaces.srv import SetParameters
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
+from rclpy.serialization import deserialize_message
 from std_srvs.srv import Trigger
 
 from hand_grasp.model import FingerParams, evaluate, evaluate_at, load_params
@@ -123,17 +124,21 @@ def test_with_stability_monitor_the_monitor_follows_the_model():
     with NodeProcess('hand_sim', domain_id=domain, params_file=str(STABLE_PARAMS),
                      params={'workpiece.type': 'cylinder', 'publish_rate': 50.0}) as sim_proc, \
             NodeProcess('stability_monitor', domain_id=domain, params_file=str(STABLE_PARAMS)) as mon_proc, \
-            Collector({**TOPICS, 'grasp_stability': GraspStability}, domain_id=domain) as c:
+            Collector({**TOPICS, 'grasp_stability': GraspStability}, domain_id=domain, raw=True,
+                      name='hand_grasp_test_integration') as c:
+        # raw: the collector only stores bytes while the nodes run, so it keeps up with them
         pub = c.publisher(Float64MultiArray, 'actuator_force')
         assert c.wait_for_subscribers(pub), sim_proc.output()
         assert c.wait(lambda: c.count('grasp_stability') > 5, 20), mon_proc.output()
         command(c, pub, [2.0], lambda: c.count('grasp_stability') > 150, 30)
-        by_stamp = {(m.header.stamp.sec, m.header.stamp.nanosec): m for m in c.messages['joint_states']}
-        cfs = sorted(c.messages['contact_forces'], key=lambda m: (m.header.stamp.sec, m.header.stamp.nanosec))
+        msgs = {t: [deserialize_message(d, TOPICS.get(t, GraspStability)) for d in c.messages[t]]
+                for t in ('joint_states', 'contact_forces', 'grasp_stability')}
+        by_stamp = {(m.header.stamp.sec, m.header.stamp.nanosec): m for m in msgs['joint_states']}
+        cfs = sorted(msgs['contact_forces'], key=lambda m: (m.header.stamp.sec, m.header.stamp.nanosec))
         mon = Monitor(p, MonitorConfig())
         checked = 0
         kinds = set()
-        for g in c.messages['grasp_stability']:
+        for g in msgs['grasp_stability']:
             stamp = (g.header.stamp.sec, g.header.stamp.nanosec)
             js = by_stamp.get(stamp)
             if js is None:
@@ -163,6 +168,6 @@ def test_with_stability_monitor_the_monitor_follows_the_model():
                         assert fs.status == FingerStability.EJECTION_RISK
                     kinds.add(model_stable)
             checked += 1
-        assert checked > 100, (checked, len(c.messages['grasp_stability']))
+        assert checked > 100, (checked, len(msgs['grasp_stability']), len(msgs['joint_states']))
         assert kinds == {True, False}, kinds          # both verdicts occur during the closing
         print(f'checked {checked} replies; model verdicts seen: {sorted(kinds)}')

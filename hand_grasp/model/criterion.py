@@ -21,6 +21,7 @@ import numpy as np
 
 from . import kernel
 from .geometry import FingerGeometry, layout, pack
+from .links import jacobian_at, links_from_points
 from .params import FingerParams
 from .reasons import Reason
 
@@ -67,12 +68,17 @@ def transmission_T(g: FingerGeometry, actuator_sign: float) -> np.ndarray:
     return T
 
 
-def _evaluate(p: FingerParams, q: np.ndarray, f10: np.ndarray) -> Criterion:
+def _evaluate(p: FingerParams, q: np.ndarray, f10: np.ndarray, k: np.ndarray | None = None) -> Criterion:
+    """q (N, 4), f10 (N,); k (N, 4): contact locations along the links, None for the parameters' k_i."""
     lay = layout(p)
     finite = np.all(np.isfinite(q), axis=-1)
+    if k is not None:
+        finite &= np.all(np.isfinite(k), axis=-1)
     q_safe = np.where(finite[..., None], q, 0.0)
-    _, ang, jt, reason = kernel.run(pack(p, lay), q_safe, full=False)
+    pts, ang, jt, reason = kernel.run(pack(p, lay), q_safe, full=k is not None)
     reason |= np.where(~finite, Reason.NOT_FINITE, 0).astype(np.uint16)
+    if k is not None:
+        jt[:, :, 1:] = jacobian_at(links_from_points(p, pts), np.where(finite[:, None], k, 0.0))
     f = np.zeros((len(q), 4))
     cond_J = np.zeros(len(q))
     kernel.criterion(jt, ang, np.ascontiguousarray(f10, dtype=float), lay.actuator_sign, COND_MAX, f, cond_J, reason)
@@ -113,26 +119,10 @@ def evaluate_at(p: FingerParams, q: np.ndarray, k: np.ndarray, f10: float | np.n
 
     With k = (k1, k2, k3, k4) of the parameters it equals :func:`evaluate`.
     """
-    from .links import jacobian_at, links_from_points
     q = np.atleast_2d(np.asarray(q, dtype=float))
     k = np.broadcast_to(np.asarray(k, dtype=float), q.shape)
     f10a = np.broadcast_to(np.asarray(p.f10 if f10 is None else f10, dtype=float), q.shape[:1])
-    lay = layout(p)
-    finite = np.all(np.isfinite(q), axis=-1) & np.all(np.isfinite(k), axis=-1)
-    q_safe = np.where(finite[:, None], q, 0.0)
-    pts, ang, jt, reason = kernel.run(pack(p, lay), q_safe, full=True)
-    reason |= np.where(~finite, Reason.NOT_FINITE, 0).astype(np.uint16)
-    jt[:, :, 1:] = jacobian_at(links_from_points(p, pts), np.where(finite[:, None], k, 0.0))
-    f = np.zeros((len(q), 4))
-    cond_J = np.zeros(len(q))
-    kernel.criterion(jt, ang, np.ascontiguousarray(f10a), lay.actuator_sign, COND_MAX, f, cond_J, reason)
-    J = jt[:, :, 1:]
-    T = np.zeros(J.shape)
-    T[:, 0, :] = -lay.actuator_sign * ang[:, 7, 1:]
-    T[:, 1, 1] = T[:, 2, 2] = T[:, 3, 3] = 1.0
-    valid = reason == 0
-    return Criterion(f=f, J=J, T=T, valid=valid, reason=reason, cond_J=cond_J,
-                     d0=np.where(valid, ang[:, 7, 0], np.nan))
+    return _evaluate(p, q, f10a, k)
 
 
 def f_printed_inverse(J: np.ndarray, T: np.ndarray, f10: float) -> np.ndarray:
