@@ -41,6 +41,7 @@ def monitor():
             Collector({'grasp_stability': GraspStability, '/diagnostics': DiagnosticArray}, domain_id=domain) as c:
         pub = c.publisher(JointState, 'joint_states')
         assert c.wait_for_subscribers(pub), proc.output()
+        assert c.wait_for_publishers('grasp_stability') and c.wait_for_publishers('/diagnostics'), proc.output()
         yield proc, c, pub
         assert proc.alive(), proc.output()
     assert proc.proc.returncode == 0, proc.output()

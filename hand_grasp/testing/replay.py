@@ -47,6 +47,9 @@ def replay(bag_dir: str | Path, *, nodes: list[tuple[str, dict]], inputs: list[s
             for t, pub in pubs.items():
                 if not c.wait_for_subscribers(pub, 1, startup_timeout):
                     raise RuntimeError(f'no subscriber for {t}: ' + ' | '.join(p.output()[-500:] for p in procs))
+            for t in outputs:
+                if not c.wait_for_publishers(t, 1, startup_timeout):
+                    raise RuntimeError(f'no publisher of {t}: ' + ' | '.join(p.output()[-500:] for p in procs))
             c.spin(0.5)
             for v in c.messages.values():
                 v.clear()

@@ -102,8 +102,10 @@ class Collector:
         self.node = rclpy.create_node(name, context=self.ctx)
         self.messages: dict[str, list] = {t: [] for t in topics}
         qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
-        for topic, mtype in topics.items():
-            self.node.create_subscription(mtype, topic, lambda m, t=topic: self.messages[t].append(m), qos, raw=raw)
+        self.subscriptions = {
+            topic: self.node.create_subscription(mtype, topic, lambda m, t=topic: self.messages[t].append(m), qos,
+                                                 raw=raw)
+            for topic, mtype in topics.items()}
         self.executor = SingleThreadedExecutor(context=self.ctx)
         self.executor.add_node(self.node)
 
@@ -120,6 +122,14 @@ class Collector:
         while time.monotonic() < end:
             self.executor.spin_once(timeout_sec=min(0.05, max(0.0, end - time.monotonic())))
 
+    def _drain(self, limit: int = 1000) -> None:
+        """Take every message already waiting (one spin_once handles one callback)."""
+        for _ in range(limit):
+            before = sum(len(v) for v in self.messages.values())
+            self.executor.spin_once(timeout_sec=0)
+            if sum(len(v) for v in self.messages.values()) == before:
+                return
+
     def wait(self, condition, timeout: float = 15.0) -> bool:
         """Spin until ``condition()`` holds or ``timeout`` s pass; returns whether it held."""
         import time
@@ -128,10 +138,17 @@ class Collector:
             if condition():
                 return True
             self.executor.spin_once(timeout_sec=0.05)
+            self._drain()
         return bool(condition())
 
     def wait_for_subscribers(self, pub, n: int = 1, timeout: float = 15.0) -> bool:
+        """Until ``pub`` is matched with n subscriptions (discovery can take a few seconds)."""
         return self.wait(lambda: pub.get_subscription_count() >= n, timeout)
+
+    def wait_for_publishers(self, topic: str, n: int = 1, timeout: float = 15.0) -> bool:
+        """Until the collector's subscription of ``topic`` is matched with n publishers."""
+        sub = self.subscriptions[topic]
+        return self.wait(lambda: sub.get_publisher_count() >= n, timeout)
 
     def close(self) -> None:
         import rclpy
