@@ -35,11 +35,19 @@ class Criterion:
 
     f: np.ndarray        # N, shape S + (4,): f1..f4 (NaN where not valid; see reason)
     J: np.ndarray        # m, shape S + (4, 4)
-    T: np.ndarray        # shape S + (4, 4) (row 0 in m/rad)
+    g: np.ndarray        # m/rad, shape S + (4,): row 0 of T, -s dd0/dq (the actuator's joint torques per N)
     valid: np.ndarray    # bool, shape S
     reason: np.ndarray   # uint16 Reason bit mask, shape S
     cond_J: np.ndarray   # 1-norm condition number of J, shape S
     d0: np.ndarray       # m, actuator length, shape S
+
+    @property
+    def T(self) -> np.ndarray:
+        """shape S + (4, 4): [[g], [0,1,0,0], [0,0,1,0], [0,0,0,1]] (built on demand)."""
+        T = np.zeros(self.g.shape[:-1] + (4, 4))
+        T[..., 0, :] = self.g
+        T[..., 1, 1] = T[..., 2, 2] = T[..., 3, 3] = 1.0
+        return T
 
     @property
     def stable(self) -> np.ndarray:
@@ -82,13 +90,9 @@ def _evaluate(p: FingerParams, q: np.ndarray, f10: np.ndarray, k: np.ndarray | N
     f = np.zeros((len(q), 4))
     cond_J = np.zeros(len(q))
     kernel.criterion(jt, ang, np.ascontiguousarray(f10, dtype=float), lay.actuator_sign, COND_MAX, f, cond_J, reason)
-    J = jt[:, :, 1:]
-    T = np.zeros(J.shape)
-    T[:, 0, :] = -lay.actuator_sign * ang[:, 7, 1:]
-    T[:, 1, 1] = T[:, 2, 2] = T[:, 3, 3] = 1.0
     valid = reason == 0
-    return Criterion(f=f, J=J, T=T, valid=valid, reason=reason, cond_J=cond_J,
-                     d0=np.where(valid, ang[:, 7, 0], np.nan))
+    return Criterion(f=f, J=jt[:, :, 1:], g=-lay.actuator_sign * ang[:, 7, 1:], valid=valid, reason=reason,
+                     cond_J=cond_J, d0=np.where(valid, ang[:, 7, 0], np.nan))
 
 
 def evaluate(p: FingerParams, q: np.ndarray, f10: float | np.ndarray | None = None) -> Criterion:
@@ -110,7 +114,12 @@ def evaluate(p: FingerParams, q: np.ndarray, f10: float | np.ndarray | None = No
     def cat(name: str, tail: tuple[int, ...]) -> np.ndarray:
         return np.concatenate([getattr(c, name) for c in parts]).reshape(shape + tail)
 
-    return Criterion(f=cat('f', (4,)), J=cat('J', (4, 4)), T=cat('T', (4, 4)), valid=cat('valid', ()),
+    if len(parts) == 1:          # one block: no copy
+        c = parts[0]
+        return Criterion(f=c.f.reshape(shape + (4,)), J=c.J.reshape(shape + (4, 4)), g=c.g.reshape(shape + (4,)),
+                         valid=c.valid.reshape(shape), reason=c.reason.reshape(shape), cond_J=c.cond_J.reshape(shape),
+                         d0=c.d0.reshape(shape))
+    return Criterion(f=cat('f', (4,)), J=cat('J', (4, 4)), g=cat('g', (4,)), valid=cat('valid', ()),
                      reason=cat('reason', ()), cond_J=cat('cond_J', ()), d0=cat('d0', ()))
 
 
