@@ -227,3 +227,37 @@ def test_bag_written_by_rosbags_plays_with_bag_player(tmp_path):
     assert p.returncode == 0, err
     assert [m.position[0] for m in c.messages['/joint_states']] == [float(i) for i in range(n)]
     assert f'played {n} messages' in out
+
+
+@pytest.fixture
+def tiny_disk(tmp_path):
+    """A 256 kB tmpfs (needs root, as on these machines and in CI); skipped where mounting is refused."""
+    d = tmp_path / 'tiny'
+    d.mkdir()
+    r = subprocess.run(['mount', '-t', 'tmpfs', '-o', 'size=256k', 'tmpfs', str(d)], capture_output=True, text=True)
+    if r.returncode != 0:
+        pytest.skip(f'cannot mount a small tmpfs here: {r.stderr.strip()}')
+    yield d
+    subprocess.run(['umount', '-l', str(d)], check=False)
+
+
+def test_full_disk_is_an_error_at_once_and_what_was_written_stays_readable(tiny_disk):
+    out = tiny_disk / 'bag'
+    env = ros_env(domain(7))
+    rec = subprocess.Popen([executable('bag_recorder'), '-o', str(out), '--topics', 'joint_states', 'contact_forces',
+                            '--flush-interval', '0.2'], env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                           text=True)
+    pub = subprocess.Popen([sys.executable, str(HERE / 'ros_load_publisher.py'), '1000', '20'], env=env,
+                           stdout=subprocess.PIPE, text=True)
+    try:
+        t0 = time.monotonic()
+        text = rec.communicate(timeout=60)[0]
+        elapsed = time.monotonic() - t0
+    finally:
+        pub.kill()
+        pub.wait()
+    assert rec.returncode == 1, text
+    assert 'No space left on device' in text and 'bag_0.mcap' in text, text
+    assert elapsed < 15                          # long before the publisher's 20 s are over
+    bag = open_bag(out, strict=False)
+    assert bag.problems and len(bag.messages()) > 100   # every chunk written before the disk filled
