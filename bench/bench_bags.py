@@ -39,7 +39,7 @@ def cpu_s(pid: int) -> float:
 def main() -> None:
     from hand_grasp.testing.ros import executable, isolated_domain_id, ros_env
     ap = argparse.ArgumentParser(description=__doc__)
-    ap.add_argument('--rates', type=float, nargs='+', default=[1000, 5000, 10000])
+    ap.add_argument('--rates', type=float, nargs='+', default=[1000, 5000, 10000, 20000])
     ap.add_argument('--seconds', type=float, default=10.0)
     a = ap.parse_args()
     tmp = Path(tempfile.mkdtemp())
@@ -54,6 +54,9 @@ def main() -> None:
         c0 = None
         line = ''
         while pub.poll() is None or not line:
+            if rec.poll() is not None:
+                pub.kill()
+                sys.exit(f'bag_recorder exited with {rec.returncode}:\n{rec.stdout.read()[-2000:]}')
             if c0 is None:
                 time.sleep(0.5)
                 c0, t0 = cpu_s(rec.pid), time.monotonic()

@@ -27,7 +27,10 @@ def main() -> None:
     qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
     pj = node.create_publisher(JointState, 'joint_states', qos)
     pc = node.create_publisher(ContactForces, 'contact_forces', qos)
+    deadline = time.monotonic() + 60.0
     while pj.get_subscription_count() < need or pc.get_subscription_count() < need:
+        if time.monotonic() > deadline:
+            sys.exit('load_publisher: no subscriber after 60 s')
         rclpy.spin_once(node, timeout_sec=0.05)
     time.sleep(0.5)
     js = JointState(name=[f'finger_{i}_theta{j}' for i in (1, 2, 3) for j in (1, 2, 6, 7)],

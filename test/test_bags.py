@@ -60,7 +60,7 @@ def decode_all(bag_dir: Path) -> int:
 
 @pytest.mark.parametrize('stop', [signal.SIGINT, signal.SIGTERM], ids=['SIGINT', 'SIGTERM'])
 def test_record_under_load_finalizes_on_signal_with_no_loss(tmp_path, stop):
-    out, text, (nj, nc, _, _), rc = record(tmp_path, 0 if stop == signal.SIGINT else 1, rate=500.0, stop=stop)
+    out, text, (nj, nc, _, _), rc = record(tmp_path, 0 if stop == signal.SIGINT else 1, rate=2000.0, stop=stop)
     assert rc == 0, text
     assert f'/joint_states: received {nj}, written {nj}, lost 0 (dropped in transport: 0)' in text, text
     assert f'/contact_forces: received {nc}, written {nc}, lost 0 (dropped in transport: 0)' in text, text
@@ -83,6 +83,12 @@ def test_record_under_load_finalizes_on_signal_with_no_loss(tmp_path, stop):
         assert schema.encoding == 'ros2msg' and b'MSG: hand_grasp_msgs/FingerContact' in schema.data
         assert all(c.message_encoding == 'cdr' for c in s.channels.values())
     assert 'serialized_metadata' in read_metadata_record(out / f'{out.name}_0.mcap')
+    # stamps as rosbag2 writes them: log time = reception, publish time = the publisher's source time
+    with open(out / f'{out.name}_0.mcap', 'rb') as fh:
+        stamps = [(m.log_time, m.publish_time) for _, _, m in make_reader(fh).iter_messages()]
+    now = time.time_ns()
+    assert all(now - 120e9 < pub <= log < now and log - pub < 1e9 for log, pub in stamps)
+    assert len({pub for _, pub in stamps}) > 0.9 * len(stamps)
     # interop: every message decodes with rosbags and with mcap-ros2-support
     assert decode_all(out) == nj + nc
     from mcap_ros2.reader import read_ros2_messages
@@ -116,6 +122,19 @@ def test_split_by_size(tmp_path):
     assert meta['relative_file_paths'][1] == f'{out.name}_1.mcap'
     assert sum(f['message_count'] for f in meta['files']) == nj + nc == meta['message_count']
     assert len(open_bag(out).messages()) == nj + nc
+    assert decode_all(out) == nj + nc
+
+
+def test_split_by_duration(tmp_path):
+    out, text, (nj, nc, _, _), rc = record(tmp_path, 8, rate=500.0, seconds=2.0, args=('--max-duration', '0.5'))
+    assert rc == 0, text
+    meta = yaml.safe_load((out / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
+    n = len(meta['files'])
+    assert n >= 4 and meta['relative_file_paths'] == [f'{out.name}_{i}.mcap' for i in range(n)]
+    assert all(f['duration']['nanoseconds'] <= 0.5e9 for f in meta['files'])
+    starts = [f['starting_time']['nanoseconds_since_epoch'] for f in meta['files']]
+    assert starts == sorted(starts) and starts[-1] - starts[0] >= 1.4e9
+    assert sum(f['message_count'] for f in meta['files']) == nj + nc == meta['message_count']
     assert decode_all(out) == nj + nc
 
 
@@ -261,3 +280,63 @@ def test_full_disk_is_an_error_at_once_and_what_was_written_stays_readable(tiny_
     assert elapsed < 15                          # long before the publisher's 20 s are over
     bag = open_bag(out, strict=False)
     assert bag.problems and len(bag.messages()) > 100   # every chunk written before the disk filled
+
+
+def _positions(c: Collector) -> list[int]:
+    return [int(m.position[0]) for m in c.messages['/joint_states']]
+
+
+def test_player_start_offset_skips_the_first_seconds(tmp_path):
+    bag = _small_bag(tmp_path)                     # 200 messages 5 ms apart, position i
+    dom = domain(9)
+    with Collector({'/joint_states': JointState}, domain_id=dom) as c:
+        p = subprocess.Popen([executable('bag_player'), str(bag), '--delay', '2.0', '--start-offset', '0.5'],
+                             env=ros_env(dom), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        out, err = p.communicate(timeout=30)
+        assert c.wait(lambda: c.count('/joint_states') >= 100, 10)
+        c.spin(0.3)
+    assert p.returncode == 0, err
+    assert _positions(c) == list(range(100, 200))
+    assert 'played 100 messages' in out
+
+
+def test_player_loops_until_interrupted(tmp_path):
+    bag = _small_bag(tmp_path)                     # 1 s of bag; at --rate 2, a pass every 0.5 s
+    dom = domain(10)
+    with Collector({'/joint_states': JointState}, domain_id=dom) as c:
+        p = subprocess.Popen([executable('bag_player'), str(bag), '--delay', '2.0', '--loop', '--rate', '2'],
+                             env=ros_env(dom), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        try:
+            assert c.wait(lambda: c.count('/joint_states') >= 500, 30), c.count('/joint_states')
+        finally:
+            p.send_signal(signal.SIGINT)
+            out, err = p.communicate(timeout=30)
+    assert p.returncode == 0, err
+    got = _positions(c)
+    assert got[:500] == (list(range(200)) * 3)[:500]
+    assert int(out.split('played ')[1].split()[0]) >= 500
+
+
+def test_recorder_use_sim_time_stamps_with_the_players_clock(tmp_path):
+    bag = _small_bag(tmp_path)                     # bag time 1.000 ... 1.995 s
+    out = tmp_path / 'sim'
+    dom = domain(11)
+    env = ros_env(dom)
+    rec = subprocess.Popen([executable('bag_recorder'), '-o', str(out), '--topics', 'joint_states', '--use-sim-time'],
+                           env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        r = subprocess.run([executable('bag_player'), str(bag), '--delay', '3.0', '--clock', '400'], env=env,
+                           capture_output=True, text=True, timeout=60)
+        assert r.returncode == 0, r.stderr
+        time.sleep(0.5)
+    finally:
+        rec.send_signal(signal.SIGINT)
+        text = rec.communicate(timeout=30)[0]
+    assert rec.returncode == 0, text
+    msgs = open_bag(out).messages()
+    assert len(msgs) == 200, text
+    t = [m.log_time for m in msgs]
+    # the bag's own time axis, not the wall clock: message i (bag time 1 s + 5 i ms) is stamped with
+    # the last /clock the recorder took before it (published every 2.5 ms, a little late or early)
+    err = [abs(x - (1_000_000_000 + 5_000_000 * i)) for i, x in enumerate(t)]
+    assert max(err) < 20_000_000, (t[:3], t[-3:])

@@ -8,13 +8,14 @@ dependencies), one channel per topic (message encoding ``cdr``, channel metadata
 rosbag2 metadata record (name ``rosbag2``, key ``serialized_metadata``).
 
 The writer closes a chunk at least every ``flush_interval`` seconds and writes it through to the
-file, so that after a crash the file reads back up to its last complete chunk;
-:func:`repair` rebuilds the summary, the indexes and ``metadata.yaml`` of such a file.
+file (fsync in a background thread, so a slow disk sync never stalls the recording), so that
+after a crash or a power cut the file reads back up to its last complete chunk; :func:`repair` rebuilds the summary, the indexes and ``metadata.yaml`` of such a file.
 """
 from __future__ import annotations
 
 import io
 import os
+import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -101,6 +102,50 @@ class _File:
     channels: dict[str, int] = field(default_factory=dict)
 
 
+class _Syncer:
+    """fsyncs one file descriptor at a time in a background thread; requests made while a sync runs
+    are merged into the next one. An fsync error is kept and raised by :meth:`check`."""
+
+    def __init__(self) -> None:
+        self._cv = threading.Condition()
+        self._fd: int | None = None
+        self._busy = self._stop = False
+        self.error: OSError | None = None
+        threading.Thread(target=self._run, name='bag-fsync', daemon=True).start()
+
+    def request(self, fd: int) -> None:
+        with self._cv:
+            self._fd = fd
+            self._cv.notify_all()
+
+    def wait(self) -> None:
+        """Until every requested sync is done."""
+        with self._cv:
+            while self._fd is not None or self._busy:
+                self._cv.wait()
+
+    def stop(self) -> None:
+        with self._cv:
+            self._stop = True
+            self._cv.notify_all()
+
+    def _run(self) -> None:
+        while True:
+            with self._cv:
+                while self._fd is None and not self._stop:
+                    self._cv.wait()
+                if self._fd is None:
+                    return
+                fd, self._fd, self._busy = self._fd, None, True
+            try:
+                os.fsync(fd)
+            except OSError as exc:
+                self.error = exc
+            with self._cv:
+                self._busy = False
+                self._cv.notify_all()
+
+
 class BagWriter:
     """Writes a rosbag2 MCAP bag directory; :meth:`close` finalizes it (summary + metadata.yaml)."""
 
@@ -125,6 +170,7 @@ class BagWriter:
         self._defs: dict[str, str] = {}
         self._file: _File | None = None
         self._last_flush = time.monotonic()
+        self._syncer = _Syncer()
         self.closed = False
         self._open_file()
 
@@ -168,8 +214,12 @@ class BagWriter:
         self.topics[name] = TopicInfo(name, msgtype, qos or [default_qos()])
 
     # -- messages ---------------------------------------------------------------------------------
-    def write(self, topic: str, data: bytes, log_time_ns: int) -> None:
-        """Append one serialized (CDR) message of a topic added with :meth:`add_topic`."""
+    def write(self, topic: str, data: bytes, log_time_ns: int, publish_time_ns: int | None = None) -> None:
+        """Append one serialized (CDR) message of a topic added with :meth:`add_topic`.
+
+        log_time_ns: reception time (ns since the epoch); publish_time_ns: the publisher's source
+        timestamp (default: log_time_ns), as rosbag2 on Jazzy writes them.
+        """
         if self.closed:
             raise BagError(f'{self.dir}: bag already closed')
         f = self._file
@@ -180,7 +230,8 @@ class BagWriter:
             f = self._file
         t = self.topics[topic]
         cid = self._channel(t)
-        self._io(f.writer.add_message, cid, int(log_time_ns), bytes(data), int(log_time_ns), t.count)
+        self._io(f.writer.add_message, cid, int(log_time_ns), bytes(data),
+                 int(log_time_ns if publish_time_ns is None else publish_time_ns), t.count)
         t.count += 1
         f.count += 1
         f.start = log_time_ns if f.start is None else min(f.start, log_time_ns)
@@ -195,9 +246,16 @@ class BagWriter:
             self._last_flush = now
 
     def flush(self) -> None:
+        """Close the chunk in progress, write it to the file and start its fsync."""
         f = self._file
+        self._check_sync()
         self._io(f.writer.flush)
-        self._io(os.fsync, f.fh.fileno())
+        self._syncer.request(f.fh.fileno())
+
+    def _check_sync(self) -> None:
+        exc = self._syncer.error
+        if exc is not None:
+            raise BagError(f'{self._file.path if self._file else self.dir}: fsync failed: {exc.strerror}')
 
     def _close_file(self) -> None:
         f = self._file
@@ -207,7 +265,11 @@ class BagWriter:
         meta = metadata_dict(self)
         self._io(f.writer.add_metadata, 'rosbag2',
                  {'serialized_metadata': yaml.safe_dump(meta['rosbag2_bagfile_information'], sort_keys=False)})
+        self._syncer.wait()           # no sync of this descriptor may still run when it is closed
+        self._check_sync()
         self._io(f.writer.finish)
+        self._io(f.fh.flush)
+        self._io(os.fsync, f.fh.fileno())
         self._io(f.fh.close)
         self._file = None
 
@@ -215,7 +277,10 @@ class BagWriter:
         """Finish the open file and write metadata.yaml; returns the metadata."""
         if self.closed:
             return metadata_dict(self)
-        self._close_file()
+        try:
+            self._close_file()
+        finally:
+            self._syncer.stop()
         self.closed = True
         meta = metadata_dict(self)
         write_metadata(self.dir, meta)

@@ -5,8 +5,9 @@
 
 Publishes the serialized messages as recorded (no deserialization), each topic with the QoS its
 publishers offered, at the recorded times scaled by 1/--rate; publishes /clock (rosgraph_msgs/Clock,
-the bag's time) at --clock Hz when asked; exits when done, or loops. A damaged bag is an error
-naming the file and the problem; --keep-going plays what can be read.
+the bag's time) at --clock Hz when asked, from the start of --delay on (so that sim-time nodes have
+the bag's start time before its first message); exits when done, or loops. A damaged bag is an
+error naming the file and the problem; --keep-going plays what can be read.
 """
 from __future__ import annotations
 
@@ -89,8 +90,17 @@ def main(argv: list[str] | None = None) -> int:
     clock_pub = node.create_publisher(Clock, '/clock', 10) if a.clock > 0 else None
     errors: list[float] = []
     count = 0
+    def publish_clock(bag_ns: int) -> None:
+        c = Clock()
+        c.clock.sec, c.clock.nanosec = divmod(bag_ns, 1_000_000_000)
+        clock_pub.publish(c)
+
     try:
-        time.sleep(a.delay)
+        end_delay = time.monotonic() + a.delay
+        while (now := time.monotonic()) < end_delay:     # sim-time subscribers get the start time first
+            if clock_pub is not None:
+                publish_clock(t0)
+            time.sleep(min(end_delay - now, 1.0 / a.clock if clock_pub else 1.0))
         while True:
             start = time.monotonic()
             next_clock = start
@@ -99,10 +109,7 @@ def main(argv: list[str] | None = None) -> int:
                 while True:
                     now = time.monotonic()
                     if clock_pub is not None and now >= next_clock:
-                        bag_ns = t0 + int((now - start) * a.rate * 1e9)
-                        c = Clock()
-                        c.clock.sec, c.clock.nanosec = divmod(bag_ns, 1_000_000_000)
-                        clock_pub.publish(c)
+                        publish_clock(t0 + int((now - start) * a.rate * 1e9))
                         next_clock += 1.0 / a.clock
                     if now >= due:
                         break

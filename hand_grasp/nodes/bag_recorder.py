@@ -1,7 +1,7 @@
 """bag_recorder: record topics to a rosbag2 MCAP bag (serialized messages, QoS matched to the publishers).
 
     bag_recorder -o DIR [--topics T ...] [--all] [--max-duration S] [--max-size BYTES]
-                 [--compression none|zstd|lz4] [--flush-interval S]
+                 [--compression none|zstd|lz4] [--flush-interval S] [--use-sim-time]
     bag_recorder --repair DIR
 
 Finalizes the bag on SIGINT and SIGTERM; closes and writes a chunk at least every --flush-interval
@@ -10,17 +10,25 @@ seconds, so that after SIGKILL the .mcap reads back up to its last complete chun
 messages received and written per topic, and any loss: messages received but not written, and,
 for a topic with a single publisher, the samples the transport dropped (gaps in the publication
 sequence numbers). Exits 1 on any loss or write error.
+
+Messages are stamped as rosbag2 on Jazzy stamps them: log time = reception time, publish time =
+the publisher's source timestamp (with --use-sim-time, log time = the latest /clock).
 """
 from __future__ import annotations
 
 import argparse
+import signal
 import sys
 import time
+from dataclasses import dataclass
 
 from hand_grasp.bag.format import BagError, BagWriter, repair
 from hand_grasp.bag.msgtypes import message_class
 
 DEFAULT_TOPICS = ['actuator_force', 'joint_states', 'contact_forces', 'grasp_stability', '/diagnostics']
+QUEUE_DEPTH = 5000          # per subscription: 0.5 s of joint_states at 10 kHz while a chunk is written
+DISCOVERY_PERIOD = 0.1      # s between graph scans for new topics
+WAIT_TIMEOUT_NS = 50_000_000
 
 
 def qos_dict(profile) -> dict:
@@ -45,13 +53,163 @@ def parse(argv: list[str]) -> argparse.Namespace:
     ap.add_argument('--max-size', type=int, default=0, help='bytes per file before splitting (0: none)')
     ap.add_argument('--compression', choices=('none', 'zstd', 'lz4'), default='none', help='chunk compression')
     ap.add_argument('--flush-interval', type=float, default=1.0, help='s between chunk write-throughs (> 0)')
+    ap.add_argument('--use-sim-time', action='store_true', help='stamp messages with the latest /clock')
     ap.add_argument('--repair', metavar='DIR', help='repair a bag left by a crash and exit')
     a = ap.parse_args(argv)
     if not a.repair and not a.output:
         ap.error('-o DIR is required (or --repair DIR)')
     if a.flush_interval <= 0:
         ap.error('--flush-interval must be > 0 s')
+    if a.max_duration < 0 or a.max_size < 0:
+        ap.error('--max-duration and --max-size must be >= 0')
     return a
+
+
+@dataclass
+class _Topic:
+    name: str
+    sub: object                 # rclpy Subscription (raw)
+    received: int = 0
+    written: int = 0
+    gaps: int = 0               # samples the transport dropped (publication sequence gaps)
+    last_seq: int = -1
+    single: bool = True         # a single publisher: its sequence numbers reveal drops
+
+    @property
+    def lost(self) -> int:
+        return self.received - self.written + self.gaps
+
+
+class Recorder:
+    """Takes serialized messages straight from the subscriptions' queues in one wait-set loop.
+
+    No executor: rclpy's per-callback dispatch costs about 65 us a message, which caps a Python
+    recorder near 11,000 messages/s; taking every waiting message of a ready subscription in a
+    loop costs a few microseconds each.
+    """
+
+    def __init__(self, node, writer: BagWriter, wanted: list[str] | None, use_sim_time: bool = False) -> None:
+        from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
+        self._rclpy = _rclpy
+        self._wake = _rclpy.GuardCondition(node.context.handle)    # a wait set must not be empty
+        self.node, self.writer, self.wanted = node, writer, wanted
+        self.topics: dict[str, _Topic] = {}
+        self.skipped: set[str] = set()
+        self.failure: str = ''
+        self.stopping = False       # set by the SIGINT/SIGTERM handler; the loop ends within one wait
+        self._ws = None
+        self._clock_ns = 0
+        self._clock_sub = None
+        if use_sim_time:
+            from rosgraph_msgs.msg import Clock
+            from rclpy.qos import QoSProfile, ReliabilityPolicy
+            self._clock_sub = node.create_subscription(
+                Clock, '/clock', lambda _m: None, QoSProfile(depth=100, reliability=ReliabilityPolicy.BEST_EFFORT))
+
+    # -- topics -----------------------------------------------------------------------------------
+    def discover(self) -> None:
+        from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+        node = self.node
+        for topic, types in node.get_topic_names_and_types():
+            if topic in self.topics or topic in self.skipped or (self.wanted is not None and topic not in self.wanted):
+                continue
+            if len(types) != 1:
+                continue
+            infos = node.get_publishers_info_by_topic(topic)
+            if not infos:
+                continue
+            rel = all(i.qos_profile.reliability == ReliabilityPolicy.RELIABLE for i in infos)
+            tl = all(i.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL for i in infos)
+            qos = QoSProfile(depth=QUEUE_DEPTH,
+                             reliability=ReliabilityPolicy.RELIABLE if rel else ReliabilityPolicy.BEST_EFFORT,
+                             durability=DurabilityPolicy.TRANSIENT_LOCAL if tl else DurabilityPolicy.VOLATILE)
+            try:
+                self.writer.add_topic(topic, types[0], [qos_dict(i.qos_profile) for i in infos])
+                mtype = message_class(types[0])
+            except (BagError, ImportError, AttributeError) as exc:
+                node.get_logger().warn(f'not recording {topic}: {exc}')
+                self.skipped.add(topic)
+                continue
+            sub = node.create_subscription(mtype, topic, lambda _d: None, qos, raw=True)
+            self.topics[topic] = _Topic(topic, sub, single=len(infos) == 1)
+            self._ws = None
+            node.get_logger().info(f'recording {topic} ({types[0]}, {"reliable" if rel else "best effort"})')
+        for t in self.topics.values():   # sequence numbers are per publisher: only trust a single one
+            if t.single and node.count_publishers(t.name) > 1:
+                t.single = False
+
+    # -- loop -------------------------------------------------------------------------------------
+    def _wait_set(self):
+        subs = [t.sub for t in self.topics.values()] + ([self._clock_sub] if self._clock_sub else [])
+        ws = self._rclpy.WaitSet(len(subs), 1, 0, 0, 0, 0, self.node.context.handle)
+        return ws, [s.handle for s in subs]
+
+    def spin(self) -> None:
+        """Record until the context shuts down (SIGINT, SIGTERM) or a write fails."""
+        ctx = self.node.context
+        next_discovery = 0.0
+        while ctx.ok() and not self.failure and not self.stopping:
+            now = time.monotonic()
+            if now >= next_discovery:
+                self.discover()
+                next_discovery = now + DISCOVERY_PERIOD
+            self._flush(now)
+            if self._ws is None:
+                self._ws = self._wait_set()
+            ws, handles = self._ws
+            ws.clear_entities()
+            for h in handles:
+                ws.add_subscription(h)
+            ws.add_guard_condition(self._wake)
+            ws.wait(WAIT_TIMEOUT_NS)
+            if self._clock_sub is not None:
+                self._take_clock()
+            for t in self.topics.values():
+                self._drain(t)
+
+    def _take_clock(self) -> None:
+        while (r := self._clock_sub.handle.take_message(self._clock_sub.msg_type, False)) is not None:
+            c = r[0].clock
+            self._clock_ns = c.sec * 1_000_000_000 + c.nanosec
+
+    def _drain(self, t: _Topic, limit: int = 2000) -> None:
+        take, cls, write = t.sub.handle.take_message, t.sub.msg_type, self.writer.write
+        sim = self._clock_sub is not None
+        for _ in range(limit):
+            r = take(cls, True)
+            if r is None:
+                return
+            data, info = r
+            t.received += 1
+            seq = info['publication_sequence_number']
+            if t.single and t.last_seq >= 0 and seq > t.last_seq + 1:
+                t.gaps += seq - t.last_seq - 1
+            t.last_seq = seq
+            if self.failure:
+                continue
+            recv = self._clock_ns if sim else (info['received_timestamp'] or time.time_ns())
+            try:
+                write(t.name, data, recv, info['source_timestamp'])
+                t.written += 1
+            except BagError as exc:
+                self._fail(exc)
+
+    def _flush(self, now: float) -> None:
+        if self.failure:
+            return
+        try:
+            self.writer.maybe_flush(now)
+        except BagError as exc:
+            self._fail(exc)
+
+    def _fail(self, exc: Exception) -> None:
+        self.failure = str(exc)
+        self.node.get_logger().error(f'recording stopped: {exc}')
+
+    def drain_all(self) -> None:
+        """Take what is still queued (after the stop was asked), so nothing received is left unwritten."""
+        for t in self.topics.values():
+            self._drain(t, limit=1 << 30)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -75,85 +233,26 @@ def main(argv: list[str] | None = None) -> int:
         return 1
 
     import rclpy
-    from rclpy.executors import ExternalShutdownException
-    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+    from rclpy.signals import SignalHandlerOptions
 
-    rclpy.init(args=argv[ros_at:] and ['bag_recorder', *argv[ros_at:]])
-    node = rclpy.create_node('bag_recorder')
+    # Our own handlers only set a flag: an exception raised between taking a message and writing it
+    # would lose that message.
+    rclpy.init(args=argv[ros_at:] and ['bag_recorder', *argv[ros_at:]],
+               signal_handler_options=SignalHandlerOptions.NO)
+    node = rclpy.create_node('bag_recorder', start_parameter_services=False)
     wanted = None if a.all else [n if n.startswith('/') else '/' + n for n in (a.topics or DEFAULT_TOPICS)]
-    received: dict[str, int] = {}
-    written: dict[str, int] = {}
-    gaps: dict[str, int] = {}           # samples the transport dropped (publication sequence gaps)
-    last_seq: dict[str, int] = {}
-    single: dict[str, bool] = {}        # a single publisher: its sequence numbers reveal drops
-    subs = {}
-    failure: list[str] = []
+    rec = Recorder(node, writer, wanted, use_sim_time=a.use_sim_time)
 
-    def on_message(topic: str, data: bytes, info: dict) -> None:
-        received[topic] += 1
-        seq = info.get('publication_sequence_number')
-        if seq is not None and single[topic]:
-            prev = last_seq.get(topic)
-            if prev is not None and seq > prev + 1:
-                gaps[topic] += seq - prev - 1
-            last_seq[topic] = seq
-        if failure:
-            return
-        try:
-            writer.write(topic, data, node.get_clock().now().nanoseconds)
-            written[topic] += 1
-        except BagError as exc:
-            failure.append(str(exc))
-            node.get_logger().error(f'recording stopped: {exc}')
-            rclpy.try_shutdown()
-
-    def discover() -> None:
-        for topic, types in node.get_topic_names_and_types():
-            if topic in subs or (wanted is not None and topic not in wanted) or len(types) != 1:
-                continue
-            infos = node.get_publishers_info_by_topic(topic)
-            if not infos:
-                continue
-            rel = all(i.qos_profile.reliability == ReliabilityPolicy.RELIABLE for i in infos)
-            tl = all(i.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL for i in infos)
-            qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE if rel else ReliabilityPolicy.BEST_EFFORT,
-                             durability=DurabilityPolicy.TRANSIENT_LOCAL if tl else DurabilityPolicy.VOLATILE)
-            try:
-                writer.add_topic(topic, types[0], [qos_dict(i.qos_profile) for i in infos])
-                mtype = message_class(types[0])
-            except (BagError, ImportError, AttributeError) as exc:
-                node.get_logger().warn(f'not recording {topic}: {exc}', once=True)
-                subs[topic] = None
-                continue
-            received[topic] = written[topic] = gaps[topic] = 0
-            single[topic] = len(infos) == 1
-            subs[topic] = node.create_subscription(mtype, topic, lambda d, i, t=topic: on_message(t, d, i), qos,
-                                                   raw=True)
-            node.get_logger().info(f'recording {topic} ({types[0]}, {"reliable" if rel else "best effort"})')
-
-    def flush() -> None:
-        for topic in list(single):          # sequence numbers are per publisher: only trust a single one
-            if single[topic] and node.count_publishers(topic) != 1:
-                single[topic] = False
-        if failure:
-            return
-        try:
-            writer.maybe_flush()
-        except BagError as exc:
-            failure.append(str(exc))
-            node.get_logger().error(f'recording stopped: {exc}')
-            rclpy.try_shutdown()
-
-    node.create_timer(0.1, discover)
-    node.create_timer(min(a.flush_interval, 0.25), flush)
-    discover()
+    def stop(_signum, _frame) -> None:
+        rec.stopping = True
+    signal.signal(signal.SIGINT, stop)
+    signal.signal(signal.SIGTERM, stop)
     started = time.monotonic()
     try:
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
+        rec.spin()
     finally:
-        rc = 0
+        rec.drain_all()
+        failure = [rec.failure] if rec.failure else []
         try:
             meta = writer.close()
         except BagError as exc:
@@ -161,21 +260,21 @@ def main(argv: list[str] | None = None) -> int:
             meta = None
         node.destroy_node()
         rclpy.try_shutdown()
-    lost = {t: received[t] - written[t] + gaps[t] for t in received}
-    for t in sorted(received):
-        print(f'{t}: received {received[t]}, written {written[t]}, lost {lost[t]} '
-              f'(dropped in transport: {gaps[t] if single[t] else "unknown, several publishers"})')
+    for t in sorted(rec.topics.values(), key=lambda t: t.name):
+        print(f'{t.name}: received {t.received}, written {t.written}, lost {t.lost} '
+              f'(dropped in transport: {t.gaps if t.single else "unknown, several publishers"})')
     if meta is not None:
         info = meta['rosbag2_bagfile_information']
         print(f'wrote {a.output}: {info["message_count"]} messages, {len(info["files"])} file(s), '
               f'{time.monotonic() - started:.1f} s')
     if failure:
         print(f'bag_recorder: error: {failure[0]}', file=sys.stderr)
-        rc = 1
-    elif any(lost.values()):
-        print(f'bag_recorder: lost {sum(lost.values())} messages', file=sys.stderr)
-        rc = 1
-    return rc
+        return 1
+    lost = sum(t.lost for t in rec.topics.values())
+    if lost:
+        print(f'bag_recorder: lost {lost} messages', file=sys.stderr)
+        return 1
+    return 0
 
 
 if __name__ == '__main__':
