@@ -4,7 +4,7 @@ Recorder: a publisher process sends joint_states (and contact_forces at half the
 increasing rates for --seconds each; prints messages/s and MB/s written, the loss counted by the
 recorder, its CPU share and peak memory (VmHWM). Target (issue 6): >= 10,000 joint_states/s for
 60 s with none lost (run with --seconds 60). Player: timing error of the publications against the
-recorded timestamps (median, p99), from the player's own report.
+recorded timestamps (median, p99), from the player's own report, for the bag of each rate.
 """
 from __future__ import annotations
 
@@ -43,7 +43,7 @@ def main() -> None:
     ap.add_argument('--seconds', type=float, default=10.0)
     a = ap.parse_args()
     tmp = Path(tempfile.mkdtemp())
-    last_bag = None
+    bags = []
     for k, rate in enumerate(a.rates):
         env = ros_env(isolated_domain_id(40 + k))
         out = tmp / f'r{k}'
@@ -78,12 +78,13 @@ def main() -> None:
               f'{meta["message_count"]} ({meta["message_count"] / secs:,.0f} msg/s, {size / secs / 1e6:.2f} MB/s); '
               f'{"; ".join(x.split(": ", 1)[1].split(", ")[-1] + " (" + x.split(":")[0] + ")" for x in lost)}; '
               f'recorder CPU {100 * cpu:.0f} %, peak memory {hwm / 1024:.0f} MiB')
-        last_bag = out
-    env = ros_env(isolated_domain_id(60))
-    r = subprocess.run([executable('bag_player'), str(last_bag), '--delay', '0.5'], env=env, capture_output=True,
-                       text=True, timeout=600)
-    print('player:', r.stdout.strip().splitlines()[-1] if r.stdout.strip() else r.stderr.strip()[-300:])
-
+        bags.append((rate, out))
+    for k, (rate, bag) in enumerate(bags):
+        env = ros_env(isolated_domain_id(60 + k))
+        r = subprocess.run([executable('bag_player'), str(bag), '--delay', '0.5'], env=env, capture_output=True,
+                           text=True, timeout=600)
+        print(f'player, bag of rate {rate:6.0f}:',
+              r.stdout.strip().splitlines()[-1] if r.stdout.strip() else r.stderr.strip()[-300:])
 
 if __name__ == '__main__':
     main()
