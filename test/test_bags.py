@@ -264,7 +264,7 @@ def test_full_disk_is_an_error_at_once_and_what_was_written_stays_readable(tiny_
     out = tiny_disk / 'bag'
     env = ros_env(domain(7))
     rec = subprocess.Popen([executable('bag_recorder'), '-o', str(out), '--topics', 'joint_states', 'contact_forces',
-                            '--flush-interval', '0.2'], env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                            '--flush-interval', '0.05'], env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                            text=True)
     pub = subprocess.Popen([sys.executable, str(HERE / 'ros_load_publisher.py'), '1000', '20'], env=env,
                            stdout=subprocess.PIPE, text=True)
@@ -279,7 +279,9 @@ def test_full_disk_is_an_error_at_once_and_what_was_written_stays_readable(tiny_
     assert 'No space left on device' in text and 'bag_0.mcap' in text, text
     assert elapsed < 15                          # long before the publisher's 20 s are over
     bag = open_bag(out, strict=False)
-    assert bag.problems and len(bag.messages()) > 100   # every chunk written before the disk filled
+    # every chunk written before the disk filled: with a chunk every 0.05 s (about 50 kB at this load),
+    # what reads back is the disk's 256 kB less the chunk that did not fit and the file's overhead
+    assert bag.problems and sum(len(m.data) for m in bag.messages()) > 128_000
 
 
 def _positions(c: Collector) -> list[int]:

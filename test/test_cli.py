@@ -60,3 +60,26 @@ def test_design_sweep_unknown_parameter():
     import pytest
     with pytest.raises(SystemExit, match='unknown parameter'):
         design_sweep.main(['--sweep', 'zz', '0', '1', '2'])
+
+
+def test_demo_writes_its_files_and_records_the_ros_session_to_a_bag(tmp_path):
+    """The README's main job end to end: maps, sweep, core simulation, then the nodes over DDS into a bag."""
+    import subprocess
+    import sys
+
+    from rclpy.serialization import deserialize_message
+
+    from hand_grasp.bag.format import open_bag
+    from hand_grasp_msgs.msg import GraspStability
+    r = subprocess.run([sys.executable, '-m', 'hand_grasp.cli.demo', '--out', str(tmp_path)], capture_output=True,
+                       text=True, timeout=300)
+    assert r.returncode == 0, r.stderr[-3000:]
+    for name in ('map_hand', 'map_hand_stable', 'design_sweep'):
+        assert (tmp_path / f'{name}.csv').stat().st_size > 0 and (tmp_path / f'{name}.png').stat().st_size > 0
+    assert 'lost 0' in r.stdout and 'lost 1' not in r.stdout
+    bag = open_bag(tmp_path / 'demo_bag')
+    assert set(bag.topics) == {'/actuator_force', '/joint_states', '/contact_forces', '/grasp_stability',
+                               '/diagnostics'}
+    verdicts = [deserialize_message(m.data, GraspStability) for m in bag.messages(['/grasp_stability'])]
+    assert len(verdicts) > 100 and all(len(v.fingers) == 3 for v in verdicts)
+    assert f'{len(verdicts)} grasp_stability verdicts recorded' in r.stdout

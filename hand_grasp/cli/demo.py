@@ -3,7 +3,9 @@
 Writes under --out (default ./out): stability maps (CSV + PNG) of config/hand.yaml (the paper's
 Table, at home theta1, theta7) and of config/hand_stable.yaml (distal closed by 0.8 rad, where its
 stable region crosses the map), a design sweep around the Table, and the simulated hand closing on
-a cylinder and on a sphere judged by the monitor's logic; prints the figures.
+a cylinder and on a sphere judged by the monitor's logic; then (unless --no-ros) the same over
+ROS 2: the hand_sim and stability_monitor nodes on an isolated domain, recorded by bag_recorder to
+out/demo_bag (play it again with `bag_player out/demo_bag`); prints the figures.
 """
 from __future__ import annotations
 
@@ -42,9 +44,55 @@ def simulate(params, wp_type: str, f10: float = 2.0, seconds: float = 2.5, dt: f
     print(f'monitor: grasp {"stable" if res.stable else "NOT stable"}, mode {res.grasp_mode}; {res.message}')
 
 
+def ros_session(params_file: Path, bag: Path, f10: float = 2.0, seconds: float = 2.5) -> None:
+    """hand_sim + stability_monitor as ROS 2 processes, an actuator_force command, all recorded to a bag."""
+    import shutil
+    import signal
+    import subprocess
+
+    from rclpy.serialization import deserialize_message
+    from std_msgs.msg import Float64MultiArray
+
+    from hand_grasp.bag.format import open_bag
+    from hand_grasp_msgs.msg import FingerStability, GraspStability
+    from hand_grasp.testing.ros import Collector, NodeProcess, executable, isolated_domain_id, ros_env
+
+    shutil.rmtree(bag, ignore_errors=True)
+    domain = isolated_domain_id(77)
+    params = {'workpiece.type': 'cylinder'}
+    with NodeProcess('hand_sim', domain_id=domain, params_file=str(params_file), params=params), \
+            NodeProcess('stability_monitor', domain_id=domain, params_file=str(params_file)):
+        rec = subprocess.Popen([executable('bag_recorder'), '-o', str(bag)], env=ros_env(domain),
+                               stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        try:
+            with Collector({'/grasp_stability': GraspStability}, domain_id=domain, name='demo_commander',
+                           raw=True) as c:
+                pub = c.publisher(Float64MultiArray, 'actuator_force')
+                if not (c.wait_for_subscribers(pub, 2, timeout=20) and c.wait_for_publishers('/grasp_stability')):
+                    raise RuntimeError('hand_sim, stability_monitor or bag_recorder did not come up')
+                c.spin(1.0)                      # the recorder subscribes to what it discovered
+                for _ in range(int(seconds / 0.1)):
+                    pub.publish(Float64MultiArray(data=[f10]))
+                    c.spin(0.1)
+                c.spin(0.5)
+        finally:
+            rec.send_signal(signal.SIGINT)
+            text = rec.communicate(timeout=30)[0]
+    print('\n'.join(ln for ln in text.splitlines() if ': received' in ln or ln.startswith('wrote')))
+    b = open_bag(bag)
+    verdicts = [deserialize_message(m.data, GraspStability) for m in b.messages(['/grasp_stability'])]
+    if verdicts:
+        last = verdicts[-1]
+        names = {getattr(FingerStability, n): n for n in ('OK', 'EJECTION_RISK', 'SINGULAR', 'UNDEFINED', 'NO_DATA')}
+        worst = ', '.join(f'finger {x.finger} {names.get(x.status, x.status)} (margin {x.margin:+.4f} N)' for x in last.fingers)
+        print(f'{len(verdicts)} grasp_stability verdicts recorded, {sum(v.stable for v in verdicts)} stable; '
+              f'last: {"stable" if last.stable else "NOT stable"}, mode {last.grasp_mode}; {worst}')
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog='demo', description=__doc__)
     ap.add_argument('--out', type=Path, default=Path('out'), help='output folder (created)')
+    ap.add_argument('--no-ros', action='store_true', help='skip the ROS 2 part (nodes, bag)')
     a = ap.parse_args(argv)
     a.out.mkdir(parents=True, exist_ok=True)
     cfg = default_params_path().parent
@@ -60,6 +108,10 @@ def main(argv: list[str] | None = None) -> int:
     design_sweep.main(['--params', str(cfg / 'hand.yaml'), '--sweep', 'delta7', '0.5', '2.0', '7',
                        '--sweep', 'c2', '0.008', '0.024', '5', '--csv', str(a.out / 'design_sweep.csv'),
                        '--png', str(a.out / 'design_sweep.png'), '--quiet'])
+    if not a.no_ros:
+        print(f'== ROS 2: hand_sim + stability_monitor closing on the cylinder (hand_stable.yaml, f10 = 2 N), '
+              f'recorded to {a.out / "demo_bag"} ==')
+        ros_session(cfg / 'hand_stable.yaml', a.out / 'demo_bag')
     return 0
 
 
