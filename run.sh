@@ -128,7 +128,7 @@ case "$cmd" in
   test)
     setup
     cd "$ROOT"
-    exec python -m pytest test "$@" ;;
+    exec python -m pytest "$@" ;;          # testpaths = test (setup.cfg) when no path is given
   demo)
     setup
     cd "$ROOT"

@@ -58,6 +58,15 @@ def decode_all(bag_dir: Path) -> int:
     return n
 
 
+def type_hash(pkg: str, name: str) -> str:
+    """RIHS01 hash of a message type, from the type description rosidl installed with it."""
+    import json
+
+    from ament_index_python.packages import get_package_share_directory
+    d = json.loads((Path(get_package_share_directory(pkg)) / 'msg' / f'{name}.json').read_text())
+    return next(h['hash_string'] for h in d['type_hashes'] if h['type_name'] == f'{pkg}/msg/{name}')
+
+
 @pytest.mark.parametrize('stop', [signal.SIGINT, signal.SIGTERM], ids=['SIGINT', 'SIGTERM'])
 def test_record_under_load_finalizes_on_signal_with_no_loss(tmp_path, stop):
     out, text, (nj, nc, _, _), rc = record(tmp_path, 0 if stop == signal.SIGINT else 1, rate=2000.0, stop=stop)
@@ -72,6 +81,9 @@ def test_record_under_load_finalizes_on_signal_with_no_loss(tmp_path, stop):
     assert topics['/joint_states']['topic_metadata']['serialization_format'] == 'cdr'
     assert topics['/joint_states']['topic_metadata']['offered_qos_profiles'][0]['reliability'] == 'reliable'
     assert meta['relative_file_paths'] == [f'{out.name}_0.mcap'] and meta['duration']['nanoseconds'] > 0
+    for topic, pkg, name in (('/joint_states', 'sensor_msgs', 'JointState'),
+                             ('/contact_forces', 'hand_grasp_msgs', 'ContactForces')):
+        assert topics[topic]['topic_metadata']['type_description_hash'] == type_hash(pkg, name)
     # the MCAP file: ros2 profile, ros2msg schemas with dependencies, cdr, summary, embedded metadata
     from mcap.reader import make_reader
     with open(out / f'{out.name}_0.mcap', 'rb') as fh:
@@ -138,12 +150,26 @@ def test_split_by_duration(tmp_path):
     assert decode_all(out) == nj + nc
 
 
-def _small_bag(tmp_path: Path, name='b', n=200) -> Path:
+@pytest.mark.parametrize('compression', ['zstd', 'lz4'])
+def test_chunk_compression_is_inside_the_storage(tmp_path, compression):
+    # rosbag2's compression_format/mode mean its own per-message or per-file compression: a bag with
+    # compressed MCAP chunks declares neither, or ros2 bag play would decompress the CDR again
+    bag = _small_bag(tmp_path, compression=compression)
+    meta = yaml.safe_load((bag / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
+    assert meta['compression_format'] == '' and meta['compression_mode'] == ''
+    from mcap.reader import make_reader
+    with open(bag / 'b_0.mcap', 'rb') as fh:
+        s = make_reader(fh).get_summary()
+    assert s.chunk_indexes and {c.compression for c in s.chunk_indexes} == {compression}
+    assert decode_all(bag) == 200 and len(open_bag(bag).messages()) == 200
+
+
+def _small_bag(tmp_path: Path, name='b', n=200, compression='none') -> Path:
     from rosbags.typesys import Stores, get_typestore
     ts = get_typestore(Stores.ROS2_JAZZY)
     JS, H, T = (ts.types[x] for x in ('sensor_msgs/msg/JointState', 'std_msgs/msg/Header', 'builtin_interfaces/msg/Time'))
     import numpy as np
-    w = BagWriter(tmp_path / name, chunk_size=2000)
+    w = BagWriter(tmp_path / name, chunk_size=2000, compression=compression)
     w.add_topic('/joint_states', 'sensor_msgs/msg/JointState')
     for i in range(n):
         msg = JS(header=H(stamp=T(sec=i, nanosec=0), frame_id='hand'), name=['a'], position=np.array([float(i)]),

@@ -42,6 +42,7 @@ class TypeRegistry:
     def __init__(self, extra_msg_dirs: Iterable[Path] = ()) -> None:
         from rosbags.typesys import Stores, get_types_from_msg, get_typestore
         self.store = get_typestore(Stores.ROS2_JAZZY)
+        self._hashes: dict[str, str] = {}
         types = {}
         for d in [*extra_msg_dirs, *_own_msg_dirs()]:
             for f in sorted(Path(d).glob('*.msg')):
@@ -59,6 +60,23 @@ class TypeRegistry:
 
     def known(self, msgtype: str) -> bool:
         return msgtype in self.store.fielddefs
+
+    def type_hash(self, msgtype: str) -> str:
+        """The RIHS01 type hash of ``msgtype`` from the type description rosidl installed with it
+        (``share/PKG/msg/NAME.json``); '' when the package is not installed."""
+        if msgtype not in self._hashes:
+            self._hashes[msgtype] = ''
+            try:
+                import json
+
+                from ament_index_python.packages import get_package_share_directory
+                pkg, kind, name = msgtype.split('/')
+                desc = json.loads((Path(get_package_share_directory(pkg)) / kind / f'{name}.json').read_text())
+                self._hashes[msgtype] = next(h['hash_string'] for h in desc['type_hashes']
+                                             if h['type_name'] == msgtype)
+            except Exception:  # noqa: BLE001 - not installed, or no type description: no hash
+                pass
+        return self._hashes[msgtype]
 
 
 def _own_msg_dirs() -> list[Path]:
@@ -87,6 +105,7 @@ class TopicInfo:
     name: str
     msgtype: str
     qos: list[dict] = field(default_factory=lambda: [default_qos()])
+    type_hash: str = ''          # 'RIHS01_<hex>' as the publishers announced it ('' when unknown)
     count: int = 0
     channel_id: int = -1
 
@@ -204,14 +223,18 @@ class BagWriter:
                 self._schemas[topic.msgtype] = f.writer.register_schema(topic.msgtype, 'ros2msg', text.encode())
             qos = yaml.safe_dump(topic.qos, default_flow_style=False, sort_keys=False).strip()
             f.channels[topic.name] = f.writer.register_channel(topic.name, 'cdr', self._schemas[topic.msgtype],
-                                                               {'offered_qos_profiles': qos})
+                                                               {'offered_qos_profiles': qos,
+                                                                'topic_type_hash': topic.type_hash})
         return f.channels[topic.name]
 
-    def add_topic(self, name: str, msgtype: str, qos: list[dict] | None = None) -> None:
+    def add_topic(self, name: str, msgtype: str, qos: list[dict] | None = None, type_hash: str = '') -> None:
+        """Declare a topic: its type, the QoS profiles its publishers offered, its type hash (RIHS01_...;
+        default: the installed type's)."""
         if name in self.topics:
             return
         self.registry.definition(msgtype)          # unknown types fail here, before any message
-        self.topics[name] = TopicInfo(name, msgtype, qos or [default_qos()])
+        self.topics[name] = TopicInfo(name, msgtype, qos or [default_qos()],
+                                      type_hash or self.registry.type_hash(msgtype))
 
     # -- messages ---------------------------------------------------------------------------------
     def write(self, topic: str, data: bytes, log_time_ns: int, publish_time_ns: int | None = None) -> None:
@@ -295,10 +318,10 @@ def metadata_dict(bag: 'BagWriter') -> dict:
         starts.append(bag._file.start)
         ends.append(bag._file.end)
     start = min(starts) if starts else 0
-    return _metadata(bag.topics.values(), bag.files, bag.compression, start, (max(ends) - start) if ends else 0)
+    return _metadata(bag.topics.values(), bag.files, start, (max(ends) - start) if ends else 0)
 
 
-def _metadata(topics: Iterable[TopicInfo], files: list[dict], compression: str, start: int, duration: int) -> dict:
+def _metadata(topics: Iterable[TopicInfo], files: list[dict], start: int, duration: int) -> dict:
     topics = list(topics)
     return {'rosbag2_bagfile_information': {
         'version': 9,
@@ -308,10 +331,12 @@ def _metadata(topics: Iterable[TopicInfo], files: list[dict], compression: str, 
         'message_count': sum(t.count for t in topics),
         'topics_with_message_count': [
             {'topic_metadata': {'name': t.name, 'type': t.msgtype, 'serialization_format': 'cdr',
-                                'offered_qos_profiles': t.qos, 'type_description_hash': ''},
+                                'offered_qos_profiles': t.qos, 'type_description_hash': t.type_hash},
              'message_count': t.count} for t in topics],
-        'compression_format': '' if compression == 'none' else compression,
-        'compression_mode': '' if compression == 'none' else 'message',
+        # MCAP compresses its chunks inside the storage (as rosbag2's zstd storage presets do); these two
+        # name rosbag2's own per-message or per-file compression, which ros2 bag play would undo again.
+        'compression_format': '',
+        'compression_mode': '',
         'relative_file_paths': [f['path'] for f in files],
         'files': files,
         'custom_data': None,
@@ -495,7 +520,8 @@ def repair(directory: str | Path) -> dict:
             for k, c in scan.channels.items():
                 schema = scan.schemas.get(c.schema_id)
                 qos = yaml.safe_load(c.metadata.get('offered_qos_profiles', '') or '[]') or []
-                topics.setdefault(c.topic, TopicInfo(c.topic, schema.name if schema else '?', qos))
+                topics.setdefault(c.topic, TopicInfo(c.topic, schema.name if schema else '?', qos,
+                                                     c.metadata.get('topic_type_hash', '')))
             start, end = None, 0
             for m in scan.messages:
                 w.add_message(cid[m.channel_id], m.log_time, m.data, m.publish_time, m.sequence)
@@ -513,7 +539,7 @@ def repair(directory: str | Path) -> dict:
     ends = [f['starting_time']['nanoseconds_since_epoch'] + f['duration']['nanoseconds'] for f in files
             if f['message_count']]
     start = min(starts) if starts else 0
-    meta = _metadata(topics.values(), files, 'none', start, (max(ends) - start) if ends else 0)
+    meta = _metadata(topics.values(), files, start, (max(ends) - start) if ends else 0)
     write_metadata(d, meta)
     return meta
 

@@ -124,7 +124,10 @@ class Recorder:
                              reliability=ReliabilityPolicy.RELIABLE if rel else ReliabilityPolicy.BEST_EFFORT,
                              durability=DurabilityPolicy.TRANSIENT_LOCAL if tl else DurabilityPolicy.VOLATILE)
             try:
-                self.writer.add_topic(topic, types[0], [qos_dict(i.qos_profile) for i in infos])
+                hashes = {str(i.topic_type_hash) for i in infos}      # 'INVALID' when not announced
+                type_hash = hashes.pop() if len(hashes) == 1 else ''
+                self.writer.add_topic(topic, types[0], [qos_dict(i.qos_profile) for i in infos],
+                                      type_hash if type_hash.startswith('RIHS') else '')
                 mtype = message_class(types[0])
             except (BagError, ImportError, AttributeError) as exc:
                 node.get_logger().warn(f'not recording {topic}: {exc}')

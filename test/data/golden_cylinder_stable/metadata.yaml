@@ -2,10 +2,10 @@ rosbag2_bagfile_information:
   version: 9
   storage_identifier: mcap
   duration:
-    nanoseconds: 3279082115
+    nanoseconds: 3225466206
   starting_time:
-    nanoseconds_since_epoch: 1797169116528348517
-  message_count: 426
+    nanoseconds_since_epoch: 1797173987417663683
+  message_count: 422
   topics_with_message_count:
   - topic_metadata:
       name: /actuator_force
@@ -27,7 +27,7 @@ rosbag2_bagfile_information:
           sec: 9223372036
           nsec: 854775807
         avoid_ros_namespace_conventions: false
-      type_description_hash: ''
+      type_description_hash: RIHS01_1025ddc6b9552d191f89ef1a8d2f60f3d373e28b283d8891ddcc974e8c55397f
     message_count: 7
   - topic_metadata:
       name: /contact_forces
@@ -49,8 +49,8 @@ rosbag2_bagfile_information:
           sec: 9223372036
           nsec: 854775807
         avoid_ros_namespace_conventions: false
-      type_description_hash: ''
-    message_count: 135
+      type_description_hash: RIHS01_4fa66b5043cf222f6af09ef181920f5d6d11132e9c89370e7e59cf6396f9a095
+    message_count: 136
   - topic_metadata:
       name: /joint_states
       type: sensor_msgs/msg/JointState
@@ -71,8 +71,8 @@ rosbag2_bagfile_information:
           sec: 9223372036
           nsec: 854775807
         avoid_ros_namespace_conventions: false
-      type_description_hash: ''
-    message_count: 139
+      type_description_hash: RIHS01_a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e
+    message_count: 137
   - topic_metadata:
       name: /grasp_stability
       type: hand_grasp_msgs/msg/GraspStability
@@ -93,8 +93,8 @@ rosbag2_bagfile_information:
           sec: 2147483647
           nsec: 4294967295
         avoid_ros_namespace_conventions: false
-      type_description_hash: ''
-    message_count: 139
+      type_description_hash: RIHS01_2c5f9b4e104bb88dd1262c1eb1ef4cfffcc44e3357b0d51b2a475f077c9c0262
+    message_count: 137
   - topic_metadata:
       name: /diagnostics
       type: diagnostic_msgs/msg/DiagnosticArray
@@ -115,18 +115,18 @@ rosbag2_bagfile_information:
           sec: 2147483647
           nsec: 4294967295
         avoid_ros_namespace_conventions: false
-      type_description_hash: ''
-    message_count: 6
-  compression_format: zstd
-  compression_mode: message
+      type_description_hash: RIHS01_5a8a36efb05fb25070fa0fb3810290c0e6cd4862b54a8fb975a1ee8dc55a333e
+    message_count: 5
+  compression_format: ''
+  compression_mode: ''
   relative_file_paths:
   - golden_cylinder_stable_0.mcap
   files:
   - path: golden_cylinder_stable_0.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797169116528348517
+      nanoseconds_since_epoch: 1797173987417663683
     duration:
-      nanoseconds: 3279082115
-    message_count: 426
+      nanoseconds: 3225466206
+    message_count: 422
   custom_data: null
   ros_distro: jazzy
