@@ -2,8 +2,10 @@
 
 Recorder: a publisher process sends joint_states (and contact_forces at half the rate) at
 increasing rates for --seconds each; prints messages/s and MB/s written, the loss counted by the
-recorder, its CPU share and peak memory (VmHWM). Target (issue 6): >= 10,000 joint_states/s for
-60 s with none lost (run with --seconds 60). Player: timing error of the publications against the
+recorder, its CPU share, peak memory (VmHWM), and the longest time between two joint_states
+receptions (log time is stamped by DDS at reception: a loss with a long gap points at the transport
+or the scheduler, not at the recorder's loop). Target (issue 6): >= 10,000 joint_states/s for 60 s
+with none lost (--rates 10000 --seconds 60). Player: timing error of the publications against the
 recorded timestamps (median, p99), from the player's own report, for the bag of each rate.
 """
 from __future__ import annotations
@@ -36,11 +38,28 @@ def cpu_s(pid: int) -> float:
     return (int(f[11]) + int(f[12])) / os.sysconf('SC_CLK_TCK')
 
 
+def largest_reception_gap(bag: Path, topic: str = '/joint_states') -> tuple[float, float]:
+    """(ms, s into the bag) of the longest time between two receptions of ``topic``: the recorder
+    stamps log time at reception (by DDS), so a long gap with a loss is a transport stall."""
+    import numpy as np
+    from mcap.reader import make_reader
+    t = []
+    for f in sorted(bag.glob('*.mcap')):
+        with open(f, 'rb') as fh:
+            t += [m.log_time for _, _, m in make_reader(fh).iter_messages(topics=[topic])]
+    if len(t) < 2:
+        return 0.0, 0.0
+    t = np.sort(np.array(t, dtype=np.int64))
+    d = np.diff(t)
+    return d.max() * 1e-6, (t[d.argmax()] - t[0]) * 1e-9
+
+
 def main() -> None:
     from hand_grasp.testing.ros import executable, isolated_domain_id, ros_env
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument('--rates', type=float, nargs='+', default=[1000, 5000, 10000, 20000])
     ap.add_argument('--seconds', type=float, default=10.0)
+    ap.add_argument('--no-player', action='store_true', help='only the recorder')
     a = ap.parse_args()
     tmp = Path(tempfile.mkdtemp())
     bags = []
@@ -74,12 +93,14 @@ def main() -> None:
         size = sum(p.stat().st_size for p in out.glob('*.mcap'))
         secs = float(sent[4]) - float(sent[3])
         lost = [ln for ln in text.splitlines() if 'lost' in ln and ': received' in ln]
+        gap_ms, gap_at = largest_reception_gap(out)
         print(f'rate {rate:6.0f} joint_states/s: sent {sent[1]} + {sent[2]} in {secs:.1f} s, written '
               f'{meta["message_count"]} ({meta["message_count"] / secs:,.0f} msg/s, {size / secs / 1e6:.2f} MB/s); '
               f'{"; ".join(x.split(": ", 1)[1].split(", ")[-1] + " (" + x.split(":")[0] + ")" for x in lost)}; '
-              f'recorder CPU {100 * cpu:.0f} %, peak memory {hwm / 1024:.0f} MiB')
+              f'recorder CPU {100 * cpu:.0f} %, peak memory {hwm / 1024:.0f} MiB; '
+              f'longest time between two joint_states receptions {gap_ms:.1f} ms (at {gap_at:.1f} s)')
         bags.append((rate, out))
-    for k, (rate, bag) in enumerate(bags):
+    for k, (rate, bag) in enumerate([] if a.no_player else bags):
         env = ros_env(isolated_domain_id(60 + k))
         r = subprocess.run([executable('bag_player'), str(bag), '--delay', '0.5'], env=env, capture_output=True,
                            text=True, timeout=600)
