@@ -368,3 +368,28 @@ def test_recorder_use_sim_time_stamps_with_the_players_clock(tmp_path):
     # the last /clock the recorder took before it (published every 2.5 ms, a little late or early)
     err = [abs(x - (1_000_000_000 + 5_000_000 * i)) for i, x in enumerate(t)]
     assert max(err) < 20_000_000, (t[:3], t[-3:])
+
+
+def test_two_publishers_on_a_topic_give_no_false_loss(tmp_path):
+    # publication sequence numbers are per publisher: interleaved, they must not read as drops
+    out = tmp_path / 'two'
+    env = ros_env(domain(12))
+    rec = subprocess.Popen([executable('bag_recorder'), '-o', str(out), '--topics', 'joint_states', 'contact_forces'],
+                           env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    pubs = [subprocess.Popen([sys.executable, str(HERE / 'ros_load_publisher.py'), '500', '2'], env=env,
+                             stdout=subprocess.PIPE, text=True) for _ in range(2)]
+    try:
+        sent = [p.stdout.readline().split() for p in pubs]
+        time.sleep(0.5)
+    finally:
+        rec.send_signal(signal.SIGINT)
+        text = rec.communicate(timeout=30)[0]
+        for p in pubs:
+            p.kill()
+            p.wait()
+    nj, nc = (sum(int(s[k]) for s in sent) for k in (1, 2))
+    assert rec.returncode == 0, text
+    assert f'/joint_states: received {nj}, written {nj}, lost 0 (dropped in transport: unknown, several publishers)' \
+        in text, text
+    assert f'/contact_forces: received {nc}, written {nc}, lost 0' in text, text
+    assert len(open_bag(out).messages()) == nj + nc

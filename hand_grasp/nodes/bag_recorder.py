@@ -12,7 +12,8 @@ for a topic with a single publisher, the samples the transport dropped (gaps in 
 sequence numbers). Exits 1 on any loss or write error.
 
 Messages are stamped as rosbag2 on Jazzy stamps them: log time = reception time, publish time =
-the publisher's source timestamp (with --use-sim-time, log time = the latest /clock).
+the publisher's source timestamp (with --use-sim-time, log time = the latest /clock; 0 before the
+first one, as rclpy's sim time).
 """
 from __future__ import annotations
 
@@ -148,7 +149,7 @@ class Recorder:
         return ws, [s.handle for s in subs]
 
     def spin(self) -> None:
-        """Record until the context shuts down (SIGINT, SIGTERM) or a write fails."""
+        """Record until SIGINT or SIGTERM (``stopping``), a shutdown of the context, or a write failure."""
         ctx = self.node.context
         next_discovery = 0.0
         while ctx.ok() and not self.failure and not self.stopping:
@@ -186,7 +187,11 @@ class Recorder:
             t.received += 1
             seq = info['publication_sequence_number']
             if t.single and t.last_seq >= 0 and seq > t.last_seq + 1:
-                t.gaps += seq - t.last_seq - 1
+                # a second publisher interleaves its own numbers: check at the gap, not per message
+                if self.node.count_publishers(t.name) > 1:
+                    t.single = False
+                else:
+                    t.gaps += seq - t.last_seq - 1
             t.last_seq = seq
             if self.failure:
                 continue
