@@ -132,6 +132,11 @@ def test_split_by_size(tmp_path):
     meta = yaml.safe_load((out / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
     assert len(meta['relative_file_paths']) >= 2
     assert meta['relative_file_paths'][1] == f'{out.name}_1.mcap'
+    from mcap.reader import make_reader
+    for name in meta['relative_file_paths']:          # every topic in every file, as rosbag2 splits
+        with open(out / name, 'rb') as fh:
+            topics = {c.topic for c in make_reader(fh).get_summary().channels.values()}
+        assert topics == {'/joint_states', '/contact_forces'}
     assert sum(f['message_count'] for f in meta['files']) == nj + nc == meta['message_count']
     assert len(open_bag(out).messages()) == nj + nc
     assert decode_all(out) == nj + nc
@@ -393,3 +398,16 @@ def test_two_publishers_on_a_topic_give_no_false_loss(tmp_path):
         in text, text
     assert f'/contact_forces: received {nc}, written {nc}, lost 0' in text, text
     assert len(open_bag(out).messages()) == nj + nc
+
+
+def test_all_records_every_discovered_topic(tmp_path):
+    out, text, (nj, nc, _, _), rc = record(tmp_path, 13, rate=200.0, seconds=1.0, args=('--all',))
+    # record() names two topics; --all makes the recorder take every topic it discovers besides
+    assert rc == 0, text
+    bag = open_bag(out)
+    assert {'/joint_states', '/contact_forces', '/parameter_events'} <= set(bag.topics), sorted(bag.topics)
+    counts = {t: 0 for t in bag.topics}
+    for m in bag.messages():
+        counts[m.topic] += 1
+    assert counts['/joint_states'] == nj and counts['/contact_forces'] == nc
+    assert bag.topics['/parameter_events'][0] == 'rcl_interfaces/msg/ParameterEvent'

@@ -206,6 +206,8 @@ class BagWriter:
         self.files.append({'path': path.name, 'starting_time': {'nanoseconds_since_epoch': 0},
                            'duration': {'nanoseconds': 0}, 'message_count': 0})
         self._schemas: dict[str, int] = {}
+        for t in self.topics.values():             # as rosbag2 does on a split: every topic in every file
+            self._channel(t)
         self._io(fh.flush)
 
     def _io(self, fn, *args):
@@ -230,11 +232,14 @@ class BagWriter:
     def add_topic(self, name: str, msgtype: str, qos: list[dict] | None = None, type_hash: str = '') -> None:
         """Declare a topic: its type, the QoS profiles its publishers offered, its type hash (RIHS01_...;
         default: the installed type's)."""
+        if self.closed:
+            raise BagError(f'{self.dir}: bag already closed')
         if name in self.topics:
             return
         self.registry.definition(msgtype)          # unknown types fail here, before any message
         self.topics[name] = TopicInfo(name, msgtype, qos or [default_qos()],
                                       type_hash or self.registry.type_hash(msgtype))
+        self._channel(self.topics[name])           # a topic without messages is still listed
 
     # -- messages ---------------------------------------------------------------------------------
     def write(self, topic: str, data: bytes, log_time_ns: int, publish_time_ns: int | None = None) -> None:
