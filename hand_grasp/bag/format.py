@@ -9,7 +9,8 @@ rosbag2 metadata record (name ``rosbag2``, key ``serialized_metadata``).
 
 The writer closes a chunk at least every ``flush_interval`` seconds and writes it through to the
 file (fsync in a background thread, so a slow disk sync never stalls the recording), so that
-after a crash or a power cut the file reads back up to its last complete chunk; :func:`repair` rebuilds the summary, the indexes and ``metadata.yaml`` of such a file.
+after a crash or a power cut the file reads back up to its last complete chunk; :func:`repair`
+rebuilds the summary, the indexes and ``metadata.yaml`` of such a file.
 """
 from __future__ import annotations
 
@@ -123,7 +124,8 @@ class _File:
 
 class _Syncer:
     """fsyncs one file descriptor at a time in a background thread; requests made while a sync runs
-    are merged into the next one. An fsync error is kept and raised by :meth:`check`."""
+    are merged into the next one. An fsync error is kept in ``error``; the writer raises it at its
+    next flush or close."""
 
     def __init__(self) -> None:
         self._cv = threading.Condition()

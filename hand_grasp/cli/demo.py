@@ -84,9 +84,10 @@ def ros_session(params_file: Path, bag: Path, f10: float = 2.0, seconds: float =
     if verdicts:
         last = verdicts[-1]
         names = {getattr(FingerStability, n): n for n in ('OK', 'EJECTION_RISK', 'SINGULAR', 'UNDEFINED', 'NO_DATA')}
-        worst = ', '.join(f'finger {x.finger} {names.get(x.status, x.status)} (margin {x.margin:+.4f} N)' for x in last.fingers)
+        fingers = ', '.join(f'finger {x.finger} {names.get(x.status, x.status)} (margin {x.margin:+.4f} N)'
+                          for x in last.fingers)
         print(f'{len(verdicts)} grasp_stability verdicts recorded, {sum(v.stable for v in verdicts)} stable; '
-              f'last: {"stable" if last.stable else "NOT stable"}, mode {last.grasp_mode}; {worst}')
+              f'last: {"stable" if last.stable else "NOT stable"}, mode {last.grasp_mode}; {fingers}')
 
 
 def main(argv: list[str] | None = None) -> int:
