@@ -13,8 +13,8 @@ recorded order whatever the machine's load; two replays then give identical outp
 """
 from __future__ import annotations
 
-import os
 import time
+from contextlib import ExitStack
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -38,10 +38,8 @@ def replay(bag_dir: str | Path, *, nodes: list[tuple[str, dict]], inputs: list[s
     bag = open_bag(bag_dir)
     msgs = bag.messages(inputs)
     domain = domain_id if domain_id is not None else isolated_domain_id(int(time.time()) % 97 + 3)
-    procs = [NodeProcess(name, domain_id=domain, **kw) for name, kw in nodes]
-    for p in procs:
-        p.__enter__()
-    try:
+    with ExitStack() as stack:             # nodes started so far are stopped whatever fails
+        procs = [stack.enter_context(NodeProcess(name, domain_id=domain, **kw)) for name, kw in nodes]
         with Collector(outputs, domain_id=domain, raw=True, name='hand_grasp_replay') as c:
             pubs = {t: c.publisher(message_class(bag.topics[t][0]), t) for t in inputs if t in bag.topics}
             for t, pub in pubs.items():
@@ -65,11 +63,4 @@ def replay(bag_dir: str | Path, *, nodes: list[tuple[str, dict]], inputs: list[s
                     c.spin(settle)
             c.spin(0.3)
             out = {t: list(v) for t, v in c.messages.items()}
-    finally:
-        for p in procs:
-            p.__exit__(None, None, None)
     return ReplayResult(out, len(msgs), timeouts)
-
-
-def default_domain() -> int:
-    return int(os.environ.get('ROS_DOMAIN_ID', isolated_domain_id()))
