@@ -1,7 +1,6 @@
 """hand_sim: three under-actuated fingers closing quasi-statically on a workpiece (hand_grasp.sim)."""
 from __future__ import annotations
 
-import math
 import sys
 
 import numpy as np
@@ -15,7 +14,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 from std_srvs.srv import Trigger
 
-from hand_grasp.sim.hand import N_FINGERS, HandLayout
+from hand_grasp.sim.hand import N_FINGERS, HandLayout, actuator_force_problem
 from hand_grasp.sim.quasistatic import HandSim, HandState, SimConfig
 from hand_grasp.sim.workpiece import TYPES, Workpiece, WorkpieceError
 from hand_grasp_msgs.msg import ContactForces, FingerContact
@@ -97,13 +96,7 @@ class HandSimNode(Node):
     # -- inputs ----------------------------------------------------------------------------------
     def on_command(self, msg: Float64MultiArray) -> None:
         data = list(msg.data)
-        problem = ''
-        if len(data) not in (1, N_FINGERS):
-            problem = f'actuator_force needs 1 or {N_FINGERS} values, got {len(data)}'
-        elif not all(math.isfinite(x) for x in data):
-            problem = f'actuator_force has a non-finite value: {data}'
-        elif any(x < 0 for x in data):
-            problem = f'actuator_force must be >= 0 N (> 0 closes), got {data}'
+        problem = actuator_force_problem(data)
         if problem:
             self.rejected += 1
             self.command_problem = problem

@@ -1,7 +1,6 @@
 """stability_monitor: the paper's criterion f = J^-T T^T t >= 0 on live joint states, with /diagnostics."""
 from __future__ import annotations
 
-import math
 import sys
 
 import numpy as np
@@ -13,7 +12,7 @@ from std_msgs.msg import Float64MultiArray
 
 from hand_grasp.monitor.core import (ERROR, LEVEL_NAMES, N_FINGERS, GraspResult, Monitor, MonitorConfig,
                                      parse_joint_state)
-from hand_grasp.sim.hand import HandLayout
+from hand_grasp.sim.hand import HandLayout, actuator_force_problem
 from hand_grasp_msgs.msg import ContactForces, FingerStability, GraspStability
 
 from .common import Param, StartupError, declare, finger_params, finger_params_spec, run
@@ -83,11 +82,11 @@ class StabilityMonitorNode(Node):
 
     def on_command(self, msg: Float64MultiArray) -> None:
         data = list(msg.data)
-        if len(data) in (1, N_FINGERS) and all(math.isfinite(x) and x >= 0 for x in data):
-            self.command = data
+        problem = actuator_force_problem(data)
+        if problem:
+            self.get_logger().warn(f'actuator_force ignored: {problem}', throttle_duration_sec=1.0)
         else:
-            self.get_logger().warn(f'actuator_force ignored: need 1 or 3 finite values >= 0 N, got {data}',
-                                   throttle_duration_sec=1.0)
+            self.command = data
 
     def on_contacts(self, msg: ContactForces) -> None:
         closed = np.zeros((N_FINGERS, 4), bool)

@@ -13,10 +13,23 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Sequence
 
 import numpy as np
 
 N_FINGERS = 3
+
+
+def actuator_force_problem(data: Sequence[float]) -> str:
+    """Why an actuator_force command (N: one value for every finger, or one per finger) is invalid;
+    '' when it is valid."""
+    if len(data) not in (1, N_FINGERS):
+        return f'actuator_force needs 1 or {N_FINGERS} values, got {len(data)}'
+    if not all(math.isfinite(x) for x in data):
+        return f'actuator_force has a non-finite value: {list(data)}'
+    if any(x < 0 for x in data):
+        return f'actuator_force must be >= 0 N (> 0 closes), got {list(data)}'
+    return ''
 
 
 @dataclass(frozen=True)
