@@ -153,13 +153,12 @@ class HandSimNode(Node):
         js = JointState()
         js.header.stamp = stamp
         js.header.frame_id = frame
-        torque = np.einsum('fkj,fk->fj', self.sim._lk['J'], st.force)     # J^T f per finger, N m
         for i in range(N_FINGERS):
             for j, name in enumerate(('theta1', 'theta2', 'theta6', 'theta7')):
                 js.name.append(f'finger_{i + 1}_{name}')
                 js.position.append(float(st.q[i, j]))
                 js.velocity.append(float(st.qdot[i, j]))
-                js.effort.append(float(torque[i, j]))
+                js.effort.append(float(st.torque[i, j]))
             js.name.append(f'finger_{i + 1}_actuator')
             js.position.append(float(st.d0[i]))
             js.velocity.append(float(np.dot(self.sim._lk['g'][i], st.qdot[i]) * -1.0))

@@ -196,6 +196,12 @@ class HandState:
     gap: np.ndarray                   # m, (3, 4) distance of each link face to the workpiece (inf: none)
     k: np.ndarray                     # m, (3, 4) contact location along each link
     status: np.ndarray                # (3,) OPEN / MOVING / CONTACT / STALLED
+    J: np.ndarray                     # m, (3, 4, 4) J at the contact locations (finger frames)
+
+    @property
+    def torque(self) -> np.ndarray:
+        """N m, (3, 4): joint torques of the contact forces, J^T f."""
+        return np.einsum('fkj,fk->fj', self.J, self.force)
 
 
 class HandSim:
@@ -227,23 +233,20 @@ class HandSim:
         self.qdot = np.zeros((N_FINGERS, 4))
         self.f10 = np.zeros(N_FINGERS)
         self.force = np.zeros((N_FINGERS, 4))
-        self._lk = self._links(self.q)
-        self.state = self._observe(self._lk)
+        self._refresh()
 
     def set_configuration(self, q: np.ndarray) -> None:
         """Place the fingers at q (3, 4) rad (clipped to the joint limits), at rest."""
         self.q = np.clip(np.broadcast_to(np.asarray(q, float), (N_FINGERS, 4)), self.limits[:, 0], self.limits[:, 1])
         self.qdot = np.zeros((N_FINGERS, 4))
         self.force = np.zeros((N_FINGERS, 4))
-        self._lk = self._links(self.q)
-        self.state = self._observe(self._lk)
+        self._refresh()
 
     def set_workpiece(self, wp) -> None:
         """Change the workpiece (anything with an sdf(points) method, e.g. a Workpiece)."""
         self.workpiece = wp
         self.force = np.zeros((N_FINGERS, 4))
-        self._lk = self._links(self.q)
-        self.state = self._observe(self._lk)
+        self._refresh()
 
     # -- geometry of the links in the hand frame -----------------------------------------------------
     def _links(self, q: np.ndarray) -> dict:
@@ -290,9 +293,13 @@ class HandSim:
         self.t += dt
         self.f10 = f10
         self.force = force
+        self._refresh()
+        return self.state
+
+    def _refresh(self) -> None:
+        """Links at the current q (used by the next step) and the state they give."""
         self._lk = self._links(self.q)
         self.state = self._observe(self._lk)
-        return self.state
 
     def _observe(self, lk: dict) -> HandState:
         in_contact = self.force > 0.0
@@ -302,4 +309,5 @@ class HandSim:
         position = np.where(in_contact[..., None], lk['point'], lk['nominal'])
         return HandState(t=self.t, q=self.q.copy(), qdot=self.qdot.copy(), d0=lk['d0'].copy(), f10=self.f10.copy(),
                          force=self.force.copy(), in_contact=in_contact, position=position, normal=lk['normal'],
-                         gap=lk['gap'], k=lk['k'], status=status)
+                         gap=lk['gap'], k=lk['k'], status=status,
+                         J=lk['J'])
