@@ -28,6 +28,17 @@ def close(sim: HandSim, f10, steps=3000):
     return st, first, min_gap
 
 
+def test_published_rates_are_the_derivatives_of_the_published_positions():
+    # hand_sim publishes qdot and d0dot as joint_states velocities: they must be d/dt of q and d0
+    sim = HandSim(P)
+    for _ in range(30):
+        prev = sim.step(2.0, DT)
+    st = sim.step(2.0, DT)
+    assert np.allclose(st.qdot, (st.q - prev.q) / DT)
+    assert np.all(np.abs(st.d0dot) > 1e-4)                  # the fingers are closing
+    assert np.allclose(st.d0dot, (st.d0 - prev.d0) / DT, rtol=0.02)
+
+
 def test_no_workpiece_spring_balance_monotonic_in_f10():
     finals = []
     for f10 in (0.5, 1.0, 2.0, 3.0):

@@ -161,7 +161,7 @@ class HandSimNode(Node):
                 js.effort.append(float(st.torque[i, j]))
             js.name.append(f'finger_{i + 1}_actuator')
             js.position.append(float(st.d0[i]))
-            js.velocity.append(float(np.dot(self.sim._lk['g'][i], st.qdot[i]) * -1.0))
+            js.velocity.append(float(st.d0dot[i]))
             js.effort.append(float(st.f10[i]))
         self.pub_js.publish(js)
         cf = ContactForces()

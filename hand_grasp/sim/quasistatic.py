@@ -197,11 +197,17 @@ class HandState:
     k: np.ndarray                     # m, (3, 4) contact location along each link
     status: np.ndarray                # (3,) OPEN / MOVING / CONTACT / STALLED
     J: np.ndarray                     # m, (3, 4, 4) J at the contact locations (finger frames)
+    dd0: np.ndarray                   # m/rad, (3, 4) dd0/dq, the actuator length's gradient
 
     @property
     def torque(self) -> np.ndarray:
         """N m, (3, 4): joint torques of the contact forces, J^T f."""
         return np.einsum('fkj,fk->fj', self.J, self.force)
+
+    @property
+    def d0dot(self) -> np.ndarray:
+        """m/s, (3,): actuator velocity, dd0/dq qdot."""
+        return np.einsum('fj,fj->f', self.dd0, self.qdot)
 
 
 class HandSim:
@@ -264,7 +270,7 @@ class HandSim:
         _closest(base, d, n, self._L, half, self.G, self.R, np.ascontiguousarray(sdf), self._k_nominal,
                  k, point, nominal, normal, J)
         gap = np.minimum(self.workpiece.sdf(point), np.min(sdf, -1))
-        return dict(gap=gap, k=k, J=J, point=point, normal=normal, nominal=nominal, d0=ang[:, 7, 0].copy(),
+        return dict(gap=gap, k=k, J=J, point=point, normal=normal, nominal=nominal, d0=ang[:, 7, 0].copy(), dd0=ang[:, 7, 1:].copy(),
                     g=-self._lay.actuator_sign * ang[:, 7, 1:], valid=reason == 0)
 
     # -- stepping ------------------------------------------------------------------------------------
@@ -310,4 +316,4 @@ class HandSim:
         return HandState(t=self.t, q=self.q.copy(), qdot=self.qdot.copy(), d0=lk['d0'].copy(), f10=self.f10.copy(),
                          force=self.force.copy(), in_contact=in_contact, position=position, normal=lk['normal'],
                          gap=lk['gap'], k=lk['k'], status=status,
-                         J=lk['J'])
+                         J=lk['J'], dd0=lk['dd0'])
