@@ -219,3 +219,16 @@ def test_evaluate_at_nominal_locations_equals_evaluate_and_locations_matter():
     # and it equals the model with those k as parameters
     p2 = P.with_(k3=P.k3 * 1.5, k4=P.k4 * 0.5)
     np.testing.assert_allclose(c.f[c.valid], evaluate(p2, q).f[c.valid], rtol=1e-10, atol=1e-13)
+
+
+def test_J_and_T_of_a_geometry_equal_the_criterion_s():
+    # jacobian_J / transmission_T (Eqs. JJ and "Evaluation of matrix T" on a FingerGeometry) are the
+    # readable forms of what the compiled kernel computes
+    from hand_grasp.model import jacobian_J, layout, transmission_T
+    q = Q[OK][:200]
+    c = evaluate(P, q)
+    g = geometry(P, q)
+    assert np.allclose(jacobian_J(g), c.J, rtol=1e-10, atol=1e-12)
+    T = transmission_T(g, layout(P).actuator_sign)
+    assert np.allclose(T, c.T, rtol=1e-10, atol=1e-12)
+    assert np.all(T[:, 1:, 1:] == np.eye(3)) and np.all(T[:, 1:, 0] == 0.0)

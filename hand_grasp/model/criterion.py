@@ -44,10 +44,7 @@ class Criterion:
     @property
     def T(self) -> np.ndarray:
         """shape S + (4, 4): [[g], [0,1,0,0], [0,0,1,0], [0,0,0,1]] (built on demand)."""
-        T = np.zeros(self.g.shape[:-1] + (4, 4))
-        T[..., 0, :] = self.g
-        T[..., 1, 1] = T[..., 2, 2] = T[..., 3, 3] = 1.0
-        return T
+        return transmission_from_row(self.g)
 
     @property
     def stable(self) -> np.ndarray:
@@ -67,13 +64,18 @@ def jacobian_J(g: FingerGeometry) -> np.ndarray:
     return np.stack(rows, axis=-2)
 
 
-def transmission_T(g: FingerGeometry, actuator_sign: float) -> np.ndarray:
-    """T (..., 4, 4): row 0 = -s dd0/dq, rows 1..3 select theta2, theta6, theta7 (as _evaluate builds it)."""
-    grad = -actuator_sign * g.d0.d
-    T = np.zeros(grad.shape[:-1] + (4, 4))
-    T[..., 0, :] = grad
+def transmission_from_row(g: np.ndarray) -> np.ndarray:
+    """T (..., 4, 4) from its actuator row g (..., 4) (Eq. "Evaluation of matrix T"): rows 1..3
+    select theta2, theta6, theta7."""
+    T = np.zeros(g.shape[:-1] + (4, 4))
+    T[..., 0, :] = g
     T[..., 1, 1] = T[..., 2, 2] = T[..., 3, 3] = 1.0
     return T
+
+
+def transmission_T(g: FingerGeometry, actuator_sign: float) -> np.ndarray:
+    """T (..., 4, 4) of a FingerGeometry: row 0 = -s dd0/dq."""
+    return transmission_from_row(-actuator_sign * g.d0.d)
 
 
 def _evaluate(p: FingerParams, q: np.ndarray, f10: np.ndarray, k: np.ndarray | None = None) -> Criterion:
