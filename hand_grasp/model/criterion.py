@@ -53,6 +53,12 @@ class Criterion:
             return self.valid & np.all(self.f >= 0.0, axis=-1)
 
     @property
+    def stable_fraction(self) -> float:
+        """Fraction of the valid configurations where all f_i >= 0 (0 when none is valid)."""
+        n_valid = int(self.valid.sum())
+        return float(self.stable.sum()) / n_valid if n_valid else 0.0
+
+    @property
     def margin(self) -> np.ndarray:
         """N, shape S: min_i f_i (NaN where not valid)."""
         return np.min(self.f, axis=-1)

@@ -26,8 +26,7 @@ class StabilityMap:
     @property
     def stable_fraction(self) -> float:
         """Fraction of the valid points where all f_i >= 0 (0 when none is valid)."""
-        n_valid = int(self.crit.valid.sum())
-        return float(self.crit.stable.sum()) / n_valid if n_valid else 0.0
+        return self.crit.stable_fraction
 
 
 def stability_map(p: FingerParams, theta2: np.ndarray, theta6: np.ndarray, *, theta1: float | None = None,
@@ -78,8 +77,8 @@ def sweep_designs(base: FingerParams, ranges: dict[str, Sequence[float]], *, win
             c = evaluate(p, window(p, window_n))
             n_valid = int(c.valid.sum())
             margin = np.where(c.valid, np.min(np.nan_to_num(c.f, nan=-np.inf), -1), -np.inf)
-            out.append(DesignResult(values, float(c.stable.sum()) / n_valid if n_valid else 0.0,
-                                    n_valid / c.valid.size, float(np.max(margin)) if n_valid else float('nan')))
+            out.append(DesignResult(values, c.stable_fraction, n_valid / c.valid.size,
+                                    float(np.max(margin)) if n_valid else float('nan')))
         if progress:
             progress(i + 1, total)
     return out
