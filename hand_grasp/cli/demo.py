@@ -49,6 +49,7 @@ def ros_session(params_file: Path, bag: Path, f10: float = 2.0, seconds: float =
     import shutil
     import signal
     import subprocess
+    import time
 
     from rclpy.serialization import deserialize_message
     from std_msgs.msg import Float64MultiArray
@@ -71,7 +72,11 @@ def ros_session(params_file: Path, bag: Path, f10: float = 2.0, seconds: float =
                 if not (c.wait_for_subscribers(pub, 2, timeout=20) and c.wait_for_publishers('/grasp_stability')):
                     raise RuntimeError('hand_sim, stability_monitor or bag_recorder did not come up')
                 c.spin(1.0)                      # the recorder subscribes to what it discovered
-                for _ in range(int(seconds / 0.1)):
+                # command for `seconds`, and on a loaded machine until as many verdicts came as at
+                # full speed (hand_sim publishes at 100 Hz), at most 30 s
+                start, wanted = time.monotonic(), c.count('/grasp_stability') + int(seconds * 100)
+                while time.monotonic() - start < seconds or \
+                        (c.count('/grasp_stability') < wanted and time.monotonic() - start < 30.0):
                     pub.publish(Float64MultiArray(data=[f10]))
                     c.spin(0.1)
                 c.spin(0.5)
