@@ -25,7 +25,8 @@ SUMMARY = __doc__
 TOPICS = """topics:
   subscribes actuator_force (std_msgs/msg/Float64MultiArray): N, >= 0 closes; 1 value for all fingers or 3
   publishes  joint_states (sensor_msgs/msg/JointState): finger_<i>_theta1|theta2|theta6|theta7 (rad, rad/s,
-             effort = contact torque J^T f in N m) and finger_<i>_actuator (position d0 in m, effort f10 in N)
+             effort = contact torque J^T f in N m) and finger_<i>_actuator (position d0 in m,
+             velocity in m/s, effort f10 in N)
   publishes  contact_forces (hand_grasp_msgs/msg/ContactForces): all 12 contacts, finger_status
   publishes  /diagnostics (diagnostic_msgs/msg/DiagnosticArray): 'hand_grasp: hand_sim command'
 services:
