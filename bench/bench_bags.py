@@ -11,7 +11,6 @@ recorded timestamps (median, p99), from the player's own report, for the bag of 
 from __future__ import annotations
 
 import argparse
-import os
 import signal
 import subprocess
 import sys
@@ -20,22 +19,9 @@ import time
 from pathlib import Path
 
 import yaml
+from procstat import cpu_seconds, vm_hwm_kib
 
 HERE = Path(__file__).resolve().parent
-
-
-def vm_hwm_kib(pid: int) -> int:
-    with open(f'/proc/{pid}/status') as fh:
-        for line in fh:
-            if line.startswith('VmHWM:'):
-                return int(line.split()[1])
-    return 0
-
-
-def cpu_s(pid: int) -> float:
-    with open(f'/proc/{pid}/stat') as fh:
-        f = fh.read().rsplit(')', 1)[1].split()
-    return (int(f[11]) + int(f[12])) / os.sysconf('SC_CLK_TCK')
 
 
 def largest_reception_gap(bag: Path, topic: str = '/joint_states') -> tuple[float, float]:
@@ -78,12 +64,12 @@ def main() -> None:
                 sys.exit(f'bag_recorder exited with {rec.returncode}:\n{rec.stdout.read()[-2000:]}')
             if c0 is None:
                 time.sleep(0.5)
-                c0, t0 = cpu_s(rec.pid), time.monotonic()
+                c0, t0 = cpu_seconds(rec.pid), time.monotonic()
             line = pub.stdout.readline()
             if line:
                 break
         sent = line.split()
-        cpu = (cpu_s(rec.pid) - c0) / (time.monotonic() - t0)
+        cpu = (cpu_seconds(rec.pid) - c0) / (time.monotonic() - t0)
         time.sleep(0.5)
         hwm = vm_hwm_kib(rec.pid)
         rec.send_signal(signal.SIGINT)

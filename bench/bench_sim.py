@@ -9,10 +9,10 @@
 """
 from __future__ import annotations
 
-import os
 import time
 
 import numpy as np
+from procstat import cpu_seconds
 
 
 def steps_per_second(n: int = 3000) -> float:
@@ -26,12 +26,6 @@ def steps_per_second(n: int = 3000) -> float:
     for _ in range(n):
         sim.step(2.0, 1e-3)
     return n / (time.perf_counter() - t0)
-
-
-def cpu_seconds(pid: int) -> float:
-    with open(f'/proc/{pid}/stat') as fh:
-        fields = fh.read().rsplit(')', 1)[1].split()
-    return (int(fields[11]) + int(fields[12])) / os.sysconf('SC_CLK_TCK')
 
 
 def main() -> None:
