@@ -134,6 +134,21 @@ def test_S3_chain_with_printed_angles_agrees_on_distance_only():
     assert abs(np.dot(f3, f1_dir)) < 1.0 - 1e-3   # f3 turns with theta6: not fixed by the chain alone
 
 
+def test_S4_chain_agrees_on_distance_only_with_theta7_plus_delta7_minus_pi():
+    """The printed chain turns the distal phalanx by Ry(theta7), although theta7 = pi - delta7 is the
+    straight finger: as printed |C S4| is wrong; with Ry(theta7 + delta7 - pi) it equals the geometry's."""
+    th3, th6 = paper.theta3(P, T2), np.full_like(T2, H.theta6)
+    for closed in (0.0, 0.4):
+        q = QS.copy()
+        q[:, 3] += closed
+        d_geom = np.linalg.norm(geometry(P, q).S[3].value(), axis=-1)
+        t7 = q[:, 3]
+        printed = np.linalg.norm(paper.S4_chain(P, T2, th3, th6, t7), axis=-1)
+        meant = np.linalg.norm(paper.S4_chain(P, T2, th3, th6, t7 + P.delta7 - np.pi), axis=-1)
+        assert np.min(np.abs(printed - d_geom)) > 1e-3
+        np.testing.assert_allclose(meant, d_geom, rtol=1e-12)
+
+
 def test_S1_printed_not_at_distance_k1_fails():
     s1x, s1z = paper.S1_printed(P, T2)
     # the printed S1 has no y component given; even so |(S1x, S1z)| varies with theta2 although S1
