@@ -10,6 +10,7 @@ from pathlib import Path
 
 import pytest
 import yaml
+from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
 from hand_grasp.bag.format import BagError, BagWriter, open_bag, read_metadata_record, repair
@@ -269,13 +270,17 @@ def test_bag_written_by_rosbags_plays_with_bag_player(tmp_path):
                      velocity=np.array([], float), effort=np.array([], float))
             w.write(conn, 2_000_000_000 + i * 10_000_000, ts.serialize_cdr(msg, 'sensor_msgs/msg/JointState'))
     dom = domain(6)
-    with Collector({'/joint_states': JointState}, domain_id=dom) as c:
-        p = subprocess.Popen([executable('bag_player'), str(d), '--delay', '1.0', '--clock', '50'],
+    with Collector({'/joint_states': JointState, '/clock': Clock}, domain_id=dom) as c:
+        p = subprocess.Popen([executable('bag_player'), str(d), '--delay', '0.2', '--wait-for-subscribers', '1',
+                              '--clock', '50'],
                              env=ros_env(dom), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         assert c.wait(lambda: c.count('/joint_states') >= n, 20)
         out, err = p.communicate(timeout=20)
     assert p.returncode == 0, err
     assert [m.position[0] for m in c.messages['/joint_states']] == [float(i) for i in range(n)]
+    clock = [m.clock.sec + m.clock.nanosec * 1e-9 for m in c.messages['/clock']]
+    # the bag's time: its start (2.0 s) while waiting, then on to about its end (2.49 s)
+    assert clock and clock[0] == pytest.approx(2.0) and clock == sorted(clock) and 2.3 < clock[-1] < 2.6, clock
     assert f'played {n} messages' in out
 
 
@@ -323,7 +328,8 @@ def test_player_start_offset_skips_the_first_seconds(tmp_path):
     bag = _small_bag(tmp_path)                     # 200 messages 5 ms apart, position i
     dom = domain(9)
     with Collector({'/joint_states': JointState}, domain_id=dom) as c:
-        p = subprocess.Popen([executable('bag_player'), str(bag), '--delay', '2.0', '--start-offset', '0.5'],
+        p = subprocess.Popen([executable('bag_player'), str(bag), '--delay', '0.2', '--wait-for-subscribers', '1',
+                              '--start-offset', '0.5'],
                              env=ros_env(dom), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         out, err = p.communicate(timeout=30)
         assert c.wait(lambda: c.count('/joint_states') >= 100, 10)
@@ -333,11 +339,21 @@ def test_player_start_offset_skips_the_first_seconds(tmp_path):
     assert 'played 100 messages' in out
 
 
+def test_player_waiting_for_subscribers_gives_up_with_a_clear_error(tmp_path):
+    bag = _small_bag(tmp_path)
+    r = subprocess.run([executable('bag_player'), str(bag), '--wait-for-subscribers', '1', '--wait-timeout', '1',
+                        '--clock', '100'], env=ros_env(domain(14)), capture_output=True, text=True, timeout=30)
+    assert r.returncode == 1
+    assert 'no 1 subscription(s) within 1 s on' in r.stderr and '/joint_states' in r.stderr, r.stderr
+    assert '/clock' in r.stderr and 'Traceback' not in r.stderr
+
+
 def test_player_loops_until_interrupted(tmp_path):
     bag = _small_bag(tmp_path)                     # 1 s of bag; at --rate 2, a pass every 0.5 s
     dom = domain(10)
     with Collector({'/joint_states': JointState}, domain_id=dom) as c:
-        p = subprocess.Popen([executable('bag_player'), str(bag), '--delay', '2.0', '--loop', '--rate', '2'],
+        p = subprocess.Popen([executable('bag_player'), str(bag), '--delay', '0.2', '--wait-for-subscribers', '1',
+                              '--loop', '--rate', '2'],
                              env=ros_env(dom), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         try:
             assert c.wait(lambda: c.count('/joint_states') >= 500, 30), c.count('/joint_states')
@@ -358,7 +374,8 @@ def test_recorder_use_sim_time_stamps_with_the_players_clock(tmp_path):
     rec = subprocess.Popen([executable('bag_recorder'), '-o', str(out), '--topics', 'joint_states', '--use-sim-time'],
                            env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     try:
-        r = subprocess.run([executable('bag_player'), str(bag), '--delay', '3.0', '--clock', '400'], env=env,
+        r = subprocess.run([executable('bag_player'), str(bag), '--delay', '0.5', '--wait-for-subscribers', '1',
+                            '--clock', '400'], env=env,
                            capture_output=True, text=True, timeout=60)
         assert r.returncode == 0, r.stderr
         time.sleep(0.5)
@@ -411,3 +428,18 @@ def test_all_records_every_discovered_topic(tmp_path):
         counts[m.topic] += 1
     assert counts['/joint_states'] == nj and counts['/contact_forces'] == nc
     assert bag.topics['/parameter_events'][0] == 'rcl_interfaces/msg/ParameterEvent'
+
+
+def test_player_clock_schedule_never_sleeps_a_negative_time():
+    """A player stalled past several /clock periods (CI seen: next tick 2 periods behind) skips them."""
+    from hand_grasp.nodes.bag_player import next_tick, sleep_time
+    period = 1 / 400
+    assert next_tick(1.0, period, 0.5) == pytest.approx(1.0 + period)       # on time: the next tick
+    late = next_tick(1.0, period, 1.0 + 3.5 * period)                         # 3.5 periods late
+    assert late == pytest.approx(1.0 + 4 * period)
+    assert late > 1.0 + 3.5 * period
+    assert next_tick(1.0, period, 1.0 + 3 * period) == pytest.approx(1.0 + 4 * period)
+    assert sleep_time(now=2.0, due=1.9, next_clock=1.8) == 0.0               # behind on both: no sleep
+    assert sleep_time(now=2.0, due=2.005, next_clock=2.002) == pytest.approx(0.002)
+    assert sleep_time(now=2.0, due=2.005, next_clock=None) == pytest.approx(0.005)
+    assert sleep_time(now=2.0, due=3.0, next_clock=None) == pytest.approx(0.01)

@@ -1,17 +1,21 @@
 """bag_player: replay a rosbag2 MCAP bag with its recorded timing.
 
     bag_player DIR [--rate R] [--loop] [--topics T ...] [--clock HZ] [--start-offset S]
-               [--delay S] [--keep-going]
+               [--delay S] [--wait-for-subscribers N [--wait-timeout S]] [--keep-going]
 
 Publishes the serialized messages as recorded (no deserialization), each topic with the QoS its
 publishers offered, at the recorded times scaled by 1/--rate; publishes /clock (rosgraph_msgs/Clock,
 the bag's time) at --clock Hz when asked, from the start of --delay on (so that sim-time nodes have
-the bag's start time before its first message); exits when done, or loops. A damaged bag is an
-error naming the file and the problem; --keep-going plays what can be read.
+the bag's start time before its first message); exits when done, or loops. With
+--wait-for-subscribers N it first waits until every played topic (and /clock, with --clock) is
+matched with N subscriptions, then --delay: what a test needs so that no message is lost to
+discovery. A damaged bag is an error naming the file and the problem; --keep-going plays what can
+be read.
 """
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 import time
 
@@ -31,12 +35,17 @@ def parse(argv: list[str]) -> argparse.Namespace:
     ap.add_argument('--clock', type=float, default=0.0, metavar='HZ', help='publish /clock at HZ (0: no)')
     ap.add_argument('--start-offset', type=float, default=0.0, metavar='S', help='skip the first S s of the bag')
     ap.add_argument('--delay', type=float, default=0.5, metavar='S', help='wait S s after creating publishers')
+    ap.add_argument('--wait-for-subscribers', type=int, default=0, metavar='N',
+                    help='before --delay, wait until every played topic (and /clock with --clock) '
+                         'has N matched subscriptions')
+    ap.add_argument('--wait-timeout', type=float, default=30.0, metavar='S',
+                    help='give up (exit 1) if --wait-for-subscribers is not met within S s')
     ap.add_argument('--keep-going', action='store_true', help='play what can be read of a damaged bag')
     a = ap.parse_args(argv)
     if not a.rate > 0:
         ap.error('--rate must be > 0')
-    if a.clock < 0 or a.start_offset < 0 or a.delay < 0:
-        ap.error('--clock, --start-offset and --delay must be >= 0')
+    if a.clock < 0 or a.start_offset < 0 or a.delay < 0 or a.wait_for_subscribers < 0 or a.wait_timeout < 0:
+        ap.error('--clock, --start-offset, --delay, --wait-for-subscribers and --wait-timeout must be >= 0')
     return a
 
 
@@ -47,6 +56,28 @@ def qos_profile(offered: list[dict]):
     return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
                       reliability=ReliabilityPolicy.RELIABLE if rel or not offered else ReliabilityPolicy.BEST_EFFORT,
                       durability=DurabilityPolicy.TRANSIENT_LOCAL if tl else DurabilityPolicy.VOLATILE)
+
+
+def next_tick(tick: float, period: float, now: float) -> float:
+    """The first tick of the grid ``tick + k*period`` (k >= 1) that is after ``now`` (s).
+
+    A player that fell behind (host stall, slow publish) skips the /clock ticks it missed instead of
+    publishing a burst of stale times, and never schedules a tick in the past.
+    """
+    if now < tick:
+        return tick + period
+    return tick + period * (math.floor((now - tick) / period) + 1)
+
+
+def sleep_time(now: float, due: float, next_clock: float | None, cap: float = 0.01) -> float:
+    """How long to sleep (s, >= 0) before the next message is ``due`` or the next /clock tick."""
+    wake = due if next_clock is None else min(due, next_clock)
+    return min(max(wake - now, 0.0), cap)
+
+
+def unmatched(pubs: dict, n: int) -> list[str]:
+    """The topics whose publisher has fewer than ``n`` matched subscriptions."""
+    return [t for t, p in pubs.items() if p.get_subscription_count() < n] if n else []
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -96,11 +127,23 @@ def main(argv: list[str] | None = None) -> int:
         clock_pub.publish(c)
 
     try:
-        end_delay = time.monotonic() + a.delay
-        while (now := time.monotonic()) < end_delay:     # sim-time subscribers get the start time first
-            if clock_pub is not None:
+        # matched on the writer's side first, then --delay: the readers' side of discovery settles
+        waited = dict(pubs, **({'/clock': clock_pub} if clock_pub is not None else {}))
+        give_up = time.monotonic() + a.wait_timeout
+        end_delay = None
+        while end_delay is None or time.monotonic() < end_delay:
+            if end_delay is None:
+                if not (missing := unmatched(waited, a.wait_for_subscribers)):
+                    end_delay = time.monotonic() + a.delay
+                    continue
+                if time.monotonic() >= give_up:
+                    print(f'bag_player: error: no {a.wait_for_subscribers} subscription(s) within '
+                          f'{a.wait_timeout:g} s on {", ".join(missing)}', file=sys.stderr)
+                    return 1
+            if clock_pub is not None:                    # sim-time subscribers get the start time first
                 publish_clock(t0)
-            time.sleep(min(end_delay - now, 1.0 / a.clock if clock_pub else 1.0))
+            pause = 0.01 if end_delay is None else max(0.0, end_delay - time.monotonic())
+            time.sleep(min(pause, 1.0 / a.clock if clock_pub else 1.0))
         while True:
             start = time.monotonic()
             next_clock = start
@@ -110,10 +153,10 @@ def main(argv: list[str] | None = None) -> int:
                     now = time.monotonic()
                     if clock_pub is not None and now >= next_clock:
                         publish_clock(t0 + int((now - start) * a.rate * 1e9))
-                        next_clock += 1.0 / a.clock
+                        next_clock = next_tick(next_clock, 1.0 / a.clock, now)
                     if now >= due:
                         break
-                    time.sleep(min(due - now, (next_clock - now) if clock_pub else 1.0, 0.01))
+                    time.sleep(sleep_time(now, due, next_clock if clock_pub else None))
                 pubs[m.topic].publish(m.data)
                 errors.append(time.monotonic() - due)
                 count += 1
