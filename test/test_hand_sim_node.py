@@ -112,3 +112,20 @@ def test_reset_opens_the_hand(sim):
     js = c.messages['joint_states'][n]
     np.testing.assert_allclose(js.position[0:4], rest, atol=0.05)   # at most a few steps after the reset
     assert js.effort[4] == 0.0
+
+
+def test_simulated_time_follows_the_clock():
+    # 70 Hz simulation, 50 Hz timer: 1.4 steps per tick, a fraction that must be carried, not dropped
+    domain = int(os.environ['ROS_DOMAIN_ID']) + 1
+    with NodeProcess('hand_sim', domain_id=domain, params={'sim_rate': 70.0, 'publish_rate': 50.0}) as proc, \
+            Collector({'/diagnostics': DiagnosticArray}, domain_id=domain) as c:
+
+        def readings():
+            return [(a.header.stamp.sec + a.header.stamp.nanosec * 1e-9,
+                     {kv.key: float(kv.value) for kv in s.values if kv.key in ('sim_time', 'skipped_time')})
+                    for a in c.messages['/diagnostics'] for s in a.status if s.name == 'hand_grasp: hand_sim command']
+        assert c.wait(lambda: len(readings()) >= 5, 30), proc.output()
+    (t1, v1), (t2, v2) = readings()[1], readings()[-1]
+    assert t2 - t1 >= 2.5
+    simulated = v2['sim_time'] - v1['sim_time'] + v2['skipped_time'] - v1['skipped_time']
+    assert simulated / (t2 - t1) == pytest.approx(1.0, abs=0.05), (readings(), proc.output())

@@ -15,6 +15,7 @@ from std_msgs.msg import Float64MultiArray
 from std_srvs.srv import Trigger
 
 from hand_grasp.sim.hand import N_FINGERS, HandLayout, actuator_force_problem
+from hand_grasp.sim.pacing import StepPacer
 from hand_grasp.sim.quasistatic import HandSim, HandState, SimConfig
 from hand_grasp.sim.workpiece import TYPES, Workpiece, WorkpieceError
 from hand_grasp_msgs.msg import ContactForces, FingerContact
@@ -81,7 +82,7 @@ class HandSimNode(Node):
         self.command = np.zeros(N_FINGERS)
         self.command_problem = ''
         self.rejected = 0
-        self.t_wall = None
+        self.pacer = StepPacer(self.dt)
         qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
         self.pub_js = self.create_publisher(JointState, 'joint_states', qos)
         self.pub_cf = self.create_publisher(ContactForces, 'contact_forces', qos)
@@ -106,14 +107,16 @@ class HandSimNode(Node):
             return
         self.command = np.broadcast_to(np.asarray(data, float), (N_FINGERS,)).copy()
         self.command_problem = ''
-        # reflect the new command at once: one step, then publish
-        self.sim.step(self.command, self.dt)
+        # reflect the new command at once: step to just past now, then publish; those steps count
+        # towards the simulated time, so commands do not make it run ahead of the clock
+        for _ in range(self.pacer.due(self.now(), lead=True)):
+            self.sim.step(self.command, self.dt)
         self.publish(self.sim.state)
 
     def on_reset(self, request, response):
         self.sim.reset()
         self.command = np.zeros(N_FINGERS)
-        self.t_wall = None
+        self.pacer.reset()
         response.success = True
         response.message = 'hand opened, state cleared, actuator force set to 0 N'
         self.publish(self.sim.state)
@@ -137,15 +140,12 @@ class HandSimNode(Node):
         return SetParametersResult(successful=True)
 
     # -- stepping and outputs ------------------------------------------------------------------------
+    def now(self) -> float:
+        return self.get_clock().now().nanoseconds * 1e-9
+
     def on_timer(self) -> None:
-        now = self.get_clock().now().nanoseconds * 1e-9
-        if self.t_wall is None:
-            self.t_wall = now
-        n = int(round((now - self.t_wall) / self.dt))
-        n = min(n, int(0.5 / self.dt))        # after a stall, do not try to catch up more than 0.5 s
-        for _ in range(max(n, 0)):
+        for _ in range(self.pacer.due(self.now())):   # a stall beyond 0.5 s is skipped, not caught up
             self.sim.step(self.command, self.dt)
-        self.t_wall = now if n > 0 or now - self.t_wall > 0.5 else self.t_wall
         self.publish(self.sim.state)
 
     def publish(self, st: HandState) -> None:
@@ -187,7 +187,8 @@ class HandSimNode(Node):
         arr.status.append(DiagnosticStatus(level=level, name='hand_grasp: hand_sim command', message=msg,
                                            hardware_id='hand_sim', values=[
                                                KeyValue(key='rejected_commands', value=str(self.rejected)),
-                                               KeyValue(key='sim_time', value=f'{self.sim.t:.3f}')]))
+                                               KeyValue(key='sim_time', value=f'{self.sim.t:.3f}'),
+                                               KeyValue(key='skipped_time', value=f'{self.pacer.skipped:.3f}')]))
         self.pub_diag.publish(arr)
 
 
