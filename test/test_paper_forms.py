@@ -6,9 +6,11 @@ docs/model.md records each verdict.
 """
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
-from hand_grasp.model import FingerParams, evaluate, geometry, home
+from hand_grasp.model import FingerParams, evaluate, geometry, home, layout
 from hand_grasp.model import paper
 
 P = FingerParams()
@@ -158,6 +160,27 @@ def test_S1_printed_not_at_distance_k1_fails():
     assert np.ptp(np.hypot(s1x, s1z)) > 1e-3 * P.k1
 
 
+def test_f1_printed_turns_on_the_wrong_cone_fails():
+    """f1 is fixed on the link O2O3, which turns by theta2 about C O2: f1 stays on a cone about that
+    axis, f1(theta2) . f1(home) = 1 - sin^2(b) (1 - cos(theta2 - theta2_home)), whatever the frame,
+    with cos b = cos(m1) cos(alpha/2) by Eq. m (the direction that Theta2/f1, which agrees, uses).
+    The printed f1 (y component not printed, nearly 0 at home) turns on a cone some 4 deg wider."""
+    d = np.concatenate([np.linspace(-1.2, -0.6, 7), np.linspace(0.6, 1.2, 7)])
+    fx, fz = paper.f1_printed(P, H.theta2 + d)
+    hx, hz = paper.f1_printed(P, np.array(H.theta2))
+    hy = np.sqrt(1 - hx ** 2 - hz ** 2)
+    assert hy < 2e-3 and np.all(fx ** 2 + fz ** 2 <= 1)
+    sin2b = 1 - (np.cos(H.m1) * np.cos(P.alpha / 2)) ** 2
+    q = np.stack([np.full_like(d, H.theta1), H.theta2 + d, np.full_like(d, H.theta6), np.full_like(d, H.theta7)], -1)
+    model = geometry(P, q).n[0].value() @ geometry(P, H.q).n[0].value()
+    np.testing.assert_allclose(model, 1 - sin2b * (1 - np.cos(d)), atol=1e-12)     # the geometry: on that cone
+    printed = (1 - (fx * hx + fz * hz)) / (1 - np.cos(d))      # sin^2 of the printed cone, less the unprinted f1y term
+    unknown = hy * np.sqrt(1 - fx ** 2 - fz ** 2) / (1 - np.cos(d))
+    assert np.all(np.abs(printed - sin2b) > 10 * unknown) and np.all(printed - sin2b > 0.03)
+    widening = np.degrees(np.arcsin(np.sqrt(printed)) - np.arcsin(np.sqrt(sin2b)))
+    assert np.all((widening > 2) & (widening < 6)), widening
+
+
 # --- Loop 1 ----------------------------------------------------------------------------------------------
 
 
@@ -193,6 +216,16 @@ def test_N1_asin_of_a_velocity_fails():
     assert np.all(np.isnan(paper.N1_Theta2_printed(Pmm, paper.P6dot_printed(Pmm, T2, th3, d3))[np.abs(arg_mm) > 1]))
 
 
+def test_psi1_printed_on_its_printed_inputs_fails():
+    """Eq. psi1 takes the printed P6 and nu1, which both fail; on them it is far from the geometric
+    psi1 (the turn of the P1 revolute), so it cannot be checked on its own."""
+    P6 = paper.P6_printed(P, T2, paper.theta3(P, T2))
+    psi1 = paper.psi1_printed(P, P6, paper.nu1_printed(P, P6))
+    assert np.all(np.isfinite(psi1))
+    err = np.abs(np.angle(np.exp(1j * (psi1 - G.psi1.v))))
+    assert np.min(err) > 1.0
+
+
 def test_psi1_minus_psi6_symmetry_agrees_up_to_orientation():
     np.testing.assert_allclose(G.psi1.v, G.psi6.v, atol=1e-12)   # psi1 = -psi6 with psi6 measured mirrored
     np.testing.assert_allclose(paper.psi6_printed(G.psi1.v), -G.psi6.v, atol=1e-12)
@@ -222,6 +255,19 @@ def test_l2_prime_agrees_as_O6P8():
     # law of cosines with the angle between O7O6 and O7P8, which is the paper's theta7
     np.testing.assert_allclose(paper.l2_prime(P, q[:, 3]), np.linalg.norm(g.P8.value() - g.O6.value(), axis=-1),
                                rtol=1e-12)
+
+
+def test_theta6_prime_agrees_as_the_angle_at_O6():
+    """theta'6: the signed angle at O6 from O6O7 to O6P8 about the intermediate axis O3 -> O4, with its
+    sign rule (+ for pi < theta7 < 2 pi)."""
+    t7 = np.linspace(0.3, 2 * np.pi - 0.3, 40)
+    q = np.stack([np.full_like(t7, H.theta1), np.full_like(t7, H.theta2), np.full_like(t7, H.theta6), t7], -1)
+    g = geometry(P, q)
+    O3, O4, O6, O7, P8 = (getattr(g, k).value() for k in ('O3', 'O4', 'O6', 'O7', 'P8'))
+    axis = (O4 - O3) / np.linalg.norm(O4 - O3, axis=-1, keepdims=True)
+    a, b = O7 - O6, P8 - O6
+    angle = np.arctan2(np.einsum('ij,ij->i', np.cross(a, b), axis), np.einsum('ij,ij->i', a, b))
+    np.testing.assert_allclose(paper.theta6_prime(P, t7), angle, atol=1e-12)
 
 
 def test_l2_second_and_Z_P6P8_printed_identical_fails():
@@ -308,6 +354,68 @@ def _fourbar(ground, crank, coupler, rocker, crank_angle, coupler_angle):
     return np.linalg.norm(p3 - np.stack([ground, np.zeros_like(ground)], -1), axis=-1) - rocker, p3
 
 
+# The paper's Loop 3 puts the crank P5P4 on the rocker P5P7 (Eq. moneq7 turns c1 by psi'5, the angle
+# of P5P7): the model turns it by gamma5 at home (docs/model.md). The forms below that need P4 are
+# checked on the model's geometry with the paper's placement, gamma5 = 0.
+PAPER_LOOP3 = replace(layout(P), gamma5=0.0)
+Q3 = H.q + np.random.default_rng(5).uniform(-0.3, 0.3, size=(200, 4))
+
+
+def _signed(a, b, axis):
+    return np.arctan2(np.einsum('ij,ij->i', np.cross(a, b), axis), np.einsum('ij,ij->i', a, b))
+
+
+def _centre(g):
+    """C, on P2P1 at z1 from P2 (P2 = -z1 p1)."""
+    P1, P2 = g.P1.value(), g.P2.value()
+    return P2 + paper.z1(P) * (P1 - P2) / np.linalg.norm(P1 - P2, axis=-1, keepdims=True)
+
+
+def _wrap(x):
+    return np.angle(np.exp(1j * x))
+
+
+def test_psi5_prime_agrees_as_the_angle_from_P5P7_to_P5P2():
+    g = geometry(P, Q3)
+    assert np.all(g.reason == 0)
+    n = g.n_pi.value()
+    P2, P5, P7 = g.P2.value(), g.P5.value(), g.P7.value()
+    d7 = P7 - P5
+    d7 -= np.einsum('ij,ij->i', d7, n)[:, None] * n               # P7 stands off Pi: its projection
+    angle = _signed(d7, P2 - P5, n)
+    np.testing.assert_allclose(_wrap(paper.psi5_prime(g.nu1.v, g.psi5.v) - angle), 0.0, atol=1e-12)
+
+
+def test_c1_prime_uses_psi6_where_the_angle_at_P5_is_meant_fails():
+    """Eq. c'1 = |V1 P4| by the law of cosines in (C, P5, P4), whose angle at P5 is psi5 (P4 on P5P7):
+    with psi5 it is exact; with the printed psi6 (a turn about C P6, not an angle in Pi) it is not."""
+    g = geometry(P, Q3, PAPER_LOOP3)
+    assert np.all(g.reason == 0)
+    cp4 = np.linalg.norm(g.P4.value() - _centre(g), axis=-1)
+    np.testing.assert_allclose(paper.c1_prime(P, g.psi5.v), cp4, rtol=1e-12)
+    assert np.max(np.abs(paper.c1_prime(P, g.psi6.v) - cp4)) > 0.005
+
+
+def test_nu1_prime_agrees_as_the_angle_P4_C_P2():
+    """Eq. nu'1: the angle at V1 (= C) between V1P4 and V1P2, given c'1 = |V1 P4|."""
+    g = geometry(P, Q3, PAPER_LOOP3)
+    C = _centre(g)
+    a, b = g.P4.value() - C, g.P2.value() - C
+    cp4 = np.linalg.norm(a, axis=-1)
+    angle = np.arccos(np.einsum('ij,ij->i', a, b) / cp4 / np.linalg.norm(b, axis=-1))
+    np.testing.assert_allclose(paper.nu1_prime(P, g.nu1.v, cp4), angle, atol=1e-12)
+
+
+def test_psi2_relation_agrees_up_to_orientation():
+    """psi2 = psi'2 - nu1/2 holds with psi2 (from P2C) and psi'2 (from P2P5, to the lever P2P3) both
+    measured about -n_Pi; the model measures psi2 about +n_Pi."""
+    g = geometry(P, Q3)
+    n = g.n_pi.value()
+    P2, P3, P5 = g.P2.value(), g.P3.value(), g.P5.value()
+    psi2p = _signed(P5 - P2, P3 - P2, -n)
+    np.testing.assert_allclose(_wrap(paper.psi2(g.nu1.v, psi2p) + g.psi2.v), 0.0, atol=1e-12)
+
+
 def test_psi4_agrees_as_fourbar_closure():
     """Eq. moneq7 solves the 4R (ground l'1, crank c1 at psi'5, coupler b1, rocker a1), coupler angle from the crank."""
     l1p = paper.l1_prime(P, G.nu1.v[20])
@@ -382,3 +490,21 @@ def test_Gamma2_N1_agrees_with_its_sign_convention():
     ok = np.isfinite(ratio) & np.isfinite(dphi)
     assert ok.sum() > 10
     np.testing.assert_allclose(ratio[ok], -dphi[ok], rtol=1e-5)
+
+
+def test_every_printed_form_is_evaluated():
+    """Each public function of model/paper.py is called here, or by one that is (docs/model.md §3)."""
+    import ast
+    import inspect
+    tree = ast.parse(inspect.getsource(paper))
+    funcs = {n.name: n for n in tree.body if isinstance(n, ast.FunctionDef) and not n.name.startswith('_')}
+    here = open(__file__).read()
+    tested = {f for f in funcs if f'paper.{f}(' in here}
+    calls = {f: {c.func.id for c in ast.walk(n) if isinstance(c, ast.Call) and isinstance(c.func, ast.Name)}
+             for f, n in funcs.items()}
+    reached, todo = set(tested), list(tested)
+    while todo:
+        for g in calls[todo.pop()] & funcs.keys() - reached:
+            reached.add(g)
+            todo.append(g)
+    assert not funcs.keys() - reached, sorted(funcs.keys() - reached)

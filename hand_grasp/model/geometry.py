@@ -217,9 +217,13 @@ def _geometry(p: 'FingerParams', lay: Layout, q: np.ndarray) -> FingerGeometry:
         **a, reason=reason.reshape(shape))
 
 
-def geometry(p: 'FingerParams', q: np.ndarray) -> FingerGeometry:
-    """Finger geometry at configurations ``q`` of shape (..., 4): (theta1, theta2, theta6, theta7), rad."""
-    return _geometry(p, layout(p), q)
+def geometry(p: 'FingerParams', q: np.ndarray, lay: Layout | None = None) -> FingerGeometry:
+    """Finger geometry at configurations ``q`` of shape (..., 4): (theta1, theta2, theta6, theta7), rad.
+
+    ``lay``: a body-fixed layout other than the model's ``layout(p)``, e.g. the paper's own placement
+    of a link, to check a printed form that assumes it.
+    """
+    return _geometry(p, layout(p) if lay is None else lay, q)
 
 
 def check_home_closures(p: 'FingerParams') -> None:

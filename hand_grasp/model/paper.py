@@ -315,7 +315,7 @@ def Gamma2_Gamma5(h2_, l1p):
 
 
 def c1_prime(p: FingerParams, psi6):
-    """Eq. c'1: sqrt(c1^2 - 2 c1 z1 cos(psi6) + z1^2)."""
+    """Eq. c'1: sqrt(c1^2 - 2 c1 z1 cos(psi6) + z1^2), as printed (|V1 P4| needs psi5 there: docs/model.md)."""
     return np.sqrt(p.c1 ** 2 - 2 * p.c1 * z1(p) * np.cos(psi6) + z1(p) ** 2)
 
 
