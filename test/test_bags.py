@@ -443,3 +443,23 @@ def test_player_clock_schedule_never_sleeps_a_negative_time():
     assert sleep_time(now=2.0, due=2.005, next_clock=2.002) == pytest.approx(0.002)
     assert sleep_time(now=2.0, due=2.005, next_clock=None) == pytest.approx(0.005)
     assert sleep_time(now=2.0, due=3.0, next_clock=None) == pytest.approx(0.01)
+
+
+def test_sim_clock_stamps_by_reception_time_not_by_when_a_batch_is_taken():
+    from hand_grasp.bag.simclock import SimClock
+    c = SimClock(keep=100)
+    assert c.at(5) == 0                                  # before any /clock: 0, as rclpy's sim time
+    wall0, sim0 = 1_000_000_000_000, 2_000_000_000
+    for k in range(40):                                  # /clock at 400 Hz: 2.5 ms apart, sim = wall - offset
+        c.update(wall0 + k * 2_500_000, sim0 + k * 2_500_000)
+    # a batch of messages received during those 100 ms, all taken after the last /clock
+    for recv in range(wall0, wall0 + 97_500_000, 1_000_000):
+        assert 0 <= (recv - wall0 + sim0) - c.at(recv) < 2_500_000
+    assert c.at(wall0 - 1) == 0                          # received before the first /clock
+    assert c.at(wall0 + 10**9) == sim0 + 39 * 2_500_000  # after the last: the latest
+    assert c.at(0) == sim0 + 39 * 2_500_000              # reception time unknown: the latest
+    for k in range(40, 200):                             # the history keeps the last 100 readings
+        c.update(wall0 + k * 2_500_000, sim0 + k * 2_500_000)
+    assert c.at(wall0) == sim0 + 100 * 2_500_000         # older than what is kept: the oldest kept
+    c.update(wall0, 5)                                   # a reception stamp out of order is kept in order
+    assert c.at(wall0 + 199 * 2_500_000) == 5

@@ -12,8 +12,10 @@ for a topic with a single publisher, the samples the transport dropped (gaps in 
 sequence numbers). Exits 1 on any loss or write error.
 
 Messages are stamped as rosbag2 on Jazzy stamps them: log time = reception time, publish time =
-the publisher's source timestamp (with --use-sim-time, log time = the latest /clock; 0 before the
-first one, as rclpy's sim time).
+the publisher's source timestamp (with --use-sim-time, log time = the simulated time when the
+message was received: the last /clock received before it, by DDS reception time, so that a batch
+taken after a stall is not stamped with the newest /clock; 0 before the first one, as rclpy's sim
+time).
 """
 from __future__ import annotations
 
@@ -25,6 +27,7 @@ from dataclasses import dataclass
 
 from hand_grasp.bag.format import BagError, BagWriter, repair
 from hand_grasp.bag.msgtypes import message_class
+from hand_grasp.bag.simclock import SimClock
 
 DEFAULT_TOPICS = ['actuator_force', 'joint_states', 'contact_forces', 'grasp_stability', '/diagnostics']
 QUEUE_DEPTH = 5000          # per subscription: 0.5 s of joint_states at 10 kHz while a chunk is written
@@ -54,7 +57,7 @@ def parse(argv: list[str]) -> argparse.Namespace:
     ap.add_argument('--max-size', type=int, default=0, help='bytes per file before splitting (0: none)')
     ap.add_argument('--compression', choices=('none', 'zstd', 'lz4'), default='none', help='chunk compression')
     ap.add_argument('--flush-interval', type=float, default=1.0, help='s between chunk write-throughs (> 0)')
-    ap.add_argument('--use-sim-time', action='store_true', help='stamp messages with the latest /clock')
+    ap.add_argument('--use-sim-time', action='store_true', help='stamp messages with the simulated time (/clock) at which they were received')
     ap.add_argument('--repair', metavar='DIR', help='repair a bag left by a crash and exit')
     a = ap.parse_args(argv)
     if not a.repair and not a.output:
@@ -99,7 +102,7 @@ class Recorder:
         self.failure: str = ''
         self.stopping = False       # set by the SIGINT/SIGTERM handler; the loop ends within one wait
         self._ws = None
-        self._clock_ns = 0
+        self._sim_clock = SimClock()
         self._clock_sub = None
         if use_sim_time:
             from rosgraph_msgs.msg import Clock
@@ -174,7 +177,7 @@ class Recorder:
     def _take_clock(self) -> None:
         while (r := self._clock_sub.handle.take_message(self._clock_sub.msg_type, False)) is not None:
             c = r[0].clock
-            self._clock_ns = c.sec * 1_000_000_000 + c.nanosec
+            self._sim_clock.update(r[1]['received_timestamp'], c.sec * 1_000_000_000 + c.nanosec)
 
     def _drain(self, t: _Topic, limit: int = 2000) -> None:
         take, cls, write = t.sub.handle.take_message, t.sub.msg_type, self.writer.write
@@ -195,7 +198,8 @@ class Recorder:
             t.last_seq = seq
             if self.failure:
                 continue
-            recv = self._clock_ns if sim else (info['received_timestamp'] or time.time_ns())
+            recv = info['received_timestamp']
+            recv = self._sim_clock.at(recv) if sim else (recv or time.time_ns())
             try:
                 write(t.name, data, recv, info['source_timestamp'])
                 t.written += 1
