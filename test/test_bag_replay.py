@@ -57,6 +57,26 @@ def test_golden_bags_exist_and_are_small():
         assert size < 400_000, (g, size)
 
 
+
+@pytest.mark.parametrize('golden', GOLDEN, ids=lambda p: p.name)
+def test_golden_actuator_velocity_is_the_rate_of_its_length(golden):
+    """The golden inputs are the simulator's current output: finger_<i>_actuator's velocity has the
+    sign of d(d0)/dt (bags made before the sign fix of HandState.d0dot carried the opposite one)."""
+    from sensor_msgs.msg import JointState
+    js = [deserialize_message(m.data, JointState) for m in open_bag(golden).messages(['/joint_states'])]
+    t = np.array([m.header.stamp.sec + m.header.stamp.nanosec * 1e-9 for m in js])
+    checked = 0
+    for i in (1, 2, 3):
+        k = js[0].name.index(f'finger_{i}_actuator')
+        x, v = np.array([m.position[k] for m in js]), np.array([m.velocity[k] for m in js])
+        rate = np.diff(x) / np.diff(t)
+        moving = np.abs(rate) > 1e-3                     # m/s
+        # the velocity at either end of the interval (quasi-static steps) has the sign of the rate
+        agree = (np.sign(v[1:]) == np.sign(rate)) | (np.sign(v[:-1]) == np.sign(rate))
+        assert np.all(agree[moving]), (i, rate[moving], v[1:][moving])
+        checked += moving.sum()
+    assert checked >= 6
+
 @pytest.mark.parametrize('golden', GOLDEN, ids=lambda p: p.name)
 def test_replay_reproduces_recorded_outputs_exactly_and_twice(golden):
     want_gs, want_dg = recorded(golden)
