@@ -366,12 +366,14 @@ def test_player_loops_until_interrupted(tmp_path):
     assert int(out.split('played ')[1].split()[0]) >= 500
 
 
-def test_recorder_use_sim_time_stamps_with_the_players_clock(tmp_path):
+@pytest.mark.parametrize('how', [['--use-sim-time'], ['--ros-args', '-p', 'use_sim_time:=true']],
+                         ids=['option', 'ros-parameter'])
+def test_recorder_use_sim_time_stamps_with_the_players_clock(tmp_path, how):
     bag = _small_bag(tmp_path)                     # bag time 1.000 ... 1.995 s
     out = tmp_path / 'sim'
     dom = domain(11)
     env = ros_env(dom)
-    rec = subprocess.Popen([executable('bag_recorder'), '-o', str(out), '--topics', 'joint_states', '--use-sim-time'],
+    rec = subprocess.Popen([executable('bag_recorder'), '-o', str(out), '--topics', 'joint_states', *how],
                            env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     try:
         r = subprocess.run([executable('bag_player'), str(bag), '--delay', '0.5', '--wait-for-subscribers', '1',
@@ -463,3 +465,27 @@ def test_sim_clock_stamps_by_reception_time_not_by_when_a_batch_is_taken():
     assert c.at(wall0) == sim0 + 100 * 2_500_000         # older than what is kept: the oldest kept
     c.update(wall0, 5)                                   # a reception stamp out of order is kept in order
     assert c.at(wall0 + 199 * 2_500_000) == 5
+
+
+def test_recorder_answers_its_parameter_services(tmp_path):
+    """Its own wait-set loop also serves the node's services: `ros2 param list /bag_recorder` works."""
+    from rcl_interfaces.srv import GetParameters, ListParameters
+    dom = domain(15)
+    rec = subprocess.Popen([executable('bag_recorder'), '-o', str(tmp_path / 'p'), '--topics', 'joint_states'],
+                           env=ros_env(dom), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        with Collector({}, domain_id=dom) as c:
+            def call(srv_type, name, request):
+                cli = c.node.create_client(srv_type, name)
+                assert c.wait(cli.service_is_ready, 20), name
+                fut = cli.call_async(request)
+                assert c.wait(fut.done, 10), name
+                return fut.result()
+            names = call(ListParameters, '/bag_recorder/list_parameters', ListParameters.Request()).result.names
+            assert 'use_sim_time' in names
+            v = call(GetParameters, '/bag_recorder/get_parameters', GetParameters.Request(names=['use_sim_time']))
+            assert v.values[0].bool_value is False
+    finally:
+        rec.send_signal(signal.SIGINT)
+        text = rec.communicate(timeout=30)[0]
+    assert rec.returncode == 0, text

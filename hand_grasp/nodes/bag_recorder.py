@@ -102,6 +102,7 @@ class Recorder:
         self.failure: str = ''
         self.stopping = False       # set by the SIGINT/SIGTERM handler; the loop ends within one wait
         self._ws = None
+        self._services = list(node.services)    # the parameter services, answered by the loop
         self._sim_clock = SimClock()
         self._clock_sub = None
         if use_sim_time:
@@ -148,8 +149,18 @@ class Recorder:
     # -- loop -------------------------------------------------------------------------------------
     def _wait_set(self):
         subs = [t.sub for t in self.topics.values()] + ([self._clock_sub] if self._clock_sub else [])
-        ws = self._rclpy.WaitSet(len(subs), 1, 0, 0, 0, 0, self.node.context.handle)
+        ws = self._rclpy.WaitSet(len(subs), 1, 0, 0, len(self._services), 0, self.node.context.handle)
         return ws, [s.handle for s in subs]
+
+    def _serve(self, ws) -> None:
+        """Answer the node's own services (its parameter services: `ros2 param list /bag_recorder`)."""
+        ready = ws.get_ready_entities('service')
+        for srv in self._services:
+            if srv.handle.pointer not in ready:
+                continue
+            request, header = srv.handle.service_take_request(srv.srv_type.Request)
+            if header is not None:
+                srv.send_response(srv.callback(request, srv.srv_type.Response()), header)
 
     def spin(self) -> None:
         """Record until SIGINT or SIGTERM (``stopping``), a shutdown of the context, or a write failure."""
@@ -167,8 +178,11 @@ class Recorder:
             ws.clear_entities()
             for h in handles:
                 ws.add_subscription(h)
+            for srv in self._services:
+                ws.add_service(srv.handle)
             ws.add_guard_condition(self._wake)
             ws.wait(WAIT_TIMEOUT_NS)
+            self._serve(ws)
             if self._clock_sub is not None:
                 self._take_clock()
             for t in self.topics.values():
@@ -251,9 +265,11 @@ def main(argv: list[str] | None = None) -> int:
     # would lose that message.
     rclpy.init(args=argv[ros_at:] and ['bag_recorder', *argv[ros_at:]],
                signal_handler_options=SignalHandlerOptions.NO)
-    node = rclpy.create_node('bag_recorder', start_parameter_services=False)
+    node = rclpy.create_node('bag_recorder')
     wanted = None if a.all else [n if n.startswith('/') else '/' + n for n in (a.topics or DEFAULT_TOPICS)]
-    rec = Recorder(node, writer, wanted, use_sim_time=a.use_sim_time)
+    # --use-sim-time, or the ROS way: --ros-args -p use_sim_time:=true
+    sim = a.use_sim_time or bool(node.get_parameter('use_sim_time').value)
+    rec = Recorder(node, writer, wanted, use_sim_time=sim)
 
     def stop(_signum, _frame) -> None:
         rec.stopping = True
