@@ -83,3 +83,9 @@ def test_demo_writes_its_files_and_records_the_ros_session_to_a_bag(tmp_path):
     verdicts = [deserialize_message(m.data, GraspStability) for m in bag.messages(['/grasp_stability'])]
     assert len(verdicts) > 100 and all(len(v.fingers) == 3 for v in verdicts)
     assert f'{len(verdicts)} grasp_stability verdicts recorded' in r.stdout
+    # how it went: open and stable before the command, then contacts closing on the cylinder
+    assert 'actuator_force f10 = 2 N from' in r.stdout
+    runs = [ln for ln in r.stdout.splitlines() if ln.startswith('  from ')]
+    assert runs and ('per finger [0, 0, 0]' in runs[0] or 'per finger [4, 4, 4]' in runs[0]), runs
+    assert any('[0, 0, 0]' not in ln and '[4, 4, 4]' not in ln for ln in runs), runs
+    assert sum(int(ln.split(' x')[1].split()[0]) for ln in runs) == len(verdicts) or '... ' in r.stdout
