@@ -41,7 +41,7 @@ def largest_reception_gap(bag: Path, topic: str = '/joint_states') -> tuple[floa
 
 
 def main() -> None:
-    from hand_grasp.testing.ros import executable, isolated_domain_id, ros_env
+    from hand_grasp.testing.ros import executable, isolated_domain_id, ros_env, stop_process
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument('--rates', type=float, nargs='+', default=[1000, 5000, 10000, 20000])
     ap.add_argument('--seconds', type=float, default=10.0)
@@ -60,7 +60,7 @@ def main() -> None:
         line = ''
         while pub.poll() is None or not line:
             if rec.poll() is not None:
-                pub.kill()
+                stop_process(pub)
                 sys.exit(f'bag_recorder exited with {rec.returncode}:\n{rec.stdout.read()[-2000:]}')
             if c0 is None:
                 time.sleep(0.5)
@@ -74,7 +74,7 @@ def main() -> None:
         hwm = vm_hwm_kib(rec.pid)
         rec.send_signal(signal.SIGINT)
         text = rec.communicate(timeout=60)[0]
-        pub.kill()
+        stop_process(pub)
         meta = yaml.safe_load((out / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
         size = sum(p.stat().st_size for p in out.glob('*.mcap'))
         secs = float(sent[4]) - float(sent[3])

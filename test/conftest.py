@@ -1,11 +1,12 @@
-"""Shared fixtures: every ROS test of this suite runs on its own ROS_DOMAIN_ID."""
+"""Shared fixtures: every ROS test of this suite runs on its own ROS_DOMAIN_ID, and the shared memory
+left by the processes the tests kill on purpose (SIGKILL) is removed at the end."""
 from __future__ import annotations
 
 import os
 
 import pytest
 
-from hand_grasp.testing.ros import isolated_domain_id
+from hand_grasp.testing.ros import isolated_domain_id, remove_zombie_shm
 
 
 @pytest.fixture(scope='session', autouse=True)
@@ -14,6 +15,7 @@ def _isolated_ros_domain():
     os.environ['ROS_DOMAIN_ID'] = str(isolated_domain_id())
     os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
     yield
+    remove_zombie_shm(min_age=0.0)     # every process of the session has ended by now
     for k, v in old.items():
         if v is None:
             os.environ.pop(k, None)

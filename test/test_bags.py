@@ -14,7 +14,7 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
 from hand_grasp.bag.format import BagError, BagWriter, open_bag, read_metadata_record, repair
-from hand_grasp.testing.ros import Collector, executable, ros_env
+from hand_grasp.testing.ros import Collector, executable, ros_env, stop_process
 
 HERE = Path(__file__).resolve().parent
 MSG_DIR = HERE.parent / 'msg_defs' / 'msg'
@@ -40,8 +40,7 @@ def record(tmp_path: Path, k: int, *, rate=1000.0, seconds=2.0, stop=signal.SIGI
     try:
         text = rec.communicate(timeout=30)[0]
     finally:
-        pub.kill()
-        pub.wait()
+        stop_process(pub)
     return out, text, sent, rec.returncode
 
 
@@ -309,8 +308,7 @@ def test_full_disk_is_an_error_at_once_and_what_was_written_stays_readable(tiny_
         text = rec.communicate(timeout=60)[0]
         elapsed = time.monotonic() - t0
     finally:
-        pub.kill()
-        pub.wait()
+        stop_process(pub)
     assert rec.returncode == 1, text
     assert 'No space left on device' in text and 'bag_0.mcap' in text, text
     assert elapsed < 15                          # long before the publisher's 20 s are over
@@ -409,8 +407,7 @@ def test_two_publishers_on_a_topic_give_no_false_loss(tmp_path):
         rec.send_signal(signal.SIGINT)
         text = rec.communicate(timeout=30)[0]
         for p in pubs:
-            p.kill()
-            p.wait()
+            stop_process(p)
     nj, nc = (sum(int(s[k]) for s in sent) for k in (1, 2))
     assert rec.returncode == 0, text
     assert f'/joint_states: received {nj}, written {nj}, lost 0 (dropped in transport: unknown, several publishers)' \

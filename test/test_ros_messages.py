@@ -17,7 +17,7 @@ from ros_msg_samples import SAMPLES  # noqa: E402
 
 def test_custom_messages_cross_processes_intact():
     from rclpy.qos import QoSProfile, ReliabilityPolicy
-    from hand_grasp.testing.ros import ros_env
+    from hand_grasp.testing.ros import ros_env, stop_process
     import os
 
     env = ros_env(int(os.environ['ROS_DOMAIN_ID']))
@@ -49,9 +49,27 @@ def test_custom_messages_cross_processes_intact():
         executor.shutdown()
         node.destroy_node()
         rclpy.try_shutdown(context=ctx)
-        proc.terminate()
-        try:
-            proc.wait(timeout=10)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            proc.wait()
+        stop_process(proc)
+
+
+def test_zombie_shared_memory_is_removed_and_live_segments_kept(tmp_path):
+    """A killed participant's segment (its lock file free) goes; one whose lock is held stays."""
+    import fcntl
+    import os
+
+    from hand_grasp.testing.ros import remove_zombie_shm
+    dead, live = 'fastrtps_00000000deadbeef', 'fastrtps_00000000abcdef01'
+    for name in (dead, live):
+        (tmp_path / name).write_bytes(b'\0' * 64)
+        (tmp_path / f'{name}_el').write_bytes(b'')
+    for name in ('fastrtps_port7411', 'fastrtps_port7411_el', 'sem.fastrtps_port7411_mutex',   # a dead port
+                 'fastrtps_port7413'):                                                          # no lock: unknown
+        (tmp_path / name).write_bytes(b'')
+    with open(tmp_path / f'{live}_el', 'ab') as held:
+        fcntl.flock(held, fcntl.LOCK_EX)
+        assert remove_zombie_shm(min_age=60.0, directory=str(tmp_path)) == 0     # too young to judge
+        old = os.stat(tmp_path / f'{dead}_el').st_mtime - 120
+        for name in (dead, live, 'fastrtps_port7411'):
+            os.utime(tmp_path / f'{name}_el', (old, old))
+        assert remove_zombie_shm(min_age=60.0, directory=str(tmp_path)) == 2
+        assert sorted(p.name for p in tmp_path.iterdir()) == sorted([live, f'{live}_el', 'fastrtps_port7413'])

@@ -18,6 +18,62 @@ def ros_env(domain_id: int) -> dict[str, str]:
     return env
 
 
+def stop_process(proc, timeout: float = 10.0):
+    """Stop a ROS process as a user would (SIGINT), SIGKILL only if it does not exit within ``timeout`` s.
+
+    A SIGKILLed DDS participant leaves its shared-memory files in /dev/shm (remove_zombie_shm).
+    Returns the exit code.
+    """
+    import signal
+    import subprocess
+    if proc.poll() is None:
+        proc.send_signal(signal.SIGINT)
+        try:
+            proc.wait(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait()
+    return proc.returncode
+
+
+def remove_zombie_shm(min_age: float = 5.0, directory: str = '/dev/shm') -> int:
+    """Remove the Fast DDS shared-memory files whose owner is gone (killed); returns how many locks.
+
+    Each segment ``fastrtps_<16 hex>`` and each port ``fastrtps_port<N>`` (with its
+    ``sem.fastrtps_port<N>_mutex``) has a lock file ``<name>_el`` that its live owner holds (flock);
+    a lock that can be taken means a dead owner (the rule of Fast DDS's `fastdds shm clean`). Files
+    younger than ``min_age`` s are left, as a participant starting now may not hold its lock yet.
+    """
+    import fcntl
+    import re
+    import time
+    from pathlib import Path
+    root = Path(directory)
+    if not root.is_dir():
+        return 0
+    removed = 0
+    for lock in root.glob('fastrtps_*_el'):
+        name = lock.name[:-3]
+        if re.fullmatch(r'fastrtps_[0-9a-f]{16}', name):
+            files = [root / name]
+        elif re.fullmatch(r'fastrtps_port\d+', name):
+            files = [root / name, root / f'sem.{name}_mutex']
+        else:
+            continue
+        try:
+            if time.time() - lock.stat().st_mtime < min_age:
+                continue
+            with open(lock, 'ab') as fd:
+                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)     # raises if the owner is alive
+                for f in files:
+                    f.unlink(missing_ok=True)
+                lock.unlink(missing_ok=True)
+                removed += 1
+        except OSError:
+            continue
+    return removed
+
+
 def executable(name: str, package: str = 'hand_grasp') -> str:
     """Path of an installed executable, resolved as `ros2 run PACKAGE NAME` does."""
     from pathlib import Path
@@ -62,16 +118,7 @@ class NodeProcess:
         return self.log.read()
 
     def stop(self, timeout: float = 10.0) -> int:
-        import signal
-        import subprocess
-        if self.proc.poll() is None:
-            self.proc.send_signal(signal.SIGINT)
-            try:
-                self.proc.wait(timeout=timeout)
-            except subprocess.TimeoutExpired:
-                self.proc.kill()
-                self.proc.wait()
-        return self.proc.returncode
+        return stop_process(self.proc, timeout)
 
     def __exit__(self, *exc) -> None:
         self.stop()
