@@ -103,7 +103,6 @@ def main(argv: list[str] | None = None) -> int:
     from rclpy.executors import ExternalShutdownException
     from rosgraph_msgs.msg import Clock
 
-
     rclpy.init(args=['bag_player', *argv[ros_at:]])
     node = rclpy.create_node('bag_player')
     pubs = {}
@@ -121,29 +120,31 @@ def main(argv: list[str] | None = None) -> int:
     clock_pub = node.create_publisher(Clock, '/clock', 10) if a.clock > 0 else None
     errors: list[float] = []
     count = 0
+
     def publish_clock(bag_ns: int) -> None:
         c = Clock()
         c.clock.sec, c.clock.nanosec = divmod(bag_ns, 1_000_000_000)
         clock_pub.publish(c)
 
+    def idle(seconds: float) -> None:
+        """Before the first message: sim-time subscribers get the bag's start time first."""
+        if clock_pub is not None:
+            publish_clock(t0)
+        time.sleep(min(seconds, 1.0 / a.clock if clock_pub is not None else 1.0))
+
     try:
         # matched on the writer's side first, then --delay: the readers' side of discovery settles
         waited = dict(pubs, **({'/clock': clock_pub} if clock_pub is not None else {}))
         give_up = time.monotonic() + a.wait_timeout
-        end_delay = None
-        while end_delay is None or time.monotonic() < end_delay:
-            if end_delay is None:
-                if not (missing := unmatched(waited, a.wait_for_subscribers)):
-                    end_delay = time.monotonic() + a.delay
-                    continue
-                if time.monotonic() >= give_up:
-                    print(f'bag_player: error: no {a.wait_for_subscribers} subscription(s) within '
-                          f'{a.wait_timeout:g} s on {", ".join(missing)}', file=sys.stderr)
-                    return 1
-            if clock_pub is not None:                    # sim-time subscribers get the start time first
-                publish_clock(t0)
-            pause = 0.01 if end_delay is None else max(0.0, end_delay - time.monotonic())
-            time.sleep(min(pause, 1.0 / a.clock if clock_pub else 1.0))
+        while missing := unmatched(waited, a.wait_for_subscribers):
+            if time.monotonic() >= give_up:
+                print(f'bag_player: error: no {a.wait_for_subscribers} subscription(s) within '
+                      f'{a.wait_timeout:g} s on {", ".join(missing)}', file=sys.stderr)
+                return 1
+            idle(0.01)
+        end_delay = time.monotonic() + a.delay
+        while (left := end_delay - time.monotonic()) > 0:
+            idle(left)
         while True:
             start = time.monotonic()
             next_clock = start
