@@ -183,10 +183,7 @@ class Recorder:
             ws.add_guard_condition(self._wake)
             ws.wait(WAIT_TIMEOUT_NS)
             self._serve(ws)
-            if self._clock_sub is not None:
-                self._take_clock()
-            for t in self.topics.values():
-                self._drain(t)
+            self._take_all()
 
     def _take_clock(self) -> None:
         while (r := self._clock_sub.handle.take_message(self._clock_sub.msg_type, False)) is not None:
@@ -232,10 +229,16 @@ class Recorder:
         self.failure = str(exc)
         self.node.get_logger().error(f'recording stopped: {exc}')
 
+    def _take_all(self, limit: int = 2000) -> None:
+        """/clock first (the data are stamped from it), then up to ``limit`` messages per topic."""
+        if self._clock_sub is not None:
+            self._take_clock()
+        for t in self.topics.values():
+            self._drain(t, limit)
+
     def drain_all(self) -> None:
         """Take what is still queued (after the stop was asked), so nothing received is left unwritten."""
-        for t in self.topics.values():
-            self._drain(t, limit=1 << 30)
+        self._take_all(limit=1 << 30)
 
 
 def main(argv: list[str] | None = None) -> int:
