@@ -472,15 +472,11 @@ def test_recorder_answers_its_parameter_services(tmp_path):
                            env=ros_env(dom), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     try:
         with Collector({}, domain_id=dom) as c:
-            def call(srv_type, name, request):
-                cli = c.node.create_client(srv_type, name)
-                assert c.wait(cli.service_is_ready, 20), name
-                fut = cli.call_async(request)
-                assert c.wait(fut.done, 10), name
-                return fut.result()
-            names = call(ListParameters, '/bag_recorder/list_parameters', ListParameters.Request()).result.names
+            names = c.call(ListParameters, '/bag_recorder/list_parameters', ListParameters.Request(),
+                           ready_timeout=20.0).result.names
             assert 'use_sim_time' in names
-            v = call(GetParameters, '/bag_recorder/get_parameters', GetParameters.Request(names=['use_sim_time']))
+            v = c.call(GetParameters, '/bag_recorder/get_parameters', GetParameters.Request(names=['use_sim_time']),
+                       ready_timeout=20.0)
             assert v.values[0].bool_value is False
     finally:
         rec.send_signal(signal.SIGINT)

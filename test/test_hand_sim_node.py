@@ -22,14 +22,6 @@ from hand_grasp_msgs.msg import ContactForces
 TOPICS = {'joint_states': JointState, 'contact_forces': ContactForces, '/diagnostics': DiagnosticArray}
 
 
-def call(c: Collector, srv_type, name: str, request, timeout=10.0):
-    cli = c.node.create_client(srv_type, name)
-    assert c.wait(cli.service_is_ready, timeout), f'{name} not available'
-    fut = cli.call_async(request)
-    assert c.wait(fut.done, timeout)
-    return fut.result()
-
-
 def command(c, pub, values, pred, timeout=15.0):
     def ok():
         pub.publish(Float64MultiArray(data=values))
@@ -93,8 +85,9 @@ def test_invalid_parameter_refused_valid_one_applied(sim):
 
     def set_param(name, value):
         v = ParameterValue(type=ParameterType.PARAMETER_STRING, string_value=value)
-        return call(c, SetParameters, '/hand_sim/set_parameters',
-                    SetParameters.Request(parameters=[ParameterMsg(name=name, value=v)])).results[0]
+        return c.call(SetParameters, '/hand_sim/set_parameters',
+                      SetParameters.Request(parameters=[ParameterMsg(name=name, value=v)]),
+                      ready_timeout=10.0).results[0]
     r = set_param('workpiece.type', 'cone')
     assert not r.successful and 'workpiece.type' in r.reason
     r = set_param('workpiece.type', 'sphere')
@@ -104,7 +97,7 @@ def test_invalid_parameter_refused_valid_one_applied(sim):
 
 def test_reset_opens_the_hand(sim):
     proc, c, pub = sim
-    res = call(c, Trigger, '/hand_sim/reset', Trigger.Request())
+    res = c.call(Trigger, '/hand_sim/reset', Trigger.Request(), ready_timeout=10.0)
     assert res.success
     rest = HandSim(FingerParams()).q_rest                            # the node runs the Table
     n = c.count('joint_states')

@@ -197,6 +197,20 @@ class Collector:
         sub = self.subscriptions[topic]
         return self.wait(lambda: sub.get_publisher_count() >= n, timeout)
 
+    def call(self, srv_type, name: str, request, timeout: float = 10.0, ready_timeout: float = 15.0):
+        """Call service ``name`` and return its response; TimeoutError if it is not available within
+        ``ready_timeout`` s or does not answer within ``timeout`` s."""
+        cli = self.node.create_client(srv_type, name)
+        try:
+            if not self.wait(cli.service_is_ready, ready_timeout):
+                raise TimeoutError(f'{name} not available after {ready_timeout:g} s')
+            fut = cli.call_async(request)
+            if not self.wait(fut.done, timeout):
+                raise TimeoutError(f'{name} did not answer within {timeout:g} s')
+            return fut.result()
+        finally:
+            self.node.destroy_client(cli)
+
     def close(self) -> None:
         import rclpy
         self.executor.shutdown()
