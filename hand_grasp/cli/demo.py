@@ -52,6 +52,7 @@ def ros_session(params_file: Path, bag: Path, f10: float = 2.0, seconds: float =
     import time
 
     from rclpy.serialization import deserialize_message
+    from rclpy.time import Time
     from std_msgs.msg import Float64MultiArray
 
     from hand_grasp.bag.format import open_bag
@@ -95,17 +96,17 @@ def ros_session(params_file: Path, bag: Path, f10: float = 2.0, seconds: float =
               f'last: {"stable" if last.stable else "NOT stable"}, mode {last.grasp_mode}; {fingers}')
         # how the verdict went: runs of the same (stable, contacts considered per finger); the count
         # before the command depends on how fast the processes came up
-        t0 = verdicts[0].header.stamp.sec + verdicts[0].header.stamp.nanosec * 1e-9
+        t0 = Time.from_msg(verdicts[0].header.stamp).nanoseconds
         runs: list[list] = []
         for v in verdicts:
             key = (v.stable, tuple(sum(x.contact_considered) for x in v.fingers))
             if runs and runs[-1][0] == key:
                 runs[-1][2] += 1
             else:
-                runs.append([key, v.header.stamp.sec + v.header.stamp.nanosec * 1e-9 - t0, 1])
+                runs.append([key, (Time.from_msg(v.header.stamp).nanoseconds - t0) * 1e-9, 1])
         cmds = b.messages(['/actuator_force'])
         if cmds:
-            print(f'  actuator_force f10 = {f10:g} N from {cmds[0].log_time * 1e-9 - t0:.2f} s on')
+            print(f'  actuator_force f10 = {f10:g} N from {(cmds[0].log_time - t0) * 1e-9:.2f} s on')
         for (stable, considered), t, n in runs[:12]:
             print(f'  from {t:6.2f} s: {"stable    " if stable else "NOT stable"} x{n:<4d} contacts considered '
                   f'per finger {list(considered)}')

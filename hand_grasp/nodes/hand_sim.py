@@ -109,8 +109,7 @@ class HandSimNode(Node):
         self.command_problem = ''
         # reflect the new command at once: step to just past now, then publish; those steps count
         # towards the simulated time, so commands do not make it run ahead of the clock
-        for _ in range(self.pacer.due(self.now(), lead=True)):
-            self.sim.step(self.command, self.dt)
+        self.advance(lead=True)
         self.publish(self.sim.state)
 
     def on_reset(self, request, response):
@@ -140,12 +139,13 @@ class HandSimNode(Node):
         return SetParametersResult(successful=True)
 
     # -- stepping and outputs ------------------------------------------------------------------------
-    def now(self) -> float:
-        return self.get_clock().now().nanoseconds * 1e-9
+    def advance(self, lead: bool = False) -> None:
+        """Take the steps due at the node's clock (StepPacer; a stall beyond 0.5 s is skipped)."""
+        for _ in range(self.pacer.due(self.get_clock().now().nanoseconds * 1e-9, lead=lead)):
+            self.sim.step(self.command, self.dt)
 
     def on_timer(self) -> None:
-        for _ in range(self.pacer.due(self.now())):   # a stall beyond 0.5 s is skipped, not caught up
-            self.sim.step(self.command, self.dt)
+        self.advance()
         self.publish(self.sim.state)
 
     def publish(self, st: HandState) -> None:
