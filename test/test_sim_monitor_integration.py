@@ -4,6 +4,7 @@ In a module of its own, so that no other node of the suite runs meanwhile.
 """
 from __future__ import annotations
 
+import bisect
 import os
 
 import numpy as np
@@ -14,11 +15,14 @@ from std_msgs.msg import Float64MultiArray
 
 from hand_grasp.model import evaluate, evaluate_at, load_params
 from hand_grasp.monitor.core import Monitor, MonitorConfig
+from hand_grasp.nodes.stability_monitor import SPECS as MONITOR_SPECS
 from hand_grasp.testing.ros import Collector, NodeProcess
 from hand_grasp_msgs.msg import ContactForces, FingerStability, GraspStability
 
 from monitor_cases import STABLE_PARAMS
 
+# stability_monitor's rule: the latest contact_forces received, if no older than contact_timeout
+CONTACT_TIMEOUT = next(x.default for x in MONITOR_SPECS if x.name == 'contact_timeout')
 TOPICS = {'joint_states': JointState, 'contact_forces': ContactForces, '/diagnostics': DiagnosticArray}
 
 
@@ -51,6 +55,7 @@ def test_with_stability_monitor_the_monitor_follows_the_model():
                 for t in ('joint_states', 'contact_forces', 'grasp_stability')}
         by_stamp = {(m.header.stamp.sec, m.header.stamp.nanosec): m for m in msgs['joint_states']}
         cfs = sorted(msgs['contact_forces'], key=lambda m: (m.header.stamp.sec, m.header.stamp.nanosec))
+        cf_t = [m.header.stamp.sec + m.header.stamp.nanosec * 1e-9 for m in cfs]
         mon = Monitor(p, MonitorConfig())
         checked = 0
         kinds = set()
@@ -61,20 +66,26 @@ def test_with_stability_monitor_the_monitor_follows_the_model():
                 continue
             q = np.array(js.position).reshape(3, 5)[:, :4]
             f10 = np.array(js.effort).reshape(3, 5)[:, 4]
-            # the monitor used one of the last contact_forces (they race with the joint states),
-            # or none yet (all four contacts at their nominal locations)
-            cands = [x for x in cfs if (x.header.stamp.sec, x.header.stamp.nanosec) <= stamp][-4:]
-            expected = [(np.ones((3, 4), bool), evaluate(p, q, f10))]
-            for cf in cands:
-                closed = np.array([x.in_contact for x in cf.contacts]).reshape(3, 4)
-                pts = np.array([(x.position.x, x.position.y, x.position.z) for x in cf.contacts]).reshape(3, 4, 3)
-                expected.append((closed, evaluate_at(p, q, mon.contact_locations(q, pts, closed), f10)))
             got = np.array([fs.f for fs in g.fingers])
             cons_got = np.array([fs.contact_considered for fs in g.fingers])
-            match = [crit for closed, crit in expected if np.array_equal(closed, cons_got)
-                     and np.allclose(got, crit.f, rtol=1e-9, atol=1e-12)]
-            assert match, (stamp, got, [e[1].f for e in expected])
-            crit = match[0]
+
+            def matches(closed, crit):
+                return np.array_equal(closed, cons_got) and np.allclose(got, crit.f, rtol=1e-9, atol=1e-12)
+            # the monitor used none yet (all four contacts at their nominal locations), or one of the
+            # contact_forces of the last contact_timeout before the joint state: which one depends on how
+            # far its contact_forces queue lagged (hand_sim publishes on every command, here ~1 kHz)
+            crit = evaluate(p, q, f10)
+            if not matches(np.ones((3, 4), bool), crit):
+                t = stamp[0] + stamp[1] * 1e-9
+                lo, hi = bisect.bisect_left(cf_t, t - CONTACT_TIMEOUT), bisect.bisect_right(cf_t, t)
+                for cf in reversed(cfs[lo:hi]):          # the newest first: usually the one
+                    closed = np.array([x.in_contact for x in cf.contacts]).reshape(3, 4)
+                    pts = np.array([(x.position.x, x.position.y, x.position.z) for x in cf.contacts]).reshape(3, 4, 3)
+                    crit = evaluate_at(p, q, mon.contact_locations(q, pts, closed), f10)
+                    if matches(closed, crit):
+                        break
+                else:
+                    raise AssertionError((stamp, got, cons_got, hi - lo, cf_t[max(hi - 4, 0):hi]))
             for i, fs in enumerate(g.fingers):
                 cons = np.array(fs.contact_considered)
                 if cons.any():
