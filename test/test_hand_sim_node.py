@@ -109,7 +109,7 @@ def test_reset_opens_the_hand(sim):
 
 def test_simulated_time_follows_the_clock():
     # 70 Hz simulation, 50 Hz timer: 1.4 steps per tick, a fraction that must be carried, not dropped
-    domain = int(os.environ['ROS_DOMAIN_ID']) + 1
+    domain = int(os.environ['ROS_DOMAIN_ID']) + 2    # not the integration test's (+ 1)
     with NodeProcess('hand_sim', domain_id=domain, params={'sim_rate': 70.0, 'publish_rate': 50.0}) as proc, \
             Collector({'/diagnostics': DiagnosticArray}, domain_id=domain) as c:
 
