@@ -5,15 +5,15 @@
 /**:
   ros__parameters:
     finger:
-      l1: 0.061        # m   (61 mm)  chord O2O3 = O4O5 of the spherical mechanism
+      l1: 0.061        # m   (61 mm)  chord O2O3 = O4O5; the proximal phalanx P1O6 at home
       l2: 0.041        # m   (41 mm)  intermediate phalanx O6O7
       l3: 0.038        # m   (38 mm)  distal phalanx
-      a0: 0.100        # m  (100 mm)  actuator length d0 at home
+      a0: 0.100        # m  (100 mm)  |P9 O1|: actuator anchor on the palm
       a1: 0.038        # m   (a123 = 38 mm)  Loop 3 lever P2P3
       a2: 0.038        # m   Loop 2 rocker P5P7
       b1: 0.058        # m   (b_i = 58 mm)  Loop 3 rod P3P4
       b2: 0.058        # m   Loop 2 rod P7P8
-      c0: 0.028        # m   (28 mm)  actuator lever P2P11
+      c0: 0.028        # m   (28 mm)  |P11 O1|: actuator lever P2P11
       c1: 0.016        # m   (c123 = 16 mm)  Loop 3 rocker arm P5P4
       c2: 0.016        # m   Loop 2 crank O7P8
       k1: 0.0305       # m   k12 = l1/2
@@ -28,4 +28,3 @@
       alpha: 1.4835298641951802    # rad (85 deg)
       eta: 0.6981317007977318      # rad (40 deg)
       f10: 1.0         # N
-      h1: 0.020        # m   flexion axis O1 below C: not in the table (docs/model.md)

@@ -1,5 +1,5 @@
 # Found by: design_sweep --sweep delta7 0.5 1.5 6 --sweep c2 0.008 0.016 5 --sweep a2 0.038 0.056 4 --save-best config/hand_stable.yaml --quiet
-# stable fraction 0.0302 of the window, best margin 0.01171 N (SI units)
+# stable fraction 0.3745 of the window, best margin 0.09686 N (SI units)
 /**:
   ros__parameters:
     finger:
@@ -8,12 +8,12 @@
       l3: 0.038
       a0: 0.1
       a1: 0.038
-      a2: 0.038
+      a2: 0.056
       b1: 0.058
       b2: 0.058
       c0: 0.028
       c1: 0.016
-      c2: 0.012
+      c2: 0.014
       k1: 0.0305
       k2: 0.0305
       k3: 0.0205
@@ -22,8 +22,7 @@
       q2: 0.0
       q3: 0.0
       q4: 0.0
-      delta7: 0.9
+      delta7: 1.1
       alpha: 1.4835298641951802
       eta: 0.6981317007977318
       f10: 1.0
-      h1: 0.02

@@ -1,16 +1,16 @@
-"""Configurations for the monitor tests, chosen with the model (stable, unstable, undefined)."""
+"""Configurations for the monitor tests, chosen with the model (stable, unstable, singular)."""
 from __future__ import annotations
 
 import numpy as np
 
-from hand_grasp.model import default_params_path, evaluate, home, load_params
-from hand_grasp.model.limits import out_of_range
+from hand_grasp.model import Reason, default_params_path, evaluate, home, load_params
+from hand_grasp.model.limits import joint_limits, out_of_range
 
 STABLE_PARAMS = default_params_path().parent / 'hand_stable.yaml'
 
 
 def cases():
-    """(params, q_stable, q_unstable, q_undefined), each q of shape (4,), inside the joint limits."""
+    """(params, q_stable, q_unstable, q_singular), each q of shape (4,), inside the joint limits."""
     p = load_params(STABLE_PARAMS)
     h = home(p)
     axes = [np.linspace(h.theta1, h.theta1 + 0.6, 7), np.linspace(h.theta2 - 0.6, h.theta2 + 0.6, 13),
@@ -21,11 +21,18 @@ def cases():
     margin = np.where(c.valid, np.nan_to_num(np.min(c.f, -1), nan=-np.inf), -np.inf)
     q_stable = q[np.argmax(margin)]
     q_unstable = q[np.argmin(np.where(c.valid, margin, np.inf))]
-    # an undefined configuration inside the limits: Loop 2 opens with theta1 back and theta2 turned
-    q_undefined = h.q + np.array([-0.5, 0.6, 0.0, 1.8])
-    assert not evaluate(p, q_undefined).valid and not out_of_range(p, q_undefined).any()
+    # a singular configuration inside the limits: theta1 where the actuator's line passes through the
+    # flexion axis (dd0/dtheta1 = 0, T singular), found by bisection from home
+    lo, hi = h.theta1, joint_limits(p)[0, 1]
+    g0 = lambda t1: evaluate(p, np.array([t1, h.theta2, h.theta6, h.theta7])).g[0]  # noqa: E731
+    assert g0(lo) > 0 > g0(hi)
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if g0(mid) > 0 else (lo, mid)
+    q_singular = np.array([lo, h.theta2, h.theta6, h.theta7])
+    assert evaluate(p, q_singular).reason & Reason.SINGULAR_T and not out_of_range(p, q_singular).any()
     assert margin.max() > 0
-    return p, q_stable, q_unstable, q_undefined
+    return p, q_stable, q_unstable, q_singular
 
 
 def joint_state_arrays(qs, f10=1.0):

@@ -50,7 +50,8 @@ def test_design_sweep_finds_and_saves_a_stable_design(tmp_path, capsys):
     rows = list(csv.reader((tmp_path / 'd.csv').open()))
     assert rows[0][:3] == ['delta7', 'c2', 'stable_fraction'] and len(rows) == 5
     table = [r for r in rows[1:] if np.isclose(float(r[0]), 1.5708) and np.isclose(float(r[1]), 0.016)]
-    assert float(table[0][2]) == 0.0                # the Table's design: no stable configuration
+    # the Table's design is stable on part of the window (distal closed), the sweep finds a better one
+    assert 0.05 < float(table[0][2]) < max(float(r[2]) for r in rows[1:])
     p = load_params(out)
     assert yaml.safe_load(out.read_text())['/**']['ros__parameters']['finger']['delta7'] == p.delta7
     assert p.delta7 == 0.75 and p.c2 == 0.012

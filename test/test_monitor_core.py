@@ -5,12 +5,13 @@ import numpy as np
 import pytest
 
 from hand_grasp.model import evaluate
-from hand_grasp.monitor.core import (ERROR, OK, STALE, WARN, S_EJECTION_RISK, S_NO_DATA, S_OK, S_UNDEFINED, Monitor,
+from hand_grasp.monitor.core import (ERROR, OK, STALE, WARN, S_EJECTION_RISK, S_NO_DATA, S_OK, S_SINGULAR, S_UNDEFINED,
+                                     Monitor,
                                      MonitorConfig, parse_joint_state)
 
 from monitor_cases import cases, joint_state_arrays
 
-P, Q_OK, Q_BAD, Q_UNDEF = cases()
+P, Q_OK, Q_BAD, Q_SING = cases()
 
 
 def run(qs, cfg=MonitorConfig(), mon=None, f10=1.0, **kw):
@@ -42,10 +43,10 @@ def test_unstable_finger_warns_and_names_finger_and_force():
     assert 'finger 2' in r.fingers[1].message and all(n in r.fingers[1].message for n in neg)
 
 
-def test_undefined_configuration_is_error():
-    _, r = run([Q_UNDEF, Q_OK, Q_OK])
-    assert r.fingers[0].level == ERROR and r.fingers[0].status == S_UNDEFINED
-    assert 'undefined' in r.fingers[0].message and r.level == ERROR
+def test_singular_configuration_is_error():
+    _, r = run([Q_SING, Q_OK, Q_OK])
+    assert r.fingers[0].level == ERROR and r.fingers[0].status == S_SINGULAR
+    assert 'singular configuration (singular_t)' in r.fingers[0].message and r.level == ERROR
     assert np.all(np.isfinite(r.fingers[0].f))               # never published as NaN
 
 
@@ -105,7 +106,7 @@ def test_debounce_delays_ok_warn_changes_not_errors():
     assert r.fingers[1].level == OK
     levels = [run([Q_OK, Q_BAD, Q_OK], mon=mon)[1].fingers[1].level for _ in range(3)]
     assert levels == [OK, OK, WARN]
-    _, r = run([Q_OK, Q_UNDEF, Q_OK], mon=mon)
+    _, r = run([Q_OK, Q_SING, Q_OK], mon=mon)
     assert r.fingers[1].level == ERROR                       # at once
 
 

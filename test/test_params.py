@@ -69,7 +69,7 @@ def test_no_home_rectangle():
 
 def test_loop_closures_at_home():
     with pytest.raises(ParameterError, match="'b2'.*Loop 2"):
-        params_from_mapping({'b2': 0.020})
+        params_from_mapping({'b2': 0.005})          # |P5 P8| = l'2 = 44 mm at home > a2 + b2
     with pytest.raises(ParameterError, match="'b1'.*Loop 3"):
         params_from_mapping({'b1': 0.150})
 

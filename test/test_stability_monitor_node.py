@@ -12,7 +12,7 @@ from hand_grasp_msgs.msg import FingerStability, GraspStability
 
 from monitor_cases import STABLE_PARAMS, cases, joint_state_arrays
 
-P, Q_OK, Q_BAD, Q_UNDEF = cases()
+P, Q_OK, Q_BAD, Q_SING = cases()
 OK, WARN, ERROR, STALE = (DiagnosticStatus.OK, DiagnosticStatus.WARN, DiagnosticStatus.ERROR, DiagnosticStatus.STALE)
 
 
@@ -92,12 +92,12 @@ def test_unstable_finger_warns_naming_it(monitor):
     assert d['hand_grasp: finger 1 stability'].level == OK
 
 
-def test_undefined_configuration_is_error(monitor):
+def test_singular_configuration_is_error(monitor):
     proc, c, pub = monitor
-    assert send_until(c, pub, js([Q_UNDEF, Q_OK, Q_OK]),
+    assert send_until(c, pub, js([Q_SING, Q_OK, Q_OK]),
                       lambda g, d: d['hand_grasp: finger 1 stability'].level == ERROR), proc.output()
     g = c.last_reply[0]
-    assert g.fingers[0].status == FingerStability.UNDEFINED and list(g.fingers[0].f) == [0.0] * 4
+    assert g.fingers[0].status == FingerStability.SINGULAR and list(g.fingers[0].f) == [0.0] * 4
 
 
 def _drop_velocity(n, p, v, e):

@@ -20,7 +20,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import kernel
-from .geometry import FingerGeometry, layout, pack
+from .geometry import FingerGeometry, block, layout
+from .kernel import Ang
 from .links import jacobian_at, links_from_points
 from .params import FingerParams
 from .reasons import Reason
@@ -91,16 +92,20 @@ def _evaluate(p: FingerParams, q: np.ndarray, f10: np.ndarray, k: np.ndarray | N
     if k is not None:
         finite &= np.all(np.isfinite(k), axis=-1)
     q_safe = np.where(finite[..., None], q, 0.0)
-    pts, ang, jt, reason = kernel.run(pack(p, lay), q_safe, full=k is not None)
+    with np.errstate(invalid='ignore'):
+        bad_f10 = ~(np.isfinite(f10) & (f10 >= 0.0))
+    pts, ang, jt, reason = kernel.run(block(p), q_safe, full=k is not None)
     reason |= np.where(~finite, Reason.NOT_FINITE, 0).astype(np.uint16)
+    reason |= np.where(bad_f10, Reason.BAD_F10, 0).astype(np.uint16)
     if k is not None:
         jt[:, :, 1:] = jacobian_at(links_from_points(p, pts), np.where(finite[:, None], k, 0.0))
     f = np.zeros((len(q), 4))
     cond_J = np.zeros(len(q))
-    kernel.criterion(jt, ang, np.ascontiguousarray(f10, dtype=float), lay.actuator_sign, COND_MAX, f, cond_J, reason)
+    kernel.criterion(jt, ang, np.ascontiguousarray(np.where(bad_f10, 0.0, f10), dtype=float), lay.actuator_sign,
+                     COND_MAX, f, cond_J, reason)
     valid = reason == 0
-    return Criterion(f=f, J=jt[:, :, 1:], g=-lay.actuator_sign * ang[:, 7, 1:], valid=valid, reason=reason,
-                     cond_J=cond_J, d0=np.where(valid, ang[:, 7, 0], np.nan))
+    return Criterion(f=f, J=jt[:, :, 1:], g=-lay.actuator_sign * ang[:, Ang.d0, 1:], valid=valid, reason=reason,
+                     cond_J=cond_J, d0=np.where(valid, ang[:, Ang.d0, 0], np.nan))
 
 
 def evaluate(p: FingerParams, q: np.ndarray, f10: float | np.ndarray | None = None) -> Criterion:

@@ -1,399 +1,392 @@
 """The finger's geometry as one compiled loop over configurations, with exact derivatives.
 
-This is where every joint point of the finger is computed (see geometry.py for the construction
-and docs/model.md for its conventions). A scalar is a dual number, the tuple
-(value, d/dtheta1, d/dtheta2, d/dtheta6, d/dtheta7); a vector is a tuple of three of them. Every
-operation applies the chain rule, so J and T are exact to rounding. numba compiles the loop
-(about 1 us per configuration); without numba the same code runs as plain Python (slow, but the
-same numbers).
+Every joint point of the finger is computed here, one function per closed chain of the paper
+(spherical parallelogram, Loop 1 to Loop 4), with dual numbers (dualmath.py) so that J and T are
+exact to rounding. geometry.py builds the parameter block and wraps the results; docs/model.md §1
+gives the construction and the sentence of the paper that places each point.
 
-Outputs per configuration: the points and directions of :data:`POINTS` (value and derivatives),
-the angles of :data:`ANGLES`, and the reason bit mask (reasons.py).
+Frames. The proximal body B1 (the ground link O2O5 of the spherical mechanism) carries every point
+computed by the loop functions, in the finger frame F as it is at home: origin at the centre C,
+x_F the closing direction, y_F the flexion axis, z_F along the straight finger. ``flex`` then turns
+B1 by theta1 - theta1_home about the flexion axis O1 (through P1, along y_F) into F.
+
+Outputs per configuration: the points and directions of :class:`Pt` (value and d/dq), the angles
+and lengths of :class:`Ang`, J's rows n_k . dS_k/dq and the reason bit mask (reasons.py).
 """
 from __future__ import annotations
 
+import enum
 import math
-import os
+from typing import NamedTuple
 
 import numpy as np
 
-try:  # numba is the fast path; NUMBA_DISABLE_JIT=1 or its absence gives the same code in Python
-    from numba import njit
-except ImportError:  # pragma: no cover - exercised only where numba is missing
-    def njit(*args, **kwargs):
-        if args and callable(args[0]):
-            return args[0]
-        return lambda f: f
+from .dualmath import (CACHE, acos_, add, addf, atan2_, const, cos_, div, mul, mulf, neg, njit, signed_angle,
+                       sin_, sqrt_, sub, turn, turn_y, vadd, vcomb, vconst, vcross, vdot, vneg, vnorm, vscale,
+                       vscalef, vsub, vunit)
 
-_CACHE = os.environ.get('HAND_GRASP_NUMBA_CACHE', '1') != '0'
 
-POINTS = ('O1', 'O2', 'O3', 'O4', 'O5', 'O6', 'O7', 'P1', 'P2', 'P3', 'P4', 'P5', 'P6', 'P7', 'P8', 'P9',
-          'P11', 'S1', 'S2', 'S3', 'S4', 'n1', 'n2', 'n3', 'n4', 'n_pi', 'd7')
-ANGLES = ('nu1', 'psi1', 'psi6', 'psi5', 'psi2', 'theta3', 'theta5', 'd0')
+class Pt(enum.IntEnum):
+    """Points (m) and unit directions of the output, F frame."""
 
-# reason bits (must equal reasons.Reason)
+    O1 = 0      # the point of the flexion axis closest to C (= P1 = P2)
+    O2 = enum.auto()
+    O3 = enum.auto()
+    O4 = enum.auto()
+    O5 = enum.auto()
+    O6 = enum.auto()     # intermediate joint, midpoint of O3O4 (= P5 = P6)
+    O7 = enum.auto()     # distal joint
+    P1 = enum.auto()     # midpoint of O2O5: revolute about C P1 (Loop 1)
+    P2 = enum.auto()     # revolute normal to Pi (with P1: a universal joint)
+    P3 = enum.auto()     # lever P2P3 / rod P3P4 (Loop 3)
+    P4 = enum.auto()     # rod P3P4 / rocker P5P7 (Loop 3), at c1 on the rocker
+    P5 = enum.auto()     # rocker revolute, normal to Pi (Loop 2, 3)
+    P6 = enum.auto()     # revolute about C O6 (Loop 1; with P5: a universal joint)
+    P7 = enum.auto()     # rocker P5P7 / rod P7P8 (Loop 2, ball joint)
+    P8 = enum.auto()     # rod P7P8 / distal crank O7P8 (Loop 2, ball joint)
+    P9 = enum.auto()     # actuator anchor on the palm (Loop 4, ball joint)
+    P11 = enum.auto()    # actuator / lever P2P11 (Loop 4, ball joint)
+    S1 = enum.auto()     # contact points
+    S2 = enum.auto()
+    S3 = enum.auto()
+    S4 = enum.auto()
+    n1 = enum.auto()     # unit directions of the contact forces f1..f4 (finger on workpiece)
+    n2 = enum.auto()
+    n3 = enum.auto()
+    n4 = enum.auto()
+    n_pi = enum.auto()   # unit normal of plane Pi = (P1, C, P6): the axis of V1 and of P2
+    y6 = enum.auto()     # unit axis of the joints O6, O7 (O4 -> O3), positive closing
+    d6 = enum.auto()     # unit direction of the intermediate phalanx O6 -> O7
+    d7 = enum.auto()     # unit direction of the distal phalanx
+
+
+class Ang(enum.IntEnum):
+    """Angles (rad) and lengths (m) of the output, each with d/dq."""
+
+    nu1 = 0              # Eq. nu1: pi - angle P1-C-P6 (the angle between C P6 and P1 C)
+    psi1 = enum.auto()   # Eq. psi1: turn of the P1 revolute about R1z from R1y to n_pi, in [0, 2 pi)
+    psi6 = enum.auto()   # Eq. psi6: turn of the P6 revolute about O6 -> C from y6 to -n_pi, in (-2 pi, 0]
+    psi5 = enum.auto()   # Eq. psi5: rocker angle about -n_pi from P5 -> C to P5 -> P7
+    psi5p = enum.auto()  # Eq. moneq6: psi'5, angle about -n_pi from P5P7 to P5P2
+    l1p = enum.auto()    # Eq. moneq5: l'1 = |P2 P5|
+    psi2p = enum.auto()  # Eq. moneq9: psi'2, angle about n_pi from P2P5 to the lever P2P3
+    psi2 = enum.auto()   # psi2 = psi'2 - nu1/2: angle about n_pi from P2 -> C to the lever
+    theta3 = enum.auto()  # interior angle of the spherical quadrilateral at O3
+    theta5 = enum.auto()  # interior angle at O5
+    d0 = enum.auto()     # Loop 4: actuator length |P9 P11|
+
+
+class Block(NamedTuple):
+    """Parameters of the kernel, SI: the design (params.py) and what is derived from it once (geometry.py)."""
+
+    r: float             # m, radius of the sphere through O2..O5
+    z1: float            # m, Eq. moneq4: |C P1| = |C O6|
+    alpha: float         # rad
+    eta: float           # rad
+    l2: float            # m
+    a1: float            # m
+    a2: float            # m
+    b1: float            # m
+    b2: float            # m
+    c0: float            # m
+    c1: float            # m
+    c2: float            # m
+    k1: float            # m
+    k2: float            # m
+    k3: float            # m
+    k4: float            # m
+    q1: float            # m
+    q2: float            # m
+    q3: float            # m
+    q4: float            # m
+    delta7: float        # rad
+    m1: float            # rad, Eq. m
+    m2: float            # rad, Eq. m
+    theta1_home: float   # rad, Eq. theta1
+    u2x: float           # unit C -> O2 on B1 (F at home)
+    u2y: float
+    u2z: float
+    u5x: float           # unit C -> O5 on B1
+    u5y: float
+    u5z: float
+    sigma4: float        # +-1, the parallelogram assembly mode of the spherical four-bar
+    p9x: float           # m, the palm anchor P9 (F)
+    p9y: float
+    p9z: float
+
+
+# reason bits (equal to reasons.Reason)
 CLOSURE_SPHERICAL, ASSEMBLY_MODE, CLOSURE_LOOP2, CLOSURE_LOOP3 = 1, 2, 4, 8
-ASSEMBLY_TOL = 1e-6
-
-# parameter vector layout (see pack_params)
-PRM = ('r', 'z1', 'alpha', 'eta', 'l2', 'c2', 'k1', 'k2', 'k3', 'k4', 'q1', 'q2', 'q3', 'q4', 'a1', 'a2', 'b1',
-       'b2', 'c0', 'c1', 'delta7', 'h1', 'theta1_home', 'm1', 'm2', 'kappa5', 'u2x', 'u2y', 'u2z', 'u5x', 'u5y',
-       'u5z', 'sigma4', 'gamma5', 'sigma3', 'gamma2', 'p9x', 'p9y', 'p9z')
+SINGULAR_J, SINGULAR_T = 32, 64
+ASSEMBLY_TOL = 1e-6   # 1 - (u3.u5)^2 or the out-of-plane term below its square: assembly-mode change
+TWO_PI = 2.0 * math.pi
 
 
-# --- dual numbers ---------------------------------------------------------------------------------
-@njit(cache=_CACHE)
-def c_(x):
-    return (x, 0.0, 0.0, 0.0, 0.0)
+# --- the spherical parallelogram ------------------------------------------------------------------
+@njit(cache=CACHE)
+def ground_link(b):
+    """B1's constants of the spherical mechanism: u2, u5 (unit C -> O2, O5), and t25, w25: the unit
+    tangent at O2 towards O5 and its turn by pi/2 about O2 -> C (the R2 frame's y and -x axes)."""
+    u2 = vconst(b.u2x, b.u2y, b.u2z)
+    u5 = vconst(b.u5x, b.u5y, b.u5z)
+    t25 = vscalef(vsub(u5, vscalef(u2, math.cos(b.eta))), 1.0 / math.sin(b.eta))
+    return u2, u5, t25, vcross(vneg(u2), t25)
 
 
-@njit(cache=_CACHE)
-def add(a, b):
-    return (a[0] + b[0], a[1] + b[1], a[2] + b[2], a[3] + b[3], a[4] + b[4])
+@njit(cache=CACHE)
+def spherical(b, u2, u5, t25, w25, th2):
+    """Unit directions C -> O3, O4 on B1 for theta2, and the reason bits.
+
+    The ground link O2O5 (arc eta) is B1; theta2 turns the input link O2O3 (arc alpha) about O2 -> C
+    from the plane (C, O2, O5) (the R2 frame's Rot_z(theta2) Rot_x(alpha)); O4 closes the
+    parallelogram (arcs eta from O3, alpha from O5) in the assembly mode of sign sigma4.
+    """
+    ca, sa, ce = math.cos(b.alpha), math.sin(b.alpha), math.cos(b.eta)
+    u3 = vadd(vscalef(u2, ca), vscalef(vcomb(t25, cos_(th2), w25, sin_(th2)), sa))
+    g = vdot(u3, u5)
+    one = const(1.0)
+    one_g2 = sub(one, mul(g, g))
+    code = 0
+    degenerate = one_g2[0] < ASSEMBLY_TOL * ASSEMBLY_TOL
+    if degenerate:
+        one_g2 = one
+    xa = div(sub(const(ce), mulf(g, ca)), one_g2)
+    ya = div(sub(const(ca), mulf(g, ce)), one_g2)
+    z2 = div(sub(sub(sub(one, mul(xa, xa)), mul(ya, ya)), mulf(mul(mul(xa, ya), g), 2.0)), one_g2)
+    if z2[0] < 0.0:
+        code |= CLOSURE_SPHERICAL
+    if degenerate or abs(z2[0]) < ASSEMBLY_TOL * ASSEMBLY_TOL:
+        code |= ASSEMBLY_MODE
+    u4 = vadd(vadd(vscale(u3, xa), vscale(u5, ya)), vscale(vcross(u3, u5), mulf(sqrt_(z2), b.sigma4)))
+    return u3, u4, code
 
 
-@njit(cache=_CACHE)
-def sub(a, b):
-    return (a[0] - b[0], a[1] - b[1], a[2] - b[2], a[3] - b[3], a[4] - b[4])
+# --- intermediate and distal phalanges ------------------------------------------------------------
+@njit(cache=CACHE)
+def phalanges(b, u3, u4, th6, th7):
+    """O6, its axis y6 (O4 -> O3), x6 = O6 -> C; the phalanges d6, d7 with their normals n3, n4; O7, P8.
+
+    theta6 is the angle about y6 from O6 -> C to O6 -> O7 (Eq. theta6, the S3 chain's
+    Trans_z(-z1) Rot_y), theta7 the angle about y6 from O7 -> O6 to the crank O7 -> P8 (Eq. theta7);
+    the distal phalanx is at theta7 + delta7 from O7 -> O6 (straight when theta7 = pi - delta7).
+    n3 = y6 x d6 and n4 = y6 x d7 are the directions in which S3, S4 move when the finger closes.
+    """
+    O6 = vscalef(vadd(u3, u4), 0.5 * b.r)
+    y6 = vscalef(vsub(u3, u4), 0.5 / math.sin(0.5 * b.eta))            # |u3 - u4| = 2 sin(eta/2)
+    x6 = vscalef(vadd(u3, u4), -0.5 / math.cos(0.5 * b.eta))           # |u3 + u4| = 2 cos(eta/2)
+    d6 = vcomb(x6, cos_(th6), vcross(y6, x6), sin_(th6))
+    n3 = vcross(y6, d6)
+    O7 = vadd(O6, vscalef(d6, b.l2))
+    # the crank and the distal phalanx, turned from O7 -> O6 = -d6 about y6 (y6 x n3 = -d6)
+    P8 = vsub(O7, vscalef(vcomb(d6, cos_(th7), n3, sin_(th7)), b.c2))
+    a7 = addf(th7, b.delta7)
+    c7, s7 = cos_(a7), sin_(a7)
+    d7 = vneg(vcomb(d6, c7, n3, s7))
+    n4 = vsub(vscale(d6, s7), vscale(n3, c7))
+    return O6, y6, x6, d6, n3, O7, P8, d7, n4
 
 
-@njit(cache=_CACHE)
-def neg(a):
-    return (-a[0], -a[1], -a[2], -a[3], -a[4])
+# --- Loop 1: the virtual mechanism (P1, V1, P6) ------------------------------------------------------
+@njit(cache=CACHE)
+def loop1(p1, x6):
+    """n_pi and nu1 (Eq. nu1) from p1 = unit C -> P1 and x6 = unit P6 -> C.
+
+    n_pi = unit(p1 x C P6) is the axis of V1 and of the revolute P2; the P5 revolute is turned the
+    other way (-n_pi), as M_O75 with psi6 = -pi at home has it.
+    """
+    n_pi = vunit(vcross(x6, p1))
+    nu1 = acos_(vdot(p1, x6))                                 # pi - angle P1-C-P6
+    return n_pi, nu1
 
 
-@njit(cache=_CACHE)
-def addf(a, s):
-    return (a[0] + s, a[1], a[2], a[3], a[4])
+@njit(cache=CACHE)
+def loop1_turns(u2, u5, p1, n_pi, x6, y6):
+    """psi1, psi6 (Eqs. psi1, psi6): the turns of the revolutes P1 (about R1z = P1 -> C, from R1y) and
+    P6 (about O6 -> C, from y6) that bring their cross axes onto n_pi and -n_pi."""
+    r1y = vunit(vsub(u5, u2))
+    psi1 = signed_angle(r1y, n_pi, vneg(p1))
+    if psi1[0] < 0.0:
+        psi1 = addf(psi1, TWO_PI)
+    psi6 = signed_angle(y6, vneg(n_pi), x6)
+    if psi6[0] > 0.0:
+        psi6 = addf(psi6, -TWO_PI)
+    return psi1, psi6
 
 
-@njit(cache=_CACHE)
-def mul(a, b):
-    return (a[0] * b[0], a[1] * b[0] + a[0] * b[1], a[2] * b[0] + a[0] * b[2], a[3] * b[0] + a[0] * b[3],
-            a[4] * b[0] + a[0] * b[4])
+# --- Loop 2: RSSR (O7, P8, P7, P5) ---------------------------------------------------------------------
+@njit(cache=CACHE)
+def loop2(b, O6, x6, n_pi, P8):
+    """psi5 (Eq. psi5) and the rocker direction e5 = unit P5 -> P7; the reason bits.
+
+    In the rocker frame of M_O75 (s1 = P5 -> C, s3 = -n_pi, s2 = s3 x s1, origin P5 = O6) the ball P8
+    is D = P8 - P5, and |P8 - P7| = b2 reads d cos psi5 + e sin psi5 = f with the printed
+    d = -2 a2 D.s1, e = -2 a2 D.s2, f = b2^2 - a2^2 - |D|^2.
+    """
+    s1 = x6
+    s3 = vneg(n_pi)
+    s2 = vcross(s3, s1)
+    D = vsub(P8, O6)
+    d = mulf(vdot(D, s1), -2.0 * b.a2)
+    e = mulf(vdot(D, s2), -2.0 * b.a2)
+    f = sub(const(b.b2 * b.b2 - b.a2 * b.a2), vdot(D, D))
+    ratio = div(f, sqrt_(add(mul(d, d), mul(e, e))))
+    code = CLOSURE_LOOP2 if abs(ratio[0]) > 1.0 else 0
+    psi5 = sub(atan2_(e, d), acos_(ratio))
+    e5 = vcomb(s1, cos_(psi5), s2, sin_(psi5))
+    return psi5, e5, code
 
 
-@njit(cache=_CACHE)
-def mulf(a, s):
-    return (a[0] * s, a[1] * s, a[2] * s, a[3] * s, a[4] * s)
+# --- Loop 3: the planar five-bar (P2, P3, P4, P5, V1) ----------------------------------------------------
+@njit(cache=CACHE)
+def loop3(b, p1, n_pi, nu1, psi5):
+    """l'1, psi'5, psi'2, psi2 (Eqs. moneq5, moneq6, moneq9, psi2) and the lever direction; the reason.
+
+    The 4R (P5, P4, P3, P2): ground P5P2 = l'1, crank P5P4 = c1 on the rocker at psi'5 from P5P2,
+    rod b1, lever P2P3 = a1. Eq. moneq9 is printed with l1 for the ground; the loop's ground is l'1
+    (equal at home). atan(B/A) is taken as atan2(-B, -A), which equals it for A < 0 (l'1 > c1).
+    """
+    half = mulf(nu1, 0.5)
+    l1p = mulf(cos_(half), 2.0 * b.z1)                        # Eq. moneq5
+    psi5p = sub(neg(half), psi5)                              # Eq. moneq6
+    c5, s5 = cos_(psi5p), sin_(psi5p)
+    A = sub(mulf(c5, 2.0 * b.a1 * b.c1), mulf(l1p, 2.0 * b.a1))
+    B = mulf(s5, 2.0 * b.a1 * b.c1)
+    C = add(sub(const(b.a1 * b.a1 - b.b1 * b.b1 + b.c1 * b.c1), mulf(mul(l1p, c5), 2.0 * b.c1)), mul(l1p, l1p))
+    ratio = div(C, sqrt_(add(mul(A, A), mul(B, B))))
+    code = CLOSURE_LOOP3 if abs(ratio[0]) > 1.0 else 0
+    psi2p = sub(atan2_(neg(B), neg(A)), acos_(ratio))        # Eq. moneq9
+    psi2 = sub(psi2p, half)
+    lever = turn(vneg(p1), n_pi, psi2)                        # P2 -> P3, from P2 -> C by psi2 about n_pi
+    return l1p, psi5p, psi2p, psi2, lever, code
 
 
-@njit(cache=_CACHE)
-def div(a, b):
-    q = a[0] / b[0]
-    inv = 1.0 / b[0]
-    return (q, (a[1] - q * b[1]) * inv, (a[2] - q * b[2]) * inv, (a[3] - q * b[3]) * inv, (a[4] - q * b[4]) * inv)
+# --- contacts -------------------------------------------------------------------------------------------
+@njit(cache=CACHE)
+def contact_on_arc(b, ua, ub, k, q, m):
+    """Contact at k along the chord from r ua to r ub (an alpha link), force direction tilted by m
+    (Eq. m) out of the plane (C, a, b) from the inward radial: cos m (-unit(ua + ub)) + sin m unit(ua x ub).
+    (|ua + ub| = 2 cos(alpha/2), |ua x ub| = sin(alpha), |ub - ua| = 2 sin(alpha/2).)"""
+    ha = 0.5 * b.alpha
+    n = vadd(vscalef(vadd(ua, ub), -0.5 * math.cos(m) / math.cos(ha)),
+             vscalef(vcross(ua, ub), math.sin(m) / math.sin(b.alpha)))
+    S = vadd(vadd(vscalef(ua, b.r), vscalef(vsub(ub, ua), 0.5 * k / math.sin(ha))), vscalef(n, q))
+    return S, n
 
 
-@njit(cache=_CACHE)
-def chain(a, v, g):
-    """f(a) with f(a0) = v and f'(a0) = g."""
-    return (v, a[1] * g, a[2] * g, a[3] * g, a[4] * g)
-
-
-@njit(cache=_CACHE)
-def sqrt_(a):
-    s = math.sqrt(max(a[0], 0.0))
-    return chain(a, s, 0.5 / s if s > 0.0 else 0.0)
-
-
-@njit(cache=_CACHE)
-def sin_(a):
-    return chain(a, math.sin(a[0]), math.cos(a[0]))
-
-
-@njit(cache=_CACHE)
-def cos_(a):
-    return chain(a, math.cos(a[0]), -math.sin(a[0]))
-
-
-@njit(cache=_CACHE)
-def acos_(a):
-    """acos; the caller records a reason when |a| > 1 (the value is taken at the clip)."""
-    c = min(1.0, max(-1.0, a[0]))
-    return chain(a, math.acos(c), -1.0 / math.sqrt(max(1.0 - c * c, 1e-300)))
-
-
-@njit(cache=_CACHE)
-def atan2_(y, x):
-    r2 = x[0] * x[0] + y[0] * y[0]
-    if r2 == 0.0:
-        r2 = 1.0
-    a, b = x[0] / r2, y[0] / r2
-    return (math.atan2(y[0], x[0]), y[1] * a - x[1] * b, y[2] * a - x[2] * b, y[3] * a - x[3] * b,
-            y[4] * a - x[4] * b)
-
-
-# --- vectors of duals -------------------------------------------------------------------------------
-@njit(cache=_CACHE)
-def vc(x, y, z):
-    return (c_(x), c_(y), c_(z))
-
-
-@njit(cache=_CACHE)
-def vadd(a, b):
-    return (add(a[0], b[0]), add(a[1], b[1]), add(a[2], b[2]))
-
-
-@njit(cache=_CACHE)
-def vsub(a, b):
-    return (sub(a[0], b[0]), sub(a[1], b[1]), sub(a[2], b[2]))
-
-
-@njit(cache=_CACHE)
-def vneg(a):
-    return (neg(a[0]), neg(a[1]), neg(a[2]))
-
-
-@njit(cache=_CACHE)
-def vscale(a, s):
-    return (mul(a[0], s), mul(a[1], s), mul(a[2], s))
-
-
-@njit(cache=_CACHE)
-def vscalef(a, s):
-    return (mulf(a[0], s), mulf(a[1], s), mulf(a[2], s))
-
-
-@njit(cache=_CACHE)
-def vdot(a, b):
-    return add(add(mul(a[0], b[0]), mul(a[1], b[1])), mul(a[2], b[2]))
-
-
-@njit(cache=_CACHE)
-def vcross(a, b):
-    return (sub(mul(a[1], b[2]), mul(a[2], b[1])), sub(mul(a[2], b[0]), mul(a[0], b[2])),
-            sub(mul(a[0], b[1]), mul(a[1], b[0])))
-
-
-@njit(cache=_CACHE)
-def vnorm(a):
-    return sqrt_(vdot(a, a))
-
-
-@njit(cache=_CACHE)
-def vunit(a):
-    n = vnorm(a)
-    return (div(a[0], n), div(a[1], n), div(a[2], n))
-
-
-@njit(cache=_CACHE)
-def vcomb(a, ca, b, cb):
-    """a * ca + b * cb (ca, cb duals)."""
-    return vadd(vscale(a, ca), vscale(b, cb))
-
-
-@njit(cache=_CACHE)
-def signed_angle(a, b, axis):
-    return atan2_(vdot(vcross(a, b), axis), vdot(a, b))
-
-
-@njit(cache=_CACHE)
-def rot_y(v, c, s, ox, oz):
-    """Turn the point v about the axis through (ox, *, oz) parallel to y_F (z_F towards x_F)."""
-    x = addf(v[0], -ox)
-    z = addf(v[2], -oz)
-    return (addf(add(mul(c, x), mul(s, z)), ox), v[1], addf(sub(mul(c, z), mul(s, x)), oz))
-
-
-@njit(cache=_CACHE)
-def rot_y_dir(v, c, s):
-    return (add(mul(c, v[0]), mul(s, v[2])), v[1], sub(mul(c, v[2]), mul(s, v[0])))
-
-
-@njit(cache=_CACHE)
+# --- the finger -----------------------------------------------------------------------------------------
+@njit(cache=CACHE)
 def _store_vec(out, i, k, v):
     for a in range(3):
         for j in range(5):
             out[i, k, a, j] = v[a][j]
 
 
-@njit(cache=_CACHE)
+@njit(cache=CACHE)
 def _store(out, i, k, s):
     for j in range(5):
         out[i, k, j] = s[j]
 
 
-# --- the finger ---------------------------------------------------------------------------------------
-@njit(cache=_CACHE)
-def finger(prm, q, full, pts, ang, jt, reason):
-    """Loop over configurations q (N, 4); prm from geometry.pack (order PRM).
+@njit(cache=CACHE)
+def flex(v, P1, c, s):
+    """Point v of B1 in F: turned by the flexion about O1 (through P1, along y_F)."""
+    return vadd(P1, turn_y(vsub(v, P1), c, s))
 
-    Always: jt[i, k, 1:] = J[k, :] = n_k . dS_k/dq (m), ang[i, 7] = d0 with its gradient, reason[i].
-    With ``full``: pts[i, k] = point or direction POINTS[k] (value, then d/dq), ang[i, :7] likewise.
+
+@njit(cache=CACHE)
+def finger(b, q, full, pts, ang, jt, reason):
+    """Loop over configurations q (N, 4) = (theta1, theta2, theta6, theta7), b a :class:`Block`.
+
+    Always: jt[i, k, 1:] = J[k, :] = n_k . dS_k/dq (m), ang[i, Ang.d0] with its gradient, reason[i].
+    With ``full``: pts[i, Pt.X] = point or direction X (value, then d/dq) and every angle of :class:`Ang`.
     """
-    r, z1, alpha, eta = prm[0], prm[1], prm[2], prm[3]
-    l2, c2, k1, k2, k3, k4 = prm[4], prm[5], prm[6], prm[7], prm[8], prm[9]
-    q1, q2, q3, q4 = prm[10], prm[11], prm[12], prm[13]
-    a1, a2, b1, b2, c0, c1 = prm[14], prm[15], prm[16], prm[17], prm[18], prm[19]
-    delta7, h1, th1h, m1, m2, kappa5 = prm[20], prm[21], prm[22], prm[23], prm[24], prm[25]
-    u2 = vc(prm[26], prm[27], prm[28])
-    u5 = vc(prm[29], prm[30], prm[31])
-    sigma4, gamma5, sigma3, gamma2 = prm[32], prm[33], prm[34], prm[35]
-    p9 = vc(prm[36], prm[37], prm[38])
-    ca, sa, ce, se = math.cos(alpha), math.sin(alpha), math.cos(eta), math.sin(eta)
-    ck, sk = math.cos(kappa5), math.sin(kappa5)
-    cm1, sm1, cm2, sm2 = math.cos(m1), math.sin(m1), math.cos(m2), math.sin(m2)
-    cg2, sg2 = math.cos(gamma2), math.sin(gamma2)
-    one = c_(1.0)
+    u2, u5, t25, w25 = ground_link(b)
+    # P1, midpoint of the ground link O2O5, is fixed on B1 (|u2 + u5| = 2 cos(eta/2))
+    p1 = vscalef(vadd(u2, u5), 0.5 / math.cos(0.5 * b.eta))
+    P1 = vscalef(p1, b.z1)
+    P9 = vconst(b.p9x, b.p9y, b.p9z)
     for i in range(q.shape[0]):
         th1 = (q[i, 0], 1.0, 0.0, 0.0, 0.0)
         th2 = (q[i, 1], 0.0, 1.0, 0.0, 0.0)
         th6 = (q[i, 2], 0.0, 0.0, 1.0, 0.0)
         th7 = (q[i, 3], 0.0, 0.0, 0.0, 1.0)
-        code = 0
-        # --- spherical four-bar: O3 from theta2 (tangent at O2 towards O5, turned about O2 -> C)
-        t25 = vscalef(vsub(u5, vscalef(u2, ce)), 1.0 / se)
-        w = vneg(u2)
-        t23 = vcomb(t25, cos_(th2), vcross(w, t25), sin_(th2))
-        u3 = vadd(vscalef(u2, ca), vscalef(t23, sa))
-        # O4: arc eta from O3, arc alpha from O5, parallelogram mode (sign sigma4)
-        g = vdot(u3, u5)
-        one_g2 = sub(one, mul(g, g))
-        bad_g = one_g2[0] < ASSEMBLY_TOL * ASSEMBLY_TOL
-        if bad_g:
-            one_g2 = one
-        xa = div(sub(c_(ce), mulf(g, ca)), one_g2)
-        ya = div(sub(c_(ca), mulf(g, ce)), one_g2)
-        z2 = div(sub(sub(sub(one, mul(xa, xa)), mul(ya, ya)), mulf(mul(mul(xa, ya), g), 2.0)), one_g2)
-        if z2[0] < 0.0:
-            code |= CLOSURE_SPHERICAL
-        if bad_g or abs(z2[0]) < ASSEMBLY_TOL * ASSEMBLY_TOL:
-            code |= ASSEMBLY_MODE
-        za = mulf(sqrt_(z2), sigma4)
-        u4 = vadd(vadd(vscale(u3, xa), vscale(u5, ya)), vscale(vcross(u3, u5), za))
-        O2, O3, O4, O5 = vscalef(u2, r), vscalef(u3, r), vscalef(u4, r), vscalef(u5, r)
-        # --- coupler, intermediate and distal phalanges
-        O6 = vscalef(vadd(O3, O4), 0.5)
-        yc = vunit(vsub(u4, u3))
-        zc = vneg(vunit(vadd(u3, u4)))
-        xc = vcross(yc, zc)
-        d6 = vcomb(zc, cos_(th6), xc, sin_(th6))
-        a7 = addf(add(th6, th7), delta7 - math.pi)
-        d7 = vcomb(zc, cos_(a7), xc, sin_(a7))
-        a8 = addf(a7, -delta7)
-        e8 = vcomb(zc, cos_(a8), xc, sin_(a8))
-        O7 = vadd(O6, vscalef(d6, l2))
-        P8 = vadd(O7, vscalef(e8, c2))
-        n3 = vcross(yc, d6)
-        n4 = vcross(yc, d7)
-        S3 = vadd(vadd(O6, vscalef(d6, k3)), vscalef(n3, q3))
-        S4 = vadd(vadd(O7, vscalef(d7, k4)), vscalef(n4, q4))
-        # --- contacts on the spherical links (Eq. m directions)
-        p1 = vunit(vadd(u2, u3))
-        p6 = vunit(vadd(u5, u4))
-        bb1 = vunit(vcross(u3, u2))
-        bb2 = vunit(vcross(u4, u5))
-        n1 = vadd(vscalef(p1, cm1), vscalef(bb1, sm1))
-        n2 = vadd(vscalef(p6, cm2), vscalef(bb2, sm2))
-        S1 = vadd(vadd(O2, vscalef(vunit(vsub(O3, O2)), k1)), vscalef(n1, q1))
-        S2 = vadd(vadd(O5, vscalef(vunit(vsub(O4, O5)), k2)), vscalef(n2, q2))
-        # --- Loop 1: virtual mechanism (P1, V1, P6)
-        P1 = vscalef(vadd(O2, O3), 0.5)
-        P6 = vscalef(vadd(O4, O5), 0.5)
-        n_pi = vunit(vcross(p1, p6))
-        P2 = vscalef(p1, -z1)
-        P5 = vscalef(p6, z1)
-        # --- Loop 2: RSSR P5 (axis n_pi) - P7 - P8 - O7; P7 stands off plane Pi by a2 sin(kappa5)
-        e_r = vneg(p6)
-        e_t = vcross(n_pi, e_r)
-        D = vsub(P8, P5)
-        dd = vdot(D, e_r)
-        ee = vdot(D, e_t)
-        ff = mulf(sub(mulf(addf(vdot(D, D), a2 * a2 - b2 * b2), 0.5 / a2), mulf(vdot(D, n_pi), sk)), 1.0 / ck)
-        ratio = div(ff, sqrt_(add(mul(dd, dd), mul(ee, ee))))
-        if abs(ratio[0]) > 1.0:
-            code |= CLOSURE_LOOP2
-        psi5 = sub(atan2_(ee, dd), acos_(ratio))          # Eq. psi5 branch: atan2(e, d) - acos
-        P7 = vadd(P5, vscalef(vadd(vadd(vscale(e_r, mulf(cos_(psi5), ck)), vscale(e_t, mulf(sin_(psi5), ck))),
-                                   vscalef(n_pi, sk)), a2))
-        # --- Loop 3: 4R in plane Pi: P5 - P4 - P3 - P2
-        b5 = addf(psi5, gamma5)
-        P4 = vadd(P5, vscalef(vcomb(e_r, cos_(b5), e_t, sin_(b5)), c1))
-        D3 = vsub(P4, P2)
-        L = vnorm(D3)
-        e3 = vscale(D3, div(one, L))
-        e3p = vcross(n_pi, e3)
-        cb = div(addf(mul(L, L), a1 * a1 - b1 * b1), mulf(L, 2.0 * a1))
-        if abs(cb[0]) > 1.0:
-            code |= CLOSURE_LOOP3
-        beta = acos_(cb)
-        lever3 = vcomb(e3, cos_(beta), e3p, mulf(sin_(beta), sigma3))
-        P3 = vadd(P2, vscalef(lever3, a1))
-        # --- Loop 4: lever P2P11 and the prismatic actuator between P11 and the palm point P9
-        lever11 = vadd(vscalef(lever3, cg2), vscalef(vcross(n_pi, lever3), sg2))
-        P11 = vadd(P2, vscalef(lever11, c0))
-        # --- flexion theta1 about O1 = (0, 0, -h1): everything above is in B1, turn it into F
-        phi1 = addf(th1, -th1h)
-        c1_, s1_ = cos_(phi1), sin_(phi1)
-        oz = -h1
-        S1f = rot_y(S1, c1_, s1_, 0.0, oz)
-        S2f = rot_y(S2, c1_, s1_, 0.0, oz)
-        S3f = rot_y(S3, c1_, s1_, 0.0, oz)
-        S4f = rot_y(S4, c1_, s1_, 0.0, oz)
-        n1f, n2f = rot_y_dir(n1, c1_, s1_), rot_y_dir(n2, c1_, s1_)
-        n3f, n4f = rot_y_dir(n3, c1_, s1_), rot_y_dir(n4, c1_, s1_)
-        P11f = rot_y(P11, c1_, s1_, 0.0, oz)
-        d0 = vnorm(vsub(P11f, p9))
-        _store(ang, i, 7, d0)
+        u3, u4, code = spherical(b, u2, u5, t25, w25, th2)
+        O6, y6, x6, d6, n3, O7, P8, d7, n4 = phalanges(b, u3, u4, th6, th7)
+        n_pi, nu1 = loop1(p1, x6)
+        psi5, e5, code2 = loop2(b, O6, x6, n_pi, P8)
+        l1p, psi5p, psi2p, psi2, lever, code3 = loop3(b, p1, n_pi, nu1, psi5)
+        code |= code2 | code3
+        P11 = vadd(P1, vscalef(lever, b.c0))                  # Loop 4: the lever P2P11 along P2P3
+        S1, n1 = contact_on_arc(b, u2, u3, b.k1, b.q1, b.m1)
+        S2, n2 = contact_on_arc(b, u5, u4, b.k2, b.q2, b.m2)
+        S3 = vadd(vadd(O6, vscalef(d6, b.k3)), vscalef(n3, b.q3))
+        S4 = vadd(vadd(O7, vscalef(d7, b.k4)), vscalef(n4, b.q4))
+        # flexion theta1 about O1, the line through P1 along y_F
+        phi1 = addf(th1, -b.theta1_home)
+        c, s = cos_(phi1), sin_(phi1)
+        S = (flex(S1, P1, c, s), flex(S2, P1, c, s), flex(S3, P1, c, s), flex(S4, P1, c, s))
+        n = (turn_y(n1, c, s), turn_y(n2, c, s), turn_y(n3, c, s), turn_y(n4, c, s))
+        P11f = flex(P11, P1, c, s)
+        d0 = vnorm(vsub(P11f, P9))                            # Loop 4: d0 = |P9 P11|
+        _store(ang, i, Ang.d0, d0)
         reason[i] = code
-        # J[k, j] = n_k . dS_k/dq_j
-        Ss = (S1f, S2f, S3f, S4f)
-        ns = (n1f, n2f, n3f, n4f)
         for k in range(4):
             for j in range(1, 5):
-                jt[i, k, j] = ns[k][0][0] * Ss[k][0][j] + ns[k][1][0] * Ss[k][1][j] + ns[k][2][0] * Ss[k][2][j]
+                jt[i, k, j] = n[k][0][0] * S[k][0][j] + n[k][1][0] * S[k][1][j] + n[k][2][0] * S[k][2][j]
         if full:
-            vals = (vc(0.0, 0.0, oz), rot_y(O2, c1_, s1_, 0.0, oz), rot_y(O3, c1_, s1_, 0.0, oz),
-                    rot_y(O4, c1_, s1_, 0.0, oz), rot_y(O5, c1_, s1_, 0.0, oz), rot_y(O6, c1_, s1_, 0.0, oz),
-                    rot_y(O7, c1_, s1_, 0.0, oz), rot_y(P1, c1_, s1_, 0.0, oz), rot_y(P2, c1_, s1_, 0.0, oz),
-                    rot_y(P3, c1_, s1_, 0.0, oz), rot_y(P4, c1_, s1_, 0.0, oz), rot_y(P5, c1_, s1_, 0.0, oz),
-                    rot_y(P6, c1_, s1_, 0.0, oz), rot_y(P7, c1_, s1_, 0.0, oz), rot_y(P8, c1_, s1_, 0.0, oz),
-                    p9, P11f, S1f, S2f, S3f, S4f, n1f, n2f, n3f, n4f, rot_y_dir(n_pi, c1_, s1_),
-                    rot_y_dir(d7, c1_, s1_))
-            for k in range(27):
-                _store_vec(pts, i, k, vals[k])
+            O2, O3, O4, O5 = vscalef(u2, b.r), vscalef(u3, b.r), vscalef(u4, b.r), vscalef(u5, b.r)
+            O6f = flex(O6, P1, c, s)
+            P1f = flex(P1, P1, c, s)
+            for k, v in ((Pt.O1, P1f), (Pt.O2, flex(O2, P1, c, s)), (Pt.O3, flex(O3, P1, c, s)),
+                         (Pt.O4, flex(O4, P1, c, s)), (Pt.O5, flex(O5, P1, c, s)), (Pt.O6, O6f),
+                         (Pt.O7, flex(O7, P1, c, s)), (Pt.P1, P1f), (Pt.P2, P1f),
+                         (Pt.P3, flex(vadd(P1, vscalef(lever, b.a1)), P1, c, s)),
+                         (Pt.P4, flex(vadd(O6, vscalef(e5, b.c1)), P1, c, s)), (Pt.P5, O6f), (Pt.P6, O6f),
+                         (Pt.P7, flex(vadd(O6, vscalef(e5, b.a2)), P1, c, s)), (Pt.P8, flex(P8, P1, c, s)),
+                         (Pt.P9, P9), (Pt.P11, P11f), (Pt.S1, S[0]), (Pt.S2, S[1]), (Pt.S3, S[2]),
+                         (Pt.S4, S[3]), (Pt.n1, n[0]), (Pt.n2, n[1]), (Pt.n3, n[2]), (Pt.n4, n[3]),
+                         (Pt.n_pi, turn_y(n_pi, c, s)), (Pt.y6, turn_y(y6, c, s)), (Pt.d6, turn_y(d6, c, s)),
+                         (Pt.d7, turn_y(d7, c, s))):
+                _store_vec(pts, i, k, v)
+            psi1, psi6 = loop1_turns(u2, u5, p1, n_pi, x6, y6)
+            ca, ce = math.cos(b.alpha), math.cos(b.eta)
             t32 = vunit(vsub(u2, vscalef(u3, ca)))
             t34 = vunit(vsub(u4, vscalef(u3, ce)))
             t52 = vunit(vsub(u2, vscalef(u5, ce)))
             t54 = vunit(vsub(u4, vscalef(u5, ca)))
-            _store(ang, i, 0, acos_(vdot(p1, p6)))
-            _store(ang, i, 1, signed_angle(bb1, n_pi, p1))
-            _store(ang, i, 2, signed_angle(bb2, n_pi, p6))
-            _store(ang, i, 3, psi5)
-            _store(ang, i, 4, signed_angle(p1, lever3, n_pi))
-            _store(ang, i, 5, signed_angle(t32, t34, vneg(u3)))
-            _store(ang, i, 6, signed_angle(t52, t54, vneg(u5)))
+            for k, a in ((Ang.nu1, nu1), (Ang.psi1, psi1), (Ang.psi6, psi6), (Ang.psi5, psi5),
+                         (Ang.psi5p, psi5p), (Ang.l1p, l1p), (Ang.psi2p, psi2p), (Ang.psi2, psi2),
+                         (Ang.theta3, signed_angle(t32, t34, vneg(u3))),
+                         (Ang.theta5, signed_angle(t52, t54, vneg(u5)))):
+                _store(ang, i, k, a)
 
 
-def run(prm: np.ndarray, q: np.ndarray, full: bool):
-    """(pts, ang, jt, reason) for q (N, 4); pts and the first 7 angles only when ``full``."""
+def run(b: Block, q: np.ndarray, full: bool):
+    """(pts, ang, jt, reason) for q (N, 4); pts and the angles other than d0 only when ``full``."""
     n = q.shape[0]
-    pts = np.zeros((n if full else 0, len(POINTS), 3, 5))
-    ang = np.zeros((n, len(ANGLES), 5))
+    pts = np.zeros((n if full else 0, len(Pt), 3, 5))
+    ang = np.zeros((n, len(Ang), 5))
     jt = np.zeros((n, 4, 5))
     reason = np.zeros(n, dtype=np.uint16)
-    finger(prm, np.ascontiguousarray(q, dtype=float), full, pts, ang, jt, reason)
+    finger(b, np.ascontiguousarray(q, dtype=float), full, pts, ang, jt, reason)
     return pts, ang, jt, reason
 
 
-SINGULAR_J, SINGULAR_T = 32, 64
-
-
-@njit(cache=_CACHE)
+@njit(cache=CACHE)
 def criterion(jt, ang, f10, actuator_sign, cond_max, f, cond_j, reason):
     """f = J^-T T^T t per configuration, J = [[A, 0], [B, D]] inverted by blocks (D lower triangular).
 
-    Writes f (N, 4) (NaN where a reason is set), cond_j (N,) = cond_1(J), and the SINGULAR_* bits.
+    T's actuator row is g = -actuator_sign dd0/dq. Writes f (N, 4) (NaN where a reason is set),
+    cond_j (N,) = cond_1(J), and the SINGULAR_* bits.
     """
     for i in range(jt.shape[0]):
         a, b, c, d = jt[i, 0, 1], jt[i, 0, 2], jt[i, 1, 1], jt[i, 1, 2]
         j31, j32, j33 = jt[i, 2, 1], jt[i, 2, 2], jt[i, 2, 3]
         j41, j42, j43, j44 = jt[i, 3, 1], jt[i, 3, 2], jt[i, 3, 3], jt[i, 3, 4]
-        g0 = -actuator_sign * ang[i, 7, 1]
-        g1 = -actuator_sign * ang[i, 7, 2]
-        g2 = -actuator_sign * ang[i, 7, 3]
-        g3 = -actuator_sign * ang[i, 7, 4]
+        g0 = -actuator_sign * ang[i, Ang.d0, 1]
+        g1 = -actuator_sign * ang[i, Ang.d0, 2]
+        g2 = -actuator_sign * ang[i, Ang.d0, 3]
+        g3 = -actuator_sign * ang[i, Ang.d0, 4]
         det_a = a * d - b * c
         ok = det_a != 0.0 and j33 != 0.0 and j44 != 0.0
         cj = math.inf
@@ -401,7 +394,6 @@ def criterion(jt, ang, f10, actuator_sign, cond_max, f, cond_j, reason):
             # J^-1 by blocks: [[A^-1, 0], [-D^-1 B A^-1, D^-1]]
             ia, ib, ic, id_ = d / det_a, -b / det_a, -c / det_a, a / det_a
             d11, d21, d22 = 1.0 / j33, -j43 / (j33 * j44), 1.0 / j44
-            # B A^-1 (2x2), rows 3, 4 of J times A^-1
             m11, m12 = j31 * ia + j32 * ic, j31 * ib + j32 * id_
             m21, m22 = j41 * ia + j42 * ic, j41 * ib + j42 * id_
             l11, l12 = -(d11 * m11), -(d11 * m12)
@@ -412,7 +404,7 @@ def criterion(jt, ang, f10, actuator_sign, cond_max, f, cond_j, reason):
             ni = max(abs(ia) + abs(ic) + abs(l11) + abs(l21), abs(ib) + abs(id_) + abs(l12) + abs(l22),
                      abs(d11) + abs(d21), abs(d22))
             cj = nj * ni
-            # f = J^-T tau, tau = f10 * g: f_k = sum_j Jinv[j, k] tau_j
+            # f = J^-T tau, tau = f10 g: f_k = sum_j Jinv[j, k] tau_j
             t0, t1, t2, t3 = f10[i] * g0, f10[i] * g1, f10[i] * g2, f10[i] * g3
             f[i, 0] = ia * t0 + ic * t1 + l11 * t2 + l21 * t3
             f[i, 1] = ib * t0 + id_ * t1 + l12 * t2 + l22 * t3

@@ -11,13 +11,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import kernel
+from .kernel import Pt
 from .params import FingerParams
 
-_O2, _O3, _O4, _O5, _O6, _O7 = (kernel.POINTS.index(x) for x in ('O2', 'O3', 'O4', 'O5', 'O6', 'O7'))
-_D7 = kernel.POINTS.index('d7')
-_BASE = np.array([_O2, _O5, _O6, _O7])
-_N = np.array([kernel.POINTS.index(x) for x in ('n1', 'n2', 'n3', 'n4')])
+_BASE = np.array([Pt.O2, Pt.O5, Pt.O6, Pt.O7])
+_N = np.array([Pt.n1, Pt.n2, Pt.n3, Pt.n4])
 
 
 @dataclass
@@ -35,14 +33,14 @@ def lengths(p: FingerParams) -> np.ndarray:
 
 
 def links_from_points(p: FingerParams, pts: np.ndarray) -> Links:
-    """From the kernel's full output pts (N, len(POINTS), 3, 5)."""
+    """From the kernel's full output pts (N, len(Pt), 3, 5)."""
     L = lengths(p)
     base = pts[:, _BASE]
     d = np.empty_like(base)
-    d[:, 0] = (pts[:, _O3] - pts[:, _O2]) / L[0]
-    d[:, 1] = (pts[:, _O4] - pts[:, _O5]) / L[1]
-    d[:, 2] = (pts[:, _O7] - pts[:, _O6]) / L[2]
-    d[:, 3] = pts[:, _D7]
+    d[:, 0] = (pts[:, Pt.O3] - pts[:, Pt.O2]) / L[0]
+    d[:, 1] = (pts[:, Pt.O4] - pts[:, Pt.O5]) / L[1]
+    d[:, 2] = pts[:, Pt.d6]
+    d[:, 3] = pts[:, Pt.d7]
     return Links(np.ascontiguousarray(base), np.ascontiguousarray(d), np.ascontiguousarray(pts[:, _N][..., 0]), L)
 
 

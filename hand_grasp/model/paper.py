@@ -1,9 +1,11 @@
 """The paper's closed forms, exactly as printed, one function per symbol.
 
 Each function is named after the paper's symbol and cites its equation label (or, where the paper
-gives none, the subsection). They are *not* used by the model: the model is built from the
-geometry (geometry.py). test/test_paper_forms.py checks each of them against the geometry or
-against its own invariant, and docs/model.md records the verdict: agrees, or fails and why.
+gives none, the subsection). test/test_paper_forms.py checks each of them against the geometric
+model (geometry.py, kernel.py) or against its own invariant, and docs/model.md §3 records the
+verdict: agrees, agrees once a named typo is read as meant, or fails and why. Where a verdict names
+the reading that holds, it is here too, as ``<symbol>_meant`` (or a keyword), next to the printed form.
+The loop closures that agree are used by the kernel itself (Eqs. psi5, moneq5, moneq6, moneq9).
 All angles in rad, lengths in the unit of the parameters (m here), vectorized over arrays.
 """
 from __future__ import annotations
@@ -164,21 +166,55 @@ def f3_direction(p: FingerParams, theta2, theta3_, theta6):
     return M[..., :3, 0]
 
 
-def S1_printed(p: FingerParams, theta2):
-    """S1x, S1z (R1 frame) as printed."""
-    sa2, ca2, se2, ce2 = np.sin(p.alpha / 2), np.cos(p.alpha / 2), np.sin(p.eta / 2), np.cos(p.eta / 2)
+def f4_direction(p: FingerParams, theta2, theta3_, theta6, theta7):
+    """f4 = Rz(th2) Rx(alpha) Rz(th3) Rx(eta/2) Ry(th6) Ry(th7) [1 0 0]^T, as printed."""
+    t = np.asarray(theta2, dtype=float)
+    M = _rz(t) @ _rx(p.alpha + 0 * t) @ _rz(theta3_) @ _rx(p.eta / 2 + 0 * t) @ _ry(theta6) @ _ry(theta7)
+    return M[..., :3, 0]
+
+
+def _half_alpha(p: FingerParams, exchanged: bool):
+    sa2, ca2 = np.sin(p.alpha / 2), np.cos(p.alpha / 2)
+    return (ca2, sa2) if exchanged else (sa2, ca2)
+
+
+def S1_printed(p: FingerParams, theta2, exchanged: bool = False):
+    """S1x, S1z (R1 frame) as printed; ``exchanged``: sin(alpha/2) and cos(alpha/2) exchanged (the
+    reading that holds, docs/model.md)."""
+    sa2, ca2 = _half_alpha(p, exchanged)
+    se2, ce2 = np.sin(p.eta / 2), np.cos(p.eta / 2)
     S1x = -p.k1 * sa2 * np.sin(theta2)
     S1z = p.k1 * (-sa2 * se2 * np.cos(theta2) + ca2 * ce2)
     return S1x, S1z
 
 
-def f1_printed(p: FingerParams, theta2):
-    """f1x, f1z (R1 frame) as printed."""
-    sa2, ca2, se2, ce2 = np.sin(p.alpha / 2), np.cos(p.alpha / 2), np.sin(p.eta / 2), np.cos(p.eta / 2)
+def f1_printed(p: FingerParams, theta2, exchanged: bool = False):
+    """f1x, f1z (R1 frame) as printed, with m1 of Eq. m; ``exchanged`` as in :func:`S1_printed`."""
+    sa2, ca2 = _half_alpha(p, exchanged)
+    se2, ce2 = np.sin(p.eta / 2), np.cos(p.eta / 2)
     mm = m1(p)
     f1x = np.sin(mm) * np.cos(theta2) + np.sin(theta2) * ca2 * np.cos(mm)
     f1z = (sa2 * ce2 + se2 * ca2 * np.cos(theta2)) * np.cos(mm) - se2 * np.sin(mm) * np.sin(theta2)
     return f1x, f1z
+
+
+def S2_printed(p: FingerParams, theta5_, exchanged: bool = False):
+    """S2x, S2z (R1 frame) as printed, functions of theta5; ``exchanged`` as in :func:`S1_printed`."""
+    sa2, ca2 = _half_alpha(p, exchanged)
+    se2, ce2 = np.sin(p.eta / 2), np.cos(p.eta / 2)
+    S2x = -p.k2 * sa2 * np.sin(theta5_)
+    S2z = p.k2 * (sa2 * se2 * np.cos(theta5_) + ca2 * ce2)
+    return S2x, S2z
+
+
+def f2_printed(p: FingerParams, theta5_, exchanged: bool = False):
+    """f2x, f2z (R1 frame) as printed, with m2 of Eq. m; ``exchanged`` as in :func:`S1_printed`."""
+    sa2, ca2 = _half_alpha(p, exchanged)
+    se2, ce2 = np.sin(p.eta / 2), np.cos(p.eta / 2)
+    mm = m2(p)
+    f2x = np.sin(mm) * np.cos(theta5_) + np.sin(theta5_) * ca2 * np.cos(mm)
+    f2z = (sa2 * ce2 - se2 * ca2 * np.cos(theta5_)) * np.cos(mm) + se2 * np.sin(mm) * np.sin(theta5_)
+    return f2x, f2z
 
 
 # --- Section "Matrix of torques ratios T", Loop 1 -----------------------------------------------------
@@ -194,6 +230,16 @@ def P6_printed(p: FingerParams, theta2, theta3_):
     return np.stack([P6x, P6y, P6z], -1)
 
 
+def P6_meant(p: FingerParams, theta2, theta3_):
+    """P6 with the factor (cos^2(eta) + 1) of P6y read as (cos(eta) + 1), as in P6z: the midpoint of
+    O3O4 on the unit sphere (|P6| = cos(eta/2)), its components being (z, y, x) of the frame R2."""
+    sa, ca, se, ce = np.sin(p.alpha), np.cos(p.alpha), np.sin(p.eta), np.cos(p.eta)
+    s2, c2, s3, c3 = np.sin(theta2), np.cos(theta2), np.sin(theta3_), np.cos(theta3_)
+    P6 = P6_printed(p, theta2, theta3_)
+    P6[..., 1] = ((ce + 1) * sa + se * ca * c3) * c2 / 2 - se * s2 * s3 / 2
+    return P6
+
+
 def P6dot_printed(p: FingerParams, theta2, theta3_, theta3dot):
     """dP6/dtheta2 as printed (theta3dot = dtheta3/dtheta2)."""
     sa, ca = np.sin(p.alpha), np.cos(p.alpha)
@@ -206,6 +252,12 @@ def P6dot_printed(p: FingerParams, theta2, theta3_, theta3dot):
     return np.stack([x, y, z], -1)
 
 
+def P6dot_meant(p: FingerParams, P6dot):
+    """The printed dP6/dtheta2 is dO6/dtheta2 of the point O6 = r P6 (m/rad) in R2's order (x, y, z):
+    divided by r and put in P6's order (z, y, x), it is the derivative of :func:`P6_meant`."""
+    return P6dot[..., ::-1] / p.r
+
+
 def nu1_printed(p: FingerParams, P6):
     """Eq. nu1: acos((-P6y sin(eta/2) + P6x cos(eta/2)) / cos(eta/2)); NaN outside the acos domain."""
     se2, ce2 = np.sin(p.eta / 2), np.cos(p.eta / 2)
@@ -214,12 +266,21 @@ def nu1_printed(p: FingerParams, P6):
         return np.arccos(arg)
 
 
-def psi1_printed(p: FingerParams, P6, nu1):
-    """Eq. psi1: -+acos(-P6z / (sin(nu1) cos(eta/2))), sign by P6y."""
+def psi1_printed(p: FingerParams, P6, nu1, branch=None):
+    """Eq. psi1: -+acos(-P6z / (sin(nu1) cos(eta/2))), - where P6y > 0.
+
+    ``branch``: the quantity whose sign chooses the branch instead of P6y (see :func:`psi1_branch_meant`).
+    """
     arg = -P6[..., 2] / (np.sin(nu1) * np.cos(p.eta / 2))
     with np.errstate(invalid='ignore'):
-        a = np.arccos(arg)
-    return np.where(P6[..., 1] > 0, -a, a)
+        a = np.arccos(np.clip(arg, -1.0, 1.0))
+    return np.where((P6[..., 1] if branch is None else branch) > 0, -a, a)
+
+
+def psi1_branch_meant(p: FingerParams, P6):
+    """The component of P6 along R1y = P1O5, cos(eta/2) P6y + sin(eta/2) P6x: psi1 changes branch
+    (passes pi) where it changes sign, not where P6y (its component along R2's y) does."""
+    return np.cos(p.eta / 2) * P6[..., 1] + np.sin(p.eta / 2) * P6[..., 0]
 
 
 def N1_Theta2_printed(p: FingerParams, P6dot):
@@ -239,6 +300,25 @@ def N1_Theta2_argument(p: FingerParams, P6dot):
     """The argument of the asin of Eq. N1 (same units as P6dot)."""
     se2, ce2 = np.sin(p.eta / 2), np.cos(p.eta / 2)
     return (P6dot[..., 0] * ce2 - P6dot[..., 1] * se2) / ce2
+
+
+def N1_Theta2_meant(p: FingerParams, P6dot, nu1):
+    """dnu1/dtheta2 of Eq. nu1: -(P6x' cos(eta/2) - P6y' sin(eta/2)) / (cos(eta/2) sin(nu1)), P6dot the
+    derivative of :func:`P6_meant` (:func:`P6dot_meant`); Eq. N1 prints -asin of the numerator."""
+    return -N1_Theta2_argument(p, P6dot) / np.sin(nu1)
+
+
+def Gamma1_Theta2_printed(p: FingerParams, P6, P6dot, nu1, N1, branch=None):
+    """Eq. Gamma1: Gamma1/Theta2 = Gamma6/Theta2 = -+(N1 P6z cos(nu1) - P6z' sin(nu1)) /
+    (sin^2(nu1) cos(eta/2) sqrt(1 - P6z^2 / (sin^2(nu1) cos^2(eta/2)))), - where P6y > 0.
+
+    N1 is the printed N1/Theta2 (nu1's derivative); ``branch`` as in :func:`psi1_printed`.
+    """
+    s, ce2 = np.sin(nu1), np.cos(p.eta / 2)
+    with np.errstate(invalid='ignore', divide='ignore'):
+        val = (N1 * P6[..., 2] * np.cos(nu1) - P6dot[..., 2] * s) / (
+            s ** 2 * ce2 * np.sqrt(1.0 - P6[..., 2] ** 2 / (s ** 2 * ce2 ** 2)))
+    return np.where((P6[..., 1] if branch is None else branch) > 0, -val, val)
 
 
 def psi6_printed(psi1):
@@ -269,6 +349,12 @@ def l2_second(p: FingerParams, theta6, theta7):
 def Z_P6P8(p: FingerParams, theta6, theta7):
     """Eq. l''2 (second line): Z_P6P8 = c2 sin(theta6 + theta7) - l2 sin(theta6): printed identical to l''2."""
     return p.c2 * np.sin(theta6 + theta7) - p.l2 * np.sin(theta6)
+
+
+def Z_P6P8_meant(p: FingerParams, theta6, theta7):
+    """Z_P6P8 as the RSSR (P6, P8, P7, P5) needs it, the component of P8P6 along the P6 axis O6 -> C:
+    c2 cos(theta6 + theta7) - l2 cos(theta6) (printed with sin, identical to l''2)."""
+    return p.c2 * np.cos(theta6 + theta7) - p.l2 * np.cos(theta6)
 
 
 def psi5_printed(d, e, f):
@@ -319,10 +405,14 @@ def c1_prime(p: FingerParams, psi6):
     return np.sqrt(p.c1 ** 2 - 2 * p.c1 * z1(p) * np.cos(psi6) + z1(p) ** 2)
 
 
-def nu1_prime(p: FingerParams, nu1, c1p):
-    """Eq. nu'1: -nu1 - acos((-c1^2 + c'1^2 + z1^2) / (2 c'1 z1)) + pi."""
+
+
+
+def nu1_prime(p: FingerParams, nu1, c1p, side=1.0):
+    """Eq. nu'1: -nu1 - acos((-c1^2 + c'1^2 + z1^2) / (2 c'1 z1)) + pi (``side`` multiplies the acos
+    term: printed +1; -1 is the reading where P4 has crossed the line C P5)."""
     zz = z1(p)
-    return -nu1 - np.arccos(np.clip((-p.c1 ** 2 + c1p ** 2 + zz ** 2) / (2 * c1p * zz), -1, 1)) + np.pi
+    return -nu1 - side * np.arccos(np.clip((-p.c1 ** 2 + c1p ** 2 + zz ** 2) / (2 * c1p * zz), -1, 1)) + np.pi
 
 
 def psi4_prime(p: FingerParams, nu1p, c1p):
@@ -345,11 +435,13 @@ def Gamma2_N1(p: FingerParams, h1_):
     return -h1_ / (h1_ + z1(p))
 
 
-def psi2_prime(p: FingerParams, psi5p):
-    """Eq. moneq9: psi'2 = atan(B/A) - acos(C / sqrt(A^2 + B^2)) (uses l1, not l'1, as printed)."""
-    A = 2 * p.a1 * p.c1 * np.cos(psi5p) - 2 * p.a1 * p.l1
+def psi2_prime(p: FingerParams, psi5p, ground=None):
+    """Eq. moneq9: psi'2 = atan(B/A) - acos(C / sqrt(A^2 + B^2)) with the printed ground l1 (``ground``:
+    another ground length)."""
+    L = p.l1 if ground is None else ground
+    A = 2 * p.a1 * p.c1 * np.cos(psi5p) - 2 * p.a1 * L
     B = 2 * p.a1 * p.c1 * np.sin(psi5p)
-    C = p.a1 ** 2 - p.b1 ** 2 + p.c1 ** 2 - 2 * p.c1 * p.l1 * np.cos(psi5p) + p.l1 ** 2
+    C = p.a1 ** 2 - p.b1 ** 2 + p.c1 ** 2 - 2 * p.c1 * L * np.cos(psi5p) + L ** 2
     with np.errstate(invalid='ignore'):
         return np.arctan(B / A) - np.arccos(C / np.sqrt(A ** 2 + B ** 2))
 
@@ -430,10 +522,11 @@ def psi5_O75(p: FingerParams, theta6, psi6, theta7):
     return psi5_printed(d, e, f)
 
 
-def rssr_P65_def(p: FingerParams, theta6, theta7, psi6):
-    """d, e, f (and d', e') of the RSSR (P6, P8, P9, P5), Eqs. MP65 and Gamma65, as printed."""
+def rssr_P65_def(p: FingerParams, theta6, theta7, psi6, Z=None):
+    """d, e, f (and d', e') of the RSSR (P6, P8, P9, P5), Eqs. MP65 and Gamma65, as printed
+    (``Z``: a Z_P6P8 other than the printed one, e.g. :func:`Z_P6P8_meant`)."""
     lpp = l2_second(p, theta6, theta7)
-    Z = Z_P6P8(p, theta6, theta7)
+    Z = Z_P6P8(p, theta6, theta7) if Z is None else Z
     d = 2 * Z * p.a2 * np.ones_like(psi6)
     e = 2 * p.a2 * lpp * np.cos(psi6)
     f = (-Z ** 2 - p.a2 ** 2 + p.b2 ** 2 - lpp ** 2) * np.ones_like(psi6)
@@ -442,14 +535,113 @@ def rssr_P65_def(p: FingerParams, theta6, theta7, psi6):
     return d, e, f, dp, ep
 
 
-def Gamma5_Gamma6(p: FingerParams, theta6, theta7, psi6):
+def Gamma5_Gamma6(p: FingerParams, theta6, theta7, psi6, Z=None):
     """Eq. Gamma65: d e'/(d^2+e^2) - d' e' f / ((d^2+e^2) sqrt(d^2+e^2-f^2))."""
-    d, e, f, dp, ep = rssr_P65_def(p, theta6, theta7, psi6)
+    d, e, f, dp, ep = rssr_P65_def(p, theta6, theta7, psi6, Z)
     r2 = d ** 2 + e ** 2
     with np.errstate(invalid='ignore'):
         return d * ep / r2 - dp * ep * f / (r2 * np.sqrt(r2 - f ** 2))
 
 
-def psi5_P65(p: FingerParams, theta6, theta7, psi6):
-    d, e, f, *_ = rssr_P65_def(p, theta6, theta7, psi6)
+def psi5_P65(p: FingerParams, theta6, theta7, psi6, Z=None):
+    """Eq. psi5 with the d, e, f of M_P65."""
+    d, e, f, *_ = rssr_P65_def(p, theta6, theta7, psi6, Z)
     return psi5_printed(d, e, f)
+
+
+def rssr_O65_def(p: FingerParams, theta6, psi6, theta7):
+    """d, e, f, d', e' of the RSSR (O6, P8, P7, P5) of Eq. Gamma5Theta6: the crank O6P8 = l'2 at
+    theta6 + theta'6 from O6 -> C, M_O65 = Rot_x(psi6). d, e, d', e' as printed; f is not printed and is
+    derived as the paper derives the f of M_O75 (with X01 = 0 and the crank l'2): b2^2 - a2^2 - l'2^2."""
+    lp = l2_prime(p, theta7)
+    a = theta6 + theta6_prime(p, theta7)
+    d = -2 * p.a2 * lp * np.cos(a)
+    e = -2 * p.a2 * lp * np.cos(psi6) * np.sin(a)
+    f = (p.b2 ** 2 - p.a2 ** 2 - lp ** 2) * np.ones_like(a)
+    dp = 2 * p.a2 * lp * np.sin(a)
+    ep = -2 * p.a2 * lp * np.cos(psi6) * np.cos(a)
+    return d, e, f, dp, ep
+
+
+def psi5_O65(p: FingerParams, theta6, psi6, theta7):
+    """Eq. psi5 with the d, e, f of the RSSR (O6, P8, P7, P5)."""
+    d, e, f, *_ = rssr_O65_def(p, theta6, psi6, theta7)
+    return psi5_printed(d, e, f)
+
+
+def Gamma5_Theta6(p: FingerParams, theta6, psi6, theta7):
+    """Eq. Gamma5Theta6: (-d' cos(psi5) - e' sin(psi5)) / (d sin(psi5) - e cos(psi5)), psi5 of its own RSSR."""
+    d, e, f, dp, ep = rssr_O65_def(p, theta6, psi6, theta7)
+    ps5 = psi5_printed(d, e, f)
+    return (-dp * np.cos(ps5) - ep * np.sin(ps5)) / (d * np.sin(ps5) - e * np.cos(ps5))
+
+
+# --- Section "Evaluation of matrix T": the first row of T as printed --------------------------------
+
+#: The readings that make the printed first row of T equal the model's -dd0/dq (docs/model.md §3),
+#: each a verdict of its own: drop one and the row no longer holds.
+T_ROW_FIXES = (
+    'P6_cos_eta',            # P6y: (cos^2(eta) + 1) read (cos(eta) + 1)                  (P6_meant)
+    'P6dot_frame',           # dP6/dtheta2 is dO6/dtheta2 in R2's order: / r, (z, y, x)  (P6dot_meant)
+    'N1_asin',               # Eq. N1: -asin(x) read -x / sin(nu1)                       (N1_Theta2_meant)
+    'psi1_branch',           # Eq. psi1 / Gamma1: branch by P6's R1y component, not P6y  (psi1_branch_meant)
+    'Gamma1_Theta2_sign',    # Eq. Gamma1 is -dpsi1/dtheta2
+    'Z_P6P8_cos',            # Z_P6P8 with cos, not sin                                  (Z_P6P8_meant)
+    'c1_prime_psi5',         # Eq. c'1: psi5 where psi6 is printed
+    'nu1_prime_side',        # Eq. nu'1: the acos term signed by the side of P4 from C P5
+    'F10_Gamma2_sign',       # F10/Gamma2 is -dd0/dpsi2
+    'Gamma2_Gamma5_sign',    # Gamma2/Gamma5 = h2/(h2 + l'1) is dpsi'2/dpsi'5 = -dpsi2/dpsi5
+    'Gamma2_Theta6_is_Gamma5_Theta6',  # T[0, 2] is printed with Gamma2/Theta6 for Gamma5/Theta6
+    'Gamma5_Theta6_sign',    # Eq. Gamma5Theta6 is -dpsi5/dtheta6
+)
+
+
+def T_first_row(p: FingerParams, q, psi1, psi2_, psi5, psi6, nu1, p4_side, fixes=T_ROW_FIXES):
+    """[-F10/Theta1, -F10/Theta2, -Gamma2/Theta6 Gamma2/Gamma5 F10/Gamma2, -Gamma5/Theta7 Gamma2/Gamma5 F10/Gamma2]
+    (Eq. "Evaluation of matrix T"), every ratio from its own printed form, on the angles given.
+
+    q (..., 4) = (theta1, theta2, theta6, theta7); psi1, psi2, psi5, psi6, nu1 the model's angles (the
+    loop closures they are printed with agree); p4_side = +1 where P4 is on the side of C P5 towards
+    P2, -1 beyond (used by 'nu1_prime_side'). ``fixes``: the readings of :data:`T_ROW_FIXES` applied.
+    F10/Theta2 = Gamma1/Theta2 F10/Gamma1 + N1/Theta2 Gamma2/N1 F10/Gamma2
+    + Gamma6/Theta2 Gamma5/Gamma6 Gamma2/Gamma5 F10/Gamma2, with Gamma6/Theta2 = Gamma1/Theta2 (Eq. Gamma1).
+    """
+    unknown = set(fixes) - set(T_ROW_FIXES)
+    if unknown:
+        raise ValueError(f'unknown fixes: {sorted(unknown)}')
+    fx = set(fixes)
+    th1, th2, th6, th7 = (np.asarray(q, float)[..., j] for j in range(4))
+    sign = lambda name: -1.0 if name in fx else 1.0  # noqa: E731
+    # Loop 4
+    F10_Gamma2, F10_Gamma1, F10_Theta1 = F10_ratios(p, th1, psi1, psi2_)
+    F10_Gamma2 = sign('F10_Gamma2_sign') * F10_Gamma2
+    # Loop 1
+    th3 = theta3(p, th2)
+    P6 = P6_meant(p, th2, th3) if 'P6_cos_eta' in fx else P6_printed(p, th2, th3)
+    h = 1e-6
+    dth3 = (theta3(p, th2 + h) - theta3(p, th2 - h)) / (2 * h)
+    P6dot = P6dot_printed(p, th2, th3, dth3)
+    if 'P6dot_frame' in fx:
+        P6dot = P6dot_meant(p, P6dot)
+    N1_Theta2 = N1_Theta2_meant(p, P6dot, nu1) if 'N1_asin' in fx else N1_Theta2_printed(p, P6dot)
+    branch = psi1_branch_meant(p, P6) if 'psi1_branch' in fx else None
+    Gamma1_Theta2 = sign('Gamma1_Theta2_sign') * Gamma1_Theta2_printed(p, P6, P6dot, nu1, N1_Theta2, branch)
+    # Loop 2
+    Gamma5_Gamma6_ = Gamma5_Gamma6(p, th6, th7, psi6, Z_P6P8_meant(p, th6, th7) if 'Z_P6P8_cos' in fx else None)
+    Gamma5_Theta7_ = Gamma5_Theta7(p, th6, psi6, th7)
+    # Loop 3
+    l1p = l1_prime(p, nu1)
+    psi5p = psi5_prime(nu1, psi5)
+    Gamma2_Gamma5_ = sign('Gamma2_Gamma5_sign') * Gamma2_Gamma5(h2(p, psi4(p, psi5p, l1p), psi5p), l1p)
+    c1p = c1_prime(p, psi5 if 'c1_prime_psi5' in fx else psi6)
+    nu1p = nu1_prime(p, nu1, c1p, p4_side if 'nu1_prime_side' in fx else 1.0)
+    Gamma2_N1_ = Gamma2_N1(p, h1(c1p, psi4_prime(p, nu1p, c1p), nu1p))
+    if 'Gamma2_Theta6_is_Gamma5_Theta6' in fx:
+        first6 = sign('Gamma5_Theta6_sign') * Gamma5_Theta6(p, th6, psi6, th7)
+    else:
+        first6 = Gamma2_Gamma5_      # Gamma2/Theta6 is no ratio of the paper; the nearest printed one
+    with np.errstate(invalid='ignore'):
+        F10_Theta2 = (Gamma1_Theta2 * F10_Gamma1 + N1_Theta2 * Gamma2_N1_ * F10_Gamma2
+                      + Gamma1_Theta2 * Gamma5_Gamma6_ * Gamma2_Gamma5_ * F10_Gamma2)
+    return np.stack([-F10_Theta1, -F10_Theta2, -first6 * Gamma2_Gamma5_ * F10_Gamma2,
+                     -Gamma5_Theta7_ * Gamma2_Gamma5_ * F10_Gamma2], -1)

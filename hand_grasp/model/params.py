@@ -2,7 +2,8 @@
 
 The table (mm, deg, N) is the default, stored in ``config/hand.yaml`` under
 ``/**: ros__parameters: finger:`` so that the same file is a ROS 2 parameter file for the nodes.
-Parameters not in the table but needed by the geometry (``h1``) are documented in docs/model.md.
+Nothing outside the Table enters the model: every other placement follows from the text
+(docs/model.md §1).
 """
 from __future__ import annotations
 
@@ -29,15 +30,15 @@ class ParameterError(ValueError):
 class FingerParams:
     """One finger. Lengths in m, angles in rad, force in N. Names are the paper's symbols."""
 
-    l1: float = 0.061            # m, chord length of the alpha links O2O3 and O4O5 of the spherical mechanism
+    l1: float = 0.061            # m, chord of the alpha links O2O3, O4O5 (= the proximal phalanx P1O6 at home)
     l2: float = 0.041            # m, intermediate phalanx O6O7
     l3: float = 0.038            # m, distal phalanx
-    a0: float = 0.100            # m, actuator length d0 at home (|P9 P11|)
+    a0: float = 0.100            # m, |P9 O1|: the actuator's palm anchor from the flexion axis
     a1: float = 0.038            # m, Loop 3 lever P2P3
     a2: float = 0.038            # m, Loop 2 rocker P5P7
     b1: float = 0.058            # m, Loop 3 rod P3P4
     b2: float = 0.058            # m, Loop 2 rod P7P8
-    c0: float = 0.028            # m, actuator lever P2P11
+    c0: float = 0.028            # m, |P11 O1|: the actuator lever P2P11
     c1: float = 0.016            # m, Loop 3 rocker arm P5P4
     c2: float = 0.016            # m, Loop 2 crank O7P8 on the distal phalanx
     k1: float = 0.0305           # m, |O2 S1| along O2O3 (table: l1/2)
@@ -52,7 +53,6 @@ class FingerParams:
     alpha: float = math.radians(85.0)  # rad, arcs O2O3 = O4O5 of the spherical mechanism
     eta: float = math.radians(40.0)    # rad, arcs O3O4 = O5O2
     f10: float = 1.0             # N, nominal actuator force
-    h1: float = 0.020            # m, distance from the flexion axis O1 to the centre C (not in the table)
 
     # -- derived lengths (paper's symbols) ----------------------------------------------------
     @property
@@ -62,7 +62,7 @@ class FingerParams:
 
     @property
     def z1(self) -> float:
-        """m, Eq. moneq4: z1 = l1 cos(eta/2) / (2 sin(alpha/2)) = |C O6| = |C P2| = |C P5|."""
+        """m, Eq. moneq4: z1 = l1 cos(eta/2) / (2 sin(alpha/2)) = |C P1| = |C P5| (= |C O6|)."""
         return self.l1 * math.cos(self.eta / 2.0) / (2.0 * math.sin(self.alpha / 2.0))
 
     def with_(self, **changes: float) -> 'FingerParams':
@@ -96,8 +96,6 @@ class FingerParams:
                 raise ParameterError(name, f'contact location must be in [0, {link}] = [0, {lv}] m', v)
         if self.f10 < 0.0:
             raise ParameterError('f10', 'actuator force must be >= 0 N', self.f10)
-        if self.h1 < 0.0:
-            raise ParameterError('h1', 'offset must be >= 0 m', self.h1)
         # Home of the spherical mechanism (Eqs. theta1, theta2): a spherical rectangle exists only
         # when the argument of the acos is in [-1, 1] and tan(alpha/2) tan(eta/2) < 1.
         t = math.tan(self.alpha / 2.0) * math.tan(self.eta / 2.0)

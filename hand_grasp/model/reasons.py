@@ -18,13 +18,14 @@ class Reason(enum.IntFlag):
     SINGULAR_J = 1 << 5          # J singular or cond(J) above COND_MAX
     SINGULAR_T = 1 << 6          # T singular or cond(T) above COND_MAX
     NOT_FINITE = 1 << 7          # a non-finite input angle
+    BAD_F10 = 1 << 8             # the actuator force f10 is not a finite number >= 0
 
 
 # Order of precedence when one name is reported for a configuration (first set bit wins).
-_ORDER = (Reason.NOT_FINITE, Reason.CLOSURE_SPHERICAL, Reason.ASSEMBLY_MODE, Reason.CLOSURE_LOOP2,
+_ORDER = (Reason.NOT_FINITE, Reason.BAD_F10, Reason.CLOSURE_SPHERICAL, Reason.ASSEMBLY_MODE, Reason.CLOSURE_LOOP2,
           Reason.CLOSURE_LOOP3, Reason.DOMAIN, Reason.SINGULAR_J, Reason.SINGULAR_T)
 
-UNDEFINED_MASK = int(Reason.NOT_FINITE | Reason.CLOSURE_SPHERICAL | Reason.ASSEMBLY_MODE
+UNDEFINED_MASK = int(Reason.NOT_FINITE | Reason.BAD_F10 | Reason.CLOSURE_SPHERICAL | Reason.ASSEMBLY_MODE
                      | Reason.CLOSURE_LOOP2 | Reason.CLOSURE_LOOP3 | Reason.DOMAIN)
 SINGULAR_MASK = int(Reason.SINGULAR_J | Reason.SINGULAR_T)
 

@@ -13,7 +13,7 @@ from typing import Sequence
 import numpy as np
 
 from hand_grasp.model import FingerParams, evaluate, evaluate_at, home, kernel, reason_name
-from hand_grasp.model.geometry import layout, pack
+from hand_grasp.model.geometry import block
 from hand_grasp.model.links import links_from_points, locate
 from hand_grasp.model.limits import JOINT_NAMES, joint_limits, out_of_range
 from hand_grasp.model.reasons import SINGULAR_MASK
@@ -154,7 +154,7 @@ class Monitor:
     def __init__(self, params: FingerParams, config: MonitorConfig, *, mode_threshold: float = 0.05,
                  hand: HandLayout = HandLayout()) -> None:
         self.params = params
-        self._prm = pack(params, layout(params))       # the kernel's parameter block, once
+        self._block = block(params)                    # the kernel's parameter block, once
         self.G, self.R = hand.bases()
         self._k_nominal = np.array([params.k1, params.k2, params.k3, params.k4])
         self.config = config
@@ -185,7 +185,7 @@ class Monitor:
     def contact_locations(self, q: np.ndarray, positions: np.ndarray, closed: np.ndarray) -> np.ndarray:
         """k (3, 4) m: measured contact points (hand frame, (3, 4, 3)) projected on their links at q;
         the nominal k where a contact is open."""
-        pts, _, _, _ = kernel.run(self._prm, q, full=True)
+        pts, _, _, _ = kernel.run(self._block, q, full=True)
         local = np.einsum('fji,fkj->fki', self.R, positions - self.G[:, None])      # R^T (p - G)
         k = locate(links_from_points(self.params, pts), local)
         return np.where(closed, k, self._k_nominal)

@@ -19,8 +19,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from hand_grasp.model import FingerParams, home, kernel, layout
-from hand_grasp.model.geometry import pack
-from hand_grasp.model.kernel import njit
+from hand_grasp.model.dualmath import njit
+from hand_grasp.model.geometry import block
+from hand_grasp.model.kernel import Ang
 from hand_grasp.model.limits import joint_limits
 from hand_grasp.model.links import lengths, links_from_points
 
@@ -223,7 +224,7 @@ class HandSim:
         self.limits = joint_limits(params)
         self.G, self.R = hand.bases()
         self._lay = layout(params)
-        self._prm = pack(params, self._lay)
+        self._block = block(params)
         self._L = lengths(params)
         self._k_nominal = np.array([params.k1, params.k2, params.k3, params.k4])
         self.K = np.asarray(config.stiffness, float)
@@ -257,7 +258,7 @@ class HandSim:
     # -- geometry of the links in the hand frame -----------------------------------------------------
     def _links(self, q: np.ndarray) -> dict:
         """Contact faces of the 4 links of each finger, their gaps and J at the closest points."""
-        pts, ang, _, reason = kernel.run(self._prm, q, full=True)      # the model, all three fingers
+        pts, ang, _, reason = kernel.run(self._block, q, full=True)      # the model, all three fingers
         ln = links_from_points(self.params, pts)
         base, d, n = ln.base, ln.dir, ln.n
         half = self.config.link_thickness / 2
@@ -270,8 +271,9 @@ class HandSim:
         _closest(base, d, n, self._L, half, self.G, self.R, np.ascontiguousarray(sdf), self._k_nominal,
                  k, point, nominal, normal, J)
         gap = np.minimum(self.workpiece.sdf(point), np.min(sdf, -1))
-        return dict(gap=gap, k=k, J=J, point=point, normal=normal, nominal=nominal, d0=ang[:, 7, 0].copy(), dd0=ang[:, 7, 1:].copy(),
-                    g=-self._lay.actuator_sign * ang[:, 7, 1:], valid=reason == 0)
+        return dict(gap=gap, k=k, J=J, point=point, normal=normal, nominal=nominal, d0=ang[:, Ang.d0, 0].copy(),
+                    dd0=ang[:, Ang.d0, 1:].copy(),
+                    g=-self._lay.actuator_sign * ang[:, Ang.d0, 1:], valid=reason == 0)
 
     # -- stepping ------------------------------------------------------------------------------------
     def step(self, f10: np.ndarray, dt: float) -> HandState:
