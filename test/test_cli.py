@@ -35,10 +35,33 @@ def test_stability_map_csv_and_png_equal_library(tmp_path, capsys):
     assert out_png.read_bytes()[:8] == b'\x89PNG\r\n\x1a\n' and out_png.stat().st_size > 10_000
 
 
+def test_stability_map_over_theta6_theta7_at_a_given_theta2(tmp_path, capsys):
+    """--axes theta6 theta7 maps the wrapping finger (theta2 fixed by --theta2 V); the CSV's numbers are
+    the library's, and the Table's finger is stable where the distal phalanx has closed."""
+    p = FingerParams()
+    h = home(p)
+    out_csv = tmp_path / 'w.csv'
+    rc = stability_map.main(['--axes', 'theta6', 'theta7', '--theta6', str(h.theta6), str(h.theta6 + 1.2), '5',
+                             '--theta7', str(h.theta7), str(h.theta7 + 1.5), '6', '--theta2', str(h.theta2 + 0.1),
+                             '--csv', str(out_csv), '--png', str(tmp_path / 'w.png')])
+    assert rc == 0
+    rows = list(csv.reader(out_csv.open()))
+    assert rows[0][:2] == ['theta6', 'theta7'] and len(rows) == 1 + 5 * 6
+    q = np.array([[h.theta1, h.theta2 + 0.1, float(r[0]), float(r[1])] for r in rows[1:]])
+    c = evaluate(p, q)
+    np.testing.assert_allclose(np.array([[float(x) for x in r[2:6]] for r in rows[1:]]), c.f, rtol=0, atol=0)
+    assert c.stable.any() and not c.stable[q[:, 3] == h.theta7].any()
+    assert 'theta1 = ' in capsys.readouterr().out
+
+
 def test_stability_map_rejects_bad_grid(capsys):
     import pytest
     with pytest.raises(SystemExit):
         stability_map.main(['--theta2', '1', '0', '5'])
+    with pytest.raises(SystemExit):
+        stability_map.main(['--axes', 'theta6', 'theta6'])
+    with pytest.raises(SystemExit):
+        stability_map.main(['--theta1', '0.1', '0.2', '3'])          # theta1 is not an axis: one value
 
 
 def test_design_sweep_finds_and_saves_a_stable_design(tmp_path, capsys):

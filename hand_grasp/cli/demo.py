@@ -122,10 +122,12 @@ def main(argv: list[str] | None = None) -> int:
     a.out.mkdir(parents=True, exist_ok=True)
     cfg = default_params_path().parent
     stable_theta7 = home(load_params(cfg / 'hand_stable.yaml')).theta7 + 0.8   # distal 0.8 rad closed
-    for name, extra in (('hand', []), ('hand_stable', ['--theta7', repr(stable_theta7)])):
-        print(f'== stability map, {name}.yaml ==')
-        stability_map.main(['--params', str(cfg / f'{name}.yaml'), '--csv', str(a.out / f'map_{name}.csv'),
-                            '--png', str(a.out / f'map_{name}.png'), *extra])
+    for name, out, extra in (('hand', 'map_hand', []),
+                             ('hand', 'map_hand_wrap', ['--axes', 'theta6', 'theta7']),
+                             ('hand_stable', 'map_hand_stable', ['--theta7', repr(stable_theta7)])):
+        print(f'== stability map, {name}.yaml {" ".join(extra)} ==')
+        stability_map.main(['--params', str(cfg / f'{name}.yaml'), '--csv', str(a.out / f'{out}.csv'),
+                            '--png', str(a.out / f'{out}.png'), *extra])
     for wp_type in ('cylinder', 'sphere'):
         print(f'== hand closing on the default {wp_type} (config/hand_stable.yaml, f10 = 2 N, 2.5 s) ==')
         simulate(load_params(cfg / 'hand_stable.yaml'), wp_type)

@@ -9,19 +9,25 @@ import numpy as np
 
 from .criterion import Criterion, evaluate
 from .geometry import home
+from .limits import JOINT_NAMES
 from .params import FingerParams, ParameterError
 
 
 @dataclass
 class StabilityMap:
-    """The criterion over a (theta2, theta6) grid at fixed theta1, theta7 (the paper's Fig. F1)."""
+    """The criterion over a grid of two joints, the other two fixed (the paper's Fig. F1: theta2, theta6)."""
 
-    theta2: np.ndarray      # rad, shape (n2,)
-    theta6: np.ndarray      # rad, shape (n6,)
-    theta1: float
-    theta7: float
-    f10: float
-    crit: Criterion         # arrays of shape (n2, n6, ...)
+    axes: tuple[str, str]   # the two joints of the grid, names of JOINT_NAMES
+    a: np.ndarray           # rad, shape (na,): values of axes[0]
+    b: np.ndarray           # rad, shape (nb,): values of axes[1]
+    fixed: dict[str, float]  # rad, the other two joints
+    f10: float              # N
+    crit: Criterion         # arrays of shape (na, nb, ...)
+
+    @property
+    def q(self) -> np.ndarray:
+        """rad, shape (na, nb, 4): the configurations of the grid."""
+        return _grid(self.axes, self.a, self.b, self.fixed)
 
     @property
     def stable_fraction(self) -> float:
@@ -29,15 +35,27 @@ class StabilityMap:
         return self.crit.stable_fraction
 
 
-def stability_map(p: FingerParams, theta2: np.ndarray, theta6: np.ndarray, *, theta1: float | None = None,
-                  theta7: float | None = None, f10: float | None = None) -> StabilityMap:
-    h = home(p)
-    t1 = h.theta1 if theta1 is None else float(theta1)
-    t7 = h.theta7 if theta7 is None else float(theta7)
-    f = p.f10 if f10 is None else float(f10)
-    T2, T6 = np.meshgrid(np.asarray(theta2, float), np.asarray(theta6, float), indexing='ij')
-    q = np.stack([np.full_like(T2, t1), T2, T6, np.full_like(T2, t7)], -1)
-    return StabilityMap(np.asarray(theta2, float), np.asarray(theta6, float), t1, t7, f, evaluate(p, q, f))
+def _grid(axes: tuple[str, str], a: np.ndarray, b: np.ndarray, fixed: dict[str, float]) -> np.ndarray:
+    A, B = np.meshgrid(a, b, indexing='ij')
+    cols = {axes[0]: A, axes[1]: B, **{k: np.full_like(A, v) for k, v in fixed.items()}}
+    return np.stack([cols[j] for j in JOINT_NAMES], -1)
+
+
+def stability_map(p: FingerParams, a: np.ndarray, b: np.ndarray, *, axes: tuple[str, str] = ('theta2', 'theta6'),
+                  fixed: dict[str, float] | None = None, f10: float | None = None) -> StabilityMap:
+    """The criterion on the grid a x b of the joints ``axes`` (rad); the other joints at ``fixed`` (rad) or home."""
+    axes = tuple(axes)
+    if len(axes) != 2 or axes[0] == axes[1] or not set(axes) <= set(JOINT_NAMES):
+        raise ValueError(f'axes must be two different joints of {JOINT_NAMES} (got {axes})')
+    fixed = dict(fixed or {})
+    unknown = set(fixed) - (set(JOINT_NAMES) - set(axes))
+    if unknown:
+        raise ValueError(f'fixed joints {sorted(unknown)} are axes of the map or unknown')
+    h = dict(zip(JOINT_NAMES, home(p).q))
+    rest = {j: float(fixed.get(j, h[j])) for j in JOINT_NAMES if j not in axes}
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    force = p.f10 if f10 is None else float(f10)
+    return StabilityMap(axes, a, b, rest, force, evaluate(p, _grid(axes, a, b, rest), force))
 
 
 def default_window(p: FingerParams, n: int = 9) -> np.ndarray:
