@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from hand_grasp.model import FingerParams, evaluate
-from hand_grasp.sim.hand import THETA2_SIGNS
+from hand_grasp.hand import THETA2_SIGNS
 from hand_grasp.sim.quasistatic import ACTIVE_GAP, HandSim, SimConfig
 from hand_grasp.sim.workpiece import Workpiece, WorkpieceError
 

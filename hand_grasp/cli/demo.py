@@ -23,7 +23,7 @@ def simulate(params, wp_type: str, f10: float = 2.0, seconds: float = 2.5, dt: f
     import numpy as np
 
     from hand_grasp.monitor.core import Monitor, MonitorConfig, parse_joint_state
-    from hand_grasp.sim.hand import THETA2_SIGNS
+    from hand_grasp.hand import THETA2_SIGNS
     from hand_grasp.sim.quasistatic import HandSim
     from hand_grasp.sim.workpiece import Workpiece
 

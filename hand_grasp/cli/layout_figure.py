@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from hand_grasp.model import FingerParams, geometry, home
-from hand_grasp.sim.hand import THETA2_SIGNS, HandLayout
+from hand_grasp.hand import THETA2_SIGNS, HandLayout
 from hand_grasp.sim.quasistatic import HandSim
 from hand_grasp.sim.workpiece import Workpiece
 

@@ -17,7 +17,7 @@ from hand_grasp.model.geometry import layout, pack
 from hand_grasp.model.links import links_from_points, locate
 from hand_grasp.model.limits import JOINT_NAMES, joint_limits, out_of_range
 from hand_grasp.model.reasons import SINGULAR_MASK
-from hand_grasp.sim.hand import N_FINGERS, THETA2_SIGNS, HandLayout
+from hand_grasp.hand import N_FINGERS, THETA2_SIGNS, HandLayout
 
 _NAME = re.compile(r'^finger_(\d+)_(theta1|theta2|theta6|theta7|actuator)$')
 

@@ -14,7 +14,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 from std_srvs.srv import Trigger
 
-from hand_grasp.sim.hand import N_FINGERS, HandLayout, actuator_force_problem
+from hand_grasp.hand import N_FINGERS, HandLayout, actuator_force_problem
 from hand_grasp.sim.pacing import StepPacer
 from hand_grasp.sim.quasistatic import HandSim, HandState, SimConfig
 from hand_grasp.sim.workpiece import TYPES, Workpiece, WorkpieceError

@@ -12,7 +12,7 @@ from std_msgs.msg import Float64MultiArray
 
 from hand_grasp.monitor.core import (ERROR, LEVEL_NAMES, N_FINGERS, GraspResult, Monitor, MonitorConfig,
                                      parse_joint_state)
-from hand_grasp.sim.hand import HandLayout, actuator_force_problem
+from hand_grasp.hand import HandLayout, actuator_force_problem
 from hand_grasp_msgs.msg import ContactForces, FingerStability, GraspStability
 
 from .common import Param, StartupError, declare, finger_params, finger_params_spec, run

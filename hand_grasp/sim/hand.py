@@ -1,76 +1,8 @@
-"""The hand: three fingers on a palm, and where their closing planes point (the grasp modes).
+"""The hand layout now lives in :mod:`hand_grasp.hand` (shared by the simulator and the monitor).
 
-Hand frame H (REP-103): origin at the palm centre, z_H out of the palm, x_H from finger 1 towards
-fingers 2 and 3. Each finger's frame F (model.geometry) sits at G_i (the point C of finger i), with
-z_F = z_H and x_F its closing direction at home. Finger 1 at (-R, 0, 0) closes along +x_H; fingers 2
-and 3 at (R, +-s, 0) close towards -x_H turned by the neutral yaw (docs/sim.md): with theta2 the
-closing planes of fingers 2 and 3 turn (about 75 deg per rad) between the cylindrical arrangement
-(parallel, opposing finger 1) and the spherical one (towards the palm centre). Finger 3 is the mirror
-image of finger 2 (its base transform is a reflection, y_F -> -y_F), so that the same theta2 change
-turns both the same way: theta2 below home turns them towards the cylindrical arrangement.
+This re-export keeps ``from .hand import ...`` in hand_grasp.sim.quasistatic working until the
+simulator imports hand_grasp.hand itself; new code imports hand_grasp.hand.
 """
-from __future__ import annotations
+from hand_grasp.hand import N_FINGERS, THETA2_SIGNS, HandLayout, actuator_force_problem
 
-import math
-from dataclasses import dataclass
-from typing import Sequence
-
-import numpy as np
-
-N_FINGERS = 3
-
-
-def actuator_force_problem(data: Sequence[float]) -> str:
-    """Why an actuator_force command (N: one value for every finger, or one per finger) is invalid;
-    '' when it is valid."""
-    if len(data) not in (1, N_FINGERS):
-        return f'actuator_force needs 1 or {N_FINGERS} values, got {len(data)}'
-    if not all(math.isfinite(x) for x in data):
-        return f'actuator_force has a non-finite value: {list(data)}'
-    if any(x < 0 for x in data):
-        return f'actuator_force must be >= 0 N (> 0 closes), got {list(data)}'
-    return ''
-
-
-@dataclass(frozen=True)
-class HandLayout:
-    palm_radius: float = 0.05     # m, R: |x| of the fingers' points C
-    finger_spacing: float = 0.07  # m, 2 s: distance between fingers 2 and 3
-
-    def validate(self) -> None:
-        for name in ('palm_radius', 'finger_spacing'):
-            v = getattr(self, name)
-            if not (math.isfinite(v) and v > 0):
-                raise ValueError(f"parameter 'hand.{name}': must be > 0 m (got {v!r})")
-
-    @property
-    def beta(self) -> float:
-        """rad, angle between the cylindrical and the spherical closing directions of fingers 2, 3."""
-        return math.atan2(self.finger_spacing / 2, self.palm_radius)
-
-    def base(self, i: int) -> tuple[np.ndarray, np.ndarray]:
-        """(G_i (3,), R_i (3, 3)) of finger i = 1..3: p_H = G_i + R_i p_F."""
-        R, s = self.palm_radius, self.finger_spacing / 2
-        if i == 1:
-            g, yaw = (-R, 0.0, 0.0), 0.0
-        elif i == 2:
-            g, yaw = (R, s, 0.0), math.pi + self.beta / 2
-        elif i == 3:
-            g, yaw = (R, -s, 0.0), math.pi - self.beta / 2
-        else:
-            raise ValueError(f'finger index must be 1..3 (got {i})')
-        c, sn = math.cos(yaw), math.sin(yaw)
-        rot = np.array([[c, -sn, 0.0], [sn, c, 0.0], [0.0, 0.0, 1.0]])
-        if i == 3:
-            rot = rot @ np.diag([1.0, -1.0, 1.0])          # mirror image of finger 2
-        return np.array(g), rot
-
-    def bases(self) -> tuple[np.ndarray, np.ndarray]:
-        """G (3, 3) and R (3, 3, 3) of the three fingers."""
-        gs, rs = zip(*(self.base(i) for i in range(1, N_FINGERS + 1)))
-        return np.stack(gs), np.stack(rs)
-
-
-# (theta2 - home) times this sign > 0: the finger turns towards the cylindrical arrangement
-# (the yaw of finger 2 grows with theta2 and must shrink; finger 3 is its mirror image).
-THETA2_SIGNS = (1.0, -1.0, -1.0)
+__all__ = ['N_FINGERS', 'THETA2_SIGNS', 'HandLayout', 'actuator_force_problem']
