@@ -46,33 +46,124 @@ def finger_params_spec() -> list[Param]:
     return out
 
 
-def declare(node, specs: Sequence[Param]) -> dict[str, Any]:
-    """Declare every parameter with its description and range; raise StartupError naming a bad one."""
+def _coerce(param, default: Any):
+    """An INTEGER (array) given for a decimal (array) parameter, as ROS users type them
+    (``-p sim_rate:=500``), as the DOUBLE (array) it is declared as; any other parameter unchanged."""
+    from rclpy.parameter import Parameter
+    if isinstance(default, float) and not isinstance(default, bool) and param.type_ == Parameter.Type.INTEGER:
+        return Parameter(param.name, Parameter.Type.DOUBLE, float(param.value))
+    if isinstance(default, list) and param.type_ == Parameter.Type.INTEGER_ARRAY:
+        return Parameter(param.name, Parameter.Type.DOUBLE_ARRAY, [float(x) for x in param.value])
+    return param
+
+
+def _type_problem(param, default: Any) -> str:
+    """Why ``param`` (after _coerce) does not have the declared type of ``default``; '' when it has."""
+    from rclpy.parameter import Parameter
+    if param.type_ == Parameter.Type.from_parameter_value(default):
+        return ''
+    want = ('a list of numbers' if isinstance(default, list) else
+            {bool: 'true or false', int: 'an integer', float: 'a number', str: 'a string'}[type(default)])
+    return f"parameter '{param.name}': expected {want}, got {param.value!r}"
+
+
+def declare(node, specs: Sequence[Param], defaults: dict[str, Any] | None = None) -> dict[str, Any]:
+    """Declare every parameter with its description and range; raise StartupError naming a bad one.
+
+    ``defaults`` replaces some specs' defaults (e.g. ones derived from the namespace). An integer
+    given for a decimal parameter is taken as that number (``-p warn_margin:=0``).
+    """
     from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
     from rclpy.exceptions import ParameterException
 
+    # rclpy's --ros-args -p / --params-file values, before declaration turns them into parameters
+    overrides = getattr(node, '_parameter_overrides', {})
     values = {}
     for s in specs:
+        default = (defaults or {}).get(s.name, s.default)
+        if s.name in overrides:
+            overrides[s.name] = _coerce(overrides[s.name], default)
         d = ParameterDescriptor(description=s.description, read_only=s.read_only)
-        if s.lo is not None and isinstance(s.default, float):
+        if s.lo is not None and isinstance(default, float):
             d.floating_point_range = [FloatingPointRange(from_value=float(s.lo), to_value=float(s.hi), step=0.0)]
-        elif s.lo is not None and isinstance(s.default, int) and not isinstance(s.default, bool):
+        elif s.lo is not None and isinstance(default, int) and not isinstance(default, bool):
             d.integer_range = [IntegerRange(from_value=int(s.lo), to_value=int(s.hi), step=1)]
         try:
-            p = node.declare_parameter(s.name, s.default, d)
+            p = node.declare_parameter(s.name, default, d)
         except ParameterException as exc:
             raise StartupError(f"parameter '{s.name}': {exc}") from None
         value = p.value
-        if isinstance(s.default, list):
+        if isinstance(default, list):
             if not all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in value):
                 raise StartupError(f"parameter '{s.name}': expected a list of numbers, got {value!r}")
             value = [float(x) for x in value]
-        elif isinstance(s.default, float) and isinstance(value, int) and not isinstance(value, bool):
-            value = float(value)
-        elif type(value) is not type(s.default):
-            raise StartupError(f"parameter '{s.name}': expected {type(s.default).__name__}, got {value!r}")
+        elif type(value) is not type(default):
+            raise StartupError(f"parameter '{s.name}': expected {type(default).__name__}, got {value!r}")
         values[s.name] = value
     return values
+
+
+def watch_parameters(node, specs: Sequence[Param], on_change: Callable[[dict[str, Any]], str],
+                     add: Callable[[dict[str, Any]], dict[str, Any]] | None = None) -> None:
+    """Run-time ``set_parameters`` of the declared parameters.
+
+    Integers are accepted for decimals (as at start-up); a value of another type is refused with a
+    reason naming the parameter (rclpy's own type error does not name it); ``on_change(changes)``
+    (name -> new value, lists as floats) validates and applies them all, or none, and returns ''
+    or the reason of a refusal, naming the parameter. ``add(changes)`` may return further changes
+    that follow from these (e.g. a new workpiece type resets its size), set in the same call.
+    Ranges and read-only are checked by rclpy from the declared descriptors before.
+    """
+    from rcl_interfaces.msg import SetParametersResult
+    from rclpy.parameter import Parameter
+
+    declared = {s.name: s.default for s in specs}
+    refused: dict[str, str] = {}          # this call's wrong types, found before rclpy's own check
+
+    def pre_set(params: list[Parameter]) -> list[Parameter]:
+        refused.clear()
+        out = []
+        for prm in params:
+            if prm.name in declared:
+                prm = _coerce(prm, declared[prm.name])
+                problem = _type_problem(prm, declared[prm.name])
+                if problem:
+                    # a stand-in of the declared type passes rclpy's type check, so that on_set
+                    # refuses the call with our reason
+                    refused[prm.name] = problem
+                    prm = Parameter(prm.name, value=node.get_parameter(prm.name).value)
+            out.append(prm)
+        if add is not None and not refused:
+            given = {prm.name for prm in out}
+            extra = add({prm.name: prm.value for prm in out if prm.name in declared})
+            out += [_coerce(Parameter(k, value=v), declared[k]) for k, v in extra.items() if k not in given]
+        return out
+
+    def on_set(params: list[Parameter]) -> SetParametersResult:
+        if refused:
+            return SetParametersResult(successful=False, reason='; '.join(refused.values()))
+        changes = {}
+        for prm in params:
+            if prm.name in declared:
+                changes[prm.name] = [float(x) for x in prm.value] if isinstance(declared[prm.name], list) \
+                    else prm.value
+        reason = on_change(changes) if changes else ''
+        return SetParametersResult(successful=not reason, reason=reason)
+
+    node.add_pre_set_parameters_callback(pre_set)
+    node.add_on_set_parameters_callback(on_set)
+
+
+def namespace_prefix(node) -> str:
+    """The node's namespace without its slashes ('' in the root namespace), e.g. 'left_hand'."""
+    return node.get_namespace().strip('/')
+
+
+def with_namespace(node, name: str) -> str:
+    """``name`` in the node's namespace, for the global /diagnostics: 'hand_grasp' in the root
+    namespace (as without namespaces), 'left_hand/hand_grasp' under /left_hand."""
+    ns = namespace_prefix(node)
+    return f'{ns}/{name}' if ns else name
 
 
 def finger_params(values: dict[str, Any]) -> FingerParams:
@@ -92,28 +183,95 @@ def help_text(prog: str, summary: str, specs: Sequence[Param], topics: str) -> s
     return '\n'.join(lines)
 
 
+def params_file_problem(argv: Sequence[str]) -> str:
+    """Why a ``--params-file FILE`` of the ROS arguments cannot be loaded ('' when each can).
+
+    rcl would end in an RCLError traceback; checked first so that the node stops with one line.
+    """
+    import yaml
+    ros = argv[list(argv).index('--ros-args') + 1:] if '--ros-args' in argv else []
+    files = [ros[i + 1] for i, a in enumerate(ros[:-1]) if a == '--params-file']
+    if ros and ros[-1] == '--params-file':
+        return '--params-file needs a file name'
+    for f in files:
+        try:
+            with open(f, encoding='utf-8') as fh:
+                data = yaml.safe_load(fh)
+        except OSError as exc:
+            return f'--params-file {f}: cannot read it ({exc.strerror})'
+        except yaml.YAMLError as exc:
+            where = getattr(exc, 'problem_mark', None)
+            return f'--params-file {f}: not valid YAML' + (f' (line {where.line + 1})' if where else '')
+        if not isinstance(data, dict) or not all(isinstance(v, dict) and isinstance(v.get('ros__parameters'), dict)
+                                                 for v in data.values()):
+            return f"--params-file {f}: not a ROS 2 parameter file (NODE: {{ros__parameters: {{...}}}})"
+    return ''
+
+
+class StopSignals:
+    """SIGINT and SIGTERM only set a flag, however often they come: the node finishes the callback it
+    is in, leaves its loop, and shuts down with a valid context (ros2 launch sends SIGINT twice on
+    Ctrl-C: a KeyboardInterrupt raised in destroy_node, or a publication after rclpy's own handler
+    shut the context down, ended in a traceback)."""
+
+    def __init__(self) -> None:
+        import signal
+        self.requested = False
+        for s in (signal.SIGINT, signal.SIGTERM):
+            signal.signal(s, self._handle)
+
+    def _handle(self, _signum, _frame) -> None:
+        self.requested = True
+
+    @staticmethod
+    def ignore_sigint() -> None:
+        """From the end of the loop on: Python's exit restores the default action of signals it
+        handles (a SIGINT in the interpreter's finalization would kill the process, exit -2), not of
+        ignored ones. SIGTERM keeps stopping a node that hangs in its shutdown."""
+        import signal
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 def run(prog: str, summary: str, specs: Sequence[Param], topics: str, make_node: Callable[[], Any],
         argv: list[str] | None = None) -> int:
-    """Entry point: --help without ROS, else init, build the node, spin until SIGINT/SIGTERM."""
+    """Entry point: --help without ROS, else init, build the node, spin until SIGINT/SIGTERM (exit 0).
+
+    An invalid parameter or parameter file stops the node at start-up with one line (exit 2).
+    """
     argv = sys.argv if argv is None else argv
     ros_at = argv.index('--ros-args') if '--ros-args' in argv else len(argv)
     if any(a in ('-h', '--help') for a in argv[1:ros_at]):
         print(help_text(prog, summary, specs, topics))
         return 0
-    import rclpy
-    from rclpy.executors import ExternalShutdownException
 
-    rclpy.init(args=argv)
-    node = None
+    def fatal(message: str) -> int:
+        print(f'[{prog}] FATAL: {message}', file=sys.stderr, flush=True)
+        return 2
+    problem = params_file_problem(argv)
+    if problem:
+        return fatal(problem)
+    stop = StopSignals()            # before init: a signal during start-up stops the node too
+    import rclpy
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.signals import SignalHandlerOptions
+
+    try:
+        rclpy.init(args=argv, signal_handler_options=SignalHandlerOptions.NO)
+    except Exception as exc:        # rcl's argument parsing (RCLError): one line, not a traceback
+        return fatal(str(exc).splitlines()[0])
+    node = executor = None
     try:
         node = make_node()
-        rclpy.spin(node)
+        executor = SingleThreadedExecutor()
+        executor.add_node(node)
+        while not stop.requested and rclpy.ok():
+            executor.spin_once(timeout_sec=0.1)       # a signal is seen within 0.1 s
     except StartupError as exc:
-        print(f'[{prog}] FATAL: {exc}', file=sys.stderr, flush=True)
-        return 2
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
+        return fatal(str(exc))
     finally:
+        stop.ignore_sigint()
+        if executor is not None:
+            executor.shutdown(timeout_sec=1.0)
         if node is not None:
             node.destroy_node()
         rclpy.try_shutdown()

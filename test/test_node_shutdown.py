@@ -1,0 +1,69 @@
+"""Ctrl-C under `ros2 launch` delivers SIGINT twice in quick succession (the terminal's process group,
+then launch's own forwarding): every node must still exit 0 without a traceback."""
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import tempfile
+import time
+
+from hand_grasp.testing.ros import executable, ros_env, stop_process
+
+# s between the two SIGINTs, and s of running before the first: varied, so that the second signal
+# lands in different moments of the shutdown (executor, destroy_node, rclpy.shutdown, interpreter exit)
+GAPS = [0.0, 0.001, 0.003, 0.006, 0.01, 0.015, 0.02, 0.03, 0.04, 0.05]
+RUNNING = [0.0, 0.3, 0.05, 0.6, 0.1, 0.0, 0.45, 0.2, 0.8, 0.15]
+READY = {'hand_sim': 'hand_sim: workpiece', 'stability_monitor': 'monitoring joint_states'}
+# busy, as under launch: the sim publishes at 1 kHz to the monitor, which publishes diagnostics at 100 Hz
+ARGS = {'hand_sim': ['-p', 'publish_rate:=1000.0', '-p', 'workpiece.type:=cylinder'],
+        'stability_monitor': ['-p', 'diagnostics_period:=0.01']}
+
+
+class Proc:
+    def __init__(self, name: str, domain: int) -> None:
+        self.name = name
+        self.log = tempfile.TemporaryFile(mode='w+')
+        self.proc = subprocess.Popen([executable(name), '--ros-args', *ARGS[name]], env=ros_env(domain),
+                                     stdout=self.log, stderr=subprocess.STDOUT)
+
+    def text(self) -> str:
+        self.log.flush()
+        self.log.seek(0)
+        return self.log.read()
+
+    def ready(self) -> bool:
+        return READY[self.name] in self.text()
+
+
+def test_two_quick_sigints_exit_cleanly():
+    """hand_sim and stability_monitor together, ten times: two SIGINTs to each, 0-50 ms apart."""
+    domain = int(os.environ['ROS_DOMAIN_ID']) + 50
+    failures = []
+    for gap, running in zip(GAPS, RUNNING):
+        procs = [Proc('hand_sim', domain), Proc('stability_monitor', domain)]
+        try:
+            end = time.monotonic() + 60
+            while not all(p.ready() for p in procs) and all(p.proc.poll() is None for p in procs) \
+                    and time.monotonic() < end:
+                time.sleep(0.05)
+            assert all(p.ready() for p in procs), [p.text() for p in procs]
+            time.sleep(running)
+            for p in procs:
+                p.proc.send_signal(signal.SIGINT)
+            time.sleep(gap)
+            for p in procs:
+                p.proc.send_signal(signal.SIGINT)
+            for p in procs:
+                try:
+                    rc = p.proc.wait(timeout=20)
+                except subprocess.TimeoutExpired:
+                    rc = 'no exit within 20 s'
+                out = p.text()
+                if rc != 0 or 'Traceback' in out or 'Error' in out:
+                    failures.append((p.name, gap, running, rc, out[-2000:]))
+        finally:
+            for p in procs:
+                stop_process(p.proc)
+                p.log.close()
+    assert not failures, f'{len(failures)} of {2 * len(GAPS)} exits: ' + '\n'.join(map(str, failures))

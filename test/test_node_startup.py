@@ -1,0 +1,75 @@
+"""How the nodes take their parameters at start-up: integers for decimals as ROS users type them, and a
+missing or malformed parameter file stops a node with one line (exit 2), not a traceback."""
+from __future__ import annotations
+
+import os
+import subprocess
+
+import pytest
+from rcl_interfaces.msg import ParameterType
+from rcl_interfaces.srv import GetParameters
+
+from hand_grasp.testing.ros import Collector, NodeProcess, executable, ros_env
+
+NODES = ['hand_sim', 'stability_monitor']
+READY = {'hand_sim': 'hand_sim: workpiece', 'stability_monitor': 'monitoring joint_states'}
+
+
+def domain() -> int:
+    return int(os.environ['ROS_DOMAIN_ID']) + 57
+
+
+def start_and_fail(name: str, *ros_args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([executable(name), '--ros-args', *ros_args], env=ros_env(domain()), capture_output=True,
+                          text=True, timeout=60)
+
+
+def one_fatal_line(r: subprocess.CompletedProcess, name: str) -> str:
+    assert r.returncode == 2, (r.returncode, r.stderr)
+    lines = [x for x in r.stderr.splitlines() if x.strip()]
+    assert len(lines) == 1 and lines[0].startswith(f'[{name}] FATAL: '), r.stderr
+    assert 'Traceback' not in r.stderr + r.stdout
+    return lines[0]
+
+
+@pytest.mark.parametrize('name', NODES)
+def test_missing_params_file_is_one_line_fatal(name, tmp_path):
+    line = one_fatal_line(start_and_fail(name, '--params-file', str(tmp_path / 'missing.yaml')), name)
+    assert 'missing.yaml' in line and 'cannot read' in line
+
+
+@pytest.mark.parametrize('content,words', [('/**: {ros__parameters: {finger: [1, 2', 'not valid YAML'),
+                                           ('- 1\n- 2\n', 'not a ROS 2 parameter file'),
+                                           ('/**:\n  finger: {l1: 0.06}\n', 'not a ROS 2 parameter file')])
+@pytest.mark.parametrize('name', NODES)
+def test_malformed_params_file_is_one_line_fatal(name, content, words, tmp_path):
+    f = tmp_path / 'bad.yaml'
+    f.write_text(content)
+    line = one_fatal_line(start_and_fail(name, '--params-file', str(f)), name)
+    assert 'bad.yaml' in line and words in line
+
+
+def test_integers_for_decimal_parameters_at_startup(tmp_path):
+    """-p sim_rate:=500, -p warn_margin:=0, integers in a parameter file: taken as the numbers they are."""
+    f = tmp_path / 'ints.yaml'
+    f.write_text('/**:\n  ros__parameters:\n    sim:\n      damping: [1, 1, 1, 1]\n    finger:\n      f10: 2\n')
+    params = {'hand_sim': {'sim_rate': 500, 'publish_rate': 50, 'workpiece.pose': [0, 0, 0, 0, 0, 0]},
+              'stability_monitor': {'warn_margin': 0, 'stale_timeout': 2}}       # -p NAME:=500 etc.
+    want = {'hand_sim': {'sim_rate': 500.0, 'publish_rate': 50.0, 'sim.damping': [1.0] * 4, 'finger.f10': 2.0,
+                         'workpiece.pose': [0.0] * 6},
+            'stability_monitor': {'warn_margin': 0.0, 'stale_timeout': 2.0, 'finger.f10': 2.0}}
+    for name in NODES:
+        with NodeProcess(name, domain_id=domain(), params_file=str(f), params=params[name]) as proc, \
+                Collector({}, domain_id=domain()) as c:
+            assert ':=500' in ' '.join(proc.cmd) or ':=0' in ' '.join(proc.cmd)
+            names = list(want[name])
+            res = c.call(GetParameters, f'/{name}/get_parameters', GetParameters.Request(names=names),
+                         ready_timeout=30.0)
+            for n, v in zip(names, res.values):
+                if isinstance(want[name][n], list):
+                    assert v.type == ParameterType.PARAMETER_DOUBLE_ARRAY, (n, v)
+                    assert list(v.double_array_value) == want[name][n], (n, v)
+                else:
+                    assert v.type == ParameterType.PARAMETER_DOUBLE and v.double_value == want[name][n], (n, v)
+            assert proc.alive() and READY[name] in proc.output() and 'FATAL' not in proc.output(), proc.output()
+        assert proc.proc.returncode == 0
