@@ -23,15 +23,22 @@ import numpy as np
 N_FINGERS = 3
 
 
-def actuator_force_problem(data: Sequence[float]) -> str:
+# N, the largest actuator force that hand_sim and stability_monitor accept by default (their
+# parameter max_actuator_force): one the simulator handles. To be re-tuned with the simulator.
+MAX_ACTUATOR_FORCE = 20.0
+
+
+def actuator_force_problem(data: Sequence[float], max_force: float = MAX_ACTUATOR_FORCE) -> str:
     """Why an actuator_force command (N: one value for every finger, or one per finger) is invalid;
-    '' when it is valid."""
+    '' when it is valid. ``max_force`` (N) is the largest value accepted."""
     if len(data) not in (1, N_FINGERS):
         return f'actuator_force needs 1 or {N_FINGERS} values, got {len(data)}'
     if not all(math.isfinite(x) for x in data):
         return f'actuator_force has a non-finite value: {list(data)}'
     if any(x < 0 for x in data):
         return f'actuator_force must be >= 0 N (> 0 closes), got {list(data)}'
+    if any(x > max_force for x in data):
+        return f'actuator_force must be <= {max_force:g} N (max_actuator_force), got {list(data)}'
     return ''
 
 

@@ -3,17 +3,20 @@ from __future__ import annotations
 
 import math
 import os
+import time
 
 import numpy as np
 import pytest
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+import yaml
 from rcl_interfaces.msg import Parameter as ParameterMsg
 from rcl_interfaces.msg import ParameterType, ParameterValue
-from rcl_interfaces.srv import SetParameters
+from rcl_interfaces.srv import GetParameters, ListParameters, SetParameters
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 from std_srvs.srv import Trigger
 
+from hand_grasp.hand import MAX_ACTUATOR_FORCE
 from hand_grasp.model import FingerParams
 from hand_grasp.sim.quasistatic import HandSim
 from hand_grasp.testing.ros import Collector, NodeProcess
@@ -64,7 +67,8 @@ def test_closing_on_cylinder_publishes_joint_states_and_contacts(sim):
 
 
 @pytest.mark.parametrize('bad,words', [([float('nan')], 'non-finite'), ([-1.0], '>= 0 N'), ([1.0, 2.0], '1 or 3 values'),
-                                       ([float('inf'), 1.0, 1.0], 'non-finite')])
+                                       ([float('inf'), 1.0, 1.0], 'non-finite'), ([1e9], 'max_actuator_force'),
+                                       ([1.0, MAX_ACTUATOR_FORCE + 0.5, 1.0], 'max_actuator_force')])
 def test_bad_commands_rejected_last_valid_kept(sim, bad, words):
     proc, c, pub = sim
     start = c.count('/diagnostics')
@@ -95,6 +99,64 @@ def test_invalid_parameter_refused_valid_one_applied(sim):
     assert 'workpiece now sphere' in (c.wait(lambda: 'workpiece now sphere' in proc.output(), 5) and proc.output())
 
 
+def _value(v: ParameterValue):
+    """A ParameterValue as the Python value `ros2 param dump` writes."""
+    return {ParameterType.PARAMETER_BOOL: lambda: v.bool_value, ParameterType.PARAMETER_INTEGER: lambda: v.integer_value,
+            ParameterType.PARAMETER_DOUBLE: lambda: v.double_value, ParameterType.PARAMETER_STRING: lambda: v.string_value,
+            ParameterType.PARAMETER_DOUBLE_ARRAY: lambda: list(v.double_array_value)}[v.type]()
+
+
+def _set(c, **values):
+    """One atomic-per-parameter SetParameters call (as `ros2 param set`); the results."""
+    def msg(name, x):
+        if isinstance(x, str):
+            return ParameterMsg(name=name, value=ParameterValue(type=ParameterType.PARAMETER_STRING, string_value=x))
+        return ParameterMsg(name=name, value=ParameterValue(type=ParameterType.PARAMETER_DOUBLE_ARRAY,
+                                                            double_array_value=x))
+    req = SetParameters.Request(parameters=[msg(k.replace('__', '.'), v) for k, v in values.items()])
+    return c.call(SetParameters, '/hand_sim/set_parameters', req, ready_timeout=10.0).results
+
+
+def _dump(c) -> dict:
+    """What `ros2 param dump /hand_sim` writes: every parameter, nested by its dots."""
+    names = c.call(ListParameters, '/hand_sim/list_parameters', ListParameters.Request()).result.names
+    values = c.call(GetParameters, '/hand_sim/get_parameters', GetParameters.Request(names=names)).values
+    out: dict = {}
+    for name, v in zip(names, values):
+        *path, last = name.split('.')
+        d = out
+        for part in path:
+            d = d.setdefault(part, {})
+        d[last] = _value(v)
+    return {'/hand_sim': {'ros__parameters': out}}
+
+
+def test_new_workpiece_type_resets_its_size_and_a_dump_loads_back(sim, tmp_path):
+    proc, c, pub = sim
+    assert all(r.successful for r in _set(c, workpiece__type='sphere'))
+    assert all(r.successful for r in _set(c, workpiece__size=[0.02]))
+    assert all(r.successful for r in _set(c, workpiece__type='box'))      # size now the box's default
+    dump = _dump(c)
+    wp = dump['/hand_sim']['ros__parameters']['workpiece']
+    assert wp['type'] == 'box' and wp['size'] == [0.0] and wp['pose'] == [0.0], wp
+    f = tmp_path / 'dump.yaml'
+    f.write_text(yaml.safe_dump(dump))
+    domain = int(os.environ['ROS_DOMAIN_ID']) + 54
+    with NodeProcess('hand_sim', domain_id=domain, params_file=str(f)) as again:
+        end = time.monotonic() + 30
+        while 'hand_sim: workpiece' not in again.output() and again.alive() and time.monotonic() < end:
+            time.sleep(0.1)
+        assert again.alive() and 'hand_sim: workpiece box [0.05, 0.05, 0.05]' in again.output(), again.output()
+    # a size given with the type in the same call is kept; a size for 'none' is refused, saying why
+    assert all(r.successful for r in _set(c, workpiece__type='sphere', workpiece__size=[0.025]))
+    wp = _dump(c)['/hand_sim']['ros__parameters']['workpiece']
+    assert wp['type'] == 'sphere' and wp['size'] == [0.025]
+    assert all(r.successful for r in _set(c, workpiece__type='none'))
+    r = _set(c, workpiece__size=[0.03])[0]
+    assert not r.successful and "workpiece.type is 'none'" in r.reason, r.reason
+    assert all(r.successful for r in _set(c, workpiece__type='cylinder'))
+
+
 def test_reset_opens_the_hand(sim):
     proc, c, pub = sim
     res = c.call(Trigger, '/hand_sim/reset', Trigger.Request(), ready_timeout=10.0)
@@ -122,3 +184,27 @@ def test_simulated_time_follows_the_clock():
     assert t2 - t1 >= 2.5
     simulated = v2['sim_time'] - v1['sim_time'] + v2['skipped_time'] - v1['skipped_time']
     assert simulated / (t2 - t1) == pytest.approx(1.0, abs=0.05), (readings(), proc.output())
+
+
+def test_publications_keep_to_publish_rate_under_a_command_flood():
+    """Every command acts on the simulation at once, but joint_states and contact_forces stay within
+    publish_rate (they were published on every command)."""
+    domain = int(os.environ['ROS_DOMAIN_ID']) + 53
+    rate = 5.0
+    with NodeProcess('hand_sim', domain_id=domain, params={'publish_rate': rate, 'workpiece.type': 'cylinder'}) \
+            as proc, Collector({'joint_states': JointState, 'contact_forces': ContactForces}, domain_id=domain) as c:
+        pub = c.publisher(Float64MultiArray, 'actuator_force')
+        assert c.wait_for_subscribers(pub) and c.wait_for_publishers('joint_states'), proc.output()
+        assert c.wait(lambda: c.count('joint_states') > 2), proc.output()
+        start = {t: c.count(t) for t in c.messages}
+        forces = [1.0 + 0.1 * (i % 10) for i in range(300)]
+        for f in forces:                       # up to 100 commands per second, 20 times publish_rate
+            pub.publish(Float64MultiArray(data=[f]))
+            c.spin(0.01)
+        # the node takes the queued commands in order: the last one acts (a publication shows it)
+        assert c.wait(lambda: c.messages['joint_states'][-1].effort[4] == forces[-1], 20), proc.output()
+        for topic in ('joint_states', 'contact_forces'):
+            msgs = c.messages[topic][start[topic]:]
+            t = [m.header.stamp.sec + m.header.stamp.nanosec * 1e-9 for m in msgs]
+            assert len(msgs) - 1 <= rate * (t[-1] - t[0]) + 2, (topic, len(msgs), t[-1] - t[0])
+        assert proc.alive()

@@ -73,7 +73,7 @@ def test_with_stability_monitor_the_monitor_follows_the_model():
                 return np.array_equal(closed, cons_got) and np.allclose(got, crit.f, rtol=1e-9, atol=1e-12)
             # the monitor used none yet (all four contacts at their nominal locations), or one of the
             # contact_forces of the last contact_timeout before the joint state: which one depends on how
-            # far its contact_forces queue lagged (hand_sim publishes on every command, here ~1 kHz)
+            # far its contact_forces queue lagged (under load, by more than one publication)
             crit = evaluate(p, q, f10)
             if not matches(np.ones((3, 4), bool), crit):
                 t = stamp[0] + stamp[1] * 1e-9

@@ -6,32 +6,34 @@ import sys
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import Point, Vector3
-from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
-from rclpy.parameter import Parameter
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 from std_srvs.srv import Trigger
 
-from hand_grasp.hand import N_FINGERS, HandLayout, actuator_force_problem
+from hand_grasp.hand import MAX_ACTUATOR_FORCE, N_FINGERS, HandLayout, actuator_force_problem
 from hand_grasp.sim.pacing import StepPacer
 from hand_grasp.sim.quasistatic import HandSim, HandState, SimConfig
 from hand_grasp.sim.workpiece import TYPES, Workpiece, WorkpieceError
 from hand_grasp_msgs.msg import ContactForces, FingerContact
 
-from .common import Param, StartupError, declare, finger_params, finger_params_spec, run
+from .common import (Param, StartupError, declare, finger_params, finger_params_spec, run, watch_parameters,
+                     with_namespace)
 
 SUMMARY = __doc__
 TOPICS = """topics:
-  subscribes actuator_force (std_msgs/msg/Float64MultiArray): N, >= 0 closes; 1 value for all fingers or 3
-  publishes  joint_states (sensor_msgs/msg/JointState): finger_<i>_theta1|theta2|theta6|theta7 (rad, rad/s,
-             effort = contact torque J^T f in N m) and finger_<i>_actuator (position d0 in m,
-             velocity in m/s, effort f10 in N)
-  publishes  contact_forces (hand_grasp_msgs/msg/ContactForces): all 12 contacts, finger_status
+  subscribes actuator_force (std_msgs/msg/Float64MultiArray): N, in [0, max_actuator_force], > 0 closes;
+             1 value for all fingers or 3; acts on the simulation at once
+  publishes  joint_states (sensor_msgs/msg/JointState): <joint_prefix>finger_<i>_theta1|theta2|theta6|theta7
+             (rad, rad/s, effort = contact torque J^T f in N m) and <joint_prefix>finger_<i>_actuator
+             (position d0 in m, velocity in m/s, effort f10 in N); at most publish_rate
+  publishes  contact_forces (hand_grasp_msgs/msg/ContactForces): all 12 contacts, finger_status; with joint_states
   publishes  /diagnostics (diagnostic_msgs/msg/DiagnosticArray): 'hand_grasp: hand_sim command'
+             (under a namespace NS: 'NS/hand_grasp: hand_sim command'), hardware_id
 services:
-  ~/reset (std_srvs/srv/Trigger): open the hand and clear the state"""
+  ~/reset (std_srvs/srv/Trigger): open the hand and clear the state
+topics are relative: --ros-args -r __ns:=/left_hand puts them under /left_hand; /diagnostics stays global"""
 
 _DEF = SimConfig()
 _HAND = HandLayout()
@@ -39,6 +41,12 @@ SPECS = [
     Param('sim_rate', 1000.0, 'Hz, simulation steps per second of simulated time', 10.0, 20000.0, read_only=True),
     Param('publish_rate', 100.0, 'Hz, joint_states and contact_forces', 1.0, 1000.0, read_only=True),
     Param('frame_id', 'hand', 'frame of the contact positions and normals (hand frame)', read_only=True),
+    Param('hardware_id', 'hand_sim', "hardware_id of the diagnostic status (default 'hand_sim', under a "
+          "namespace NS 'NS/hand_sim')"),
+    Param('joint_prefix', '', 'prefix of the joint names on joint_states, e.g. left_ gives left_finger_1_theta1',
+          read_only=True),
+    Param('max_actuator_force', MAX_ACTUATOR_FORCE, 'N, largest actuator_force accepted (above it a command is '
+          'rejected); the simulator is not meant for more than the default', 0.0, MAX_ACTUATOR_FORCE),
     Param('workpiece.type', 'none', f'workpiece: {", ".join(TYPES)} (settable at run time)'),
     Param('workpiece.size', [0.0], 'm: sphere [radius], cylinder [radius, length], box [x, y, z]; [0.0] = default'),
     Param('workpiece.pose', [0.0], 'x, y, z (m), roll, pitch, yaw (rad) in the hand frame; [0.0] = centred'),
@@ -59,13 +67,16 @@ def workpiece_from(type_: str, size, pose) -> Workpiece:
     """[0.0] (the declared default) means: the type's default size / centred pose."""
     size = [] if list(size) == [0.0] else list(size)
     pose = [] if list(pose) == [0.0] else list(pose)
+    if type_ == 'none' and size:
+        raise WorkpieceError(f"parameter 'workpiece.size': {size} given, but workpiece.type is 'none' (no "
+                             f"workpiece, no size); set workpiece.type ({', '.join(TYPES[1:])}) with it")
     return Workpiece.make(type_, size, pose)
 
 
 class HandSimNode(Node):
     def __init__(self) -> None:
         super().__init__('hand_sim')
-        v = declare(self, SPECS)
+        v = declare(self, SPECS, {'hardware_id': with_namespace(self, 'hand_sim')})
         self.v = v
         params = finger_params(v)
         try:
@@ -83,22 +94,28 @@ class HandSimNode(Node):
         self.command_problem = ''
         self.rejected = 0
         self.pacer = StepPacer(self.dt)
+        self.period = 1.0 / v['publish_rate']          # s, least time between two publications
+        self.last_publish: float | None = None          # s, node clock
+        self.diag_name = f'{with_namespace(self, "hand_grasp")}: hand_sim command'
         qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
         self.pub_js = self.create_publisher(JointState, 'joint_states', qos)
         self.pub_cf = self.create_publisher(ContactForces, 'contact_forces', qos)
         self.pub_diag = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
         self.create_subscription(Float64MultiArray, 'actuator_force', self.on_command, qos)
         self.create_service(Trigger, '~/reset', self.on_reset)
-        self.add_on_set_parameters_callback(self.on_set_parameters)
-        self.create_timer(1.0 / v['publish_rate'], self.on_timer)
+        watch_parameters(self, SPECS, self.on_change, add=self.follow_type)
+        self.publish_timer = self.create_timer(self.period, self.on_timer)
         self.create_timer(1.0, self.publish_diagnostics)
         self.get_logger().info(f'hand_sim: workpiece {wp.type} {list(wp.size)} at {list(wp.pose)}, '
                                f'{v["sim_rate"]:g} Hz simulation, {v["publish_rate"]:g} Hz publication')
 
     # -- inputs ----------------------------------------------------------------------------------
+    def now(self) -> float:
+        return self.get_clock().now().nanoseconds * 1e-9
+
     def on_command(self, msg: Float64MultiArray) -> None:
         data = list(msg.data)
-        problem = actuator_force_problem(data)
+        problem = actuator_force_problem(data, self.v['max_actuator_force'])
         if problem:
             self.rejected += 1
             self.command_problem = problem
@@ -107,10 +124,11 @@ class HandSimNode(Node):
             return
         self.command = np.broadcast_to(np.asarray(data, float), (N_FINGERS,)).copy()
         self.command_problem = ''
-        # reflect the new command at once: step to just past now, then publish; those steps count
-        # towards the simulated time, so commands do not make it run ahead of the clock
+        # the new command acts at once: step to just past now (those steps count towards the
+        # simulated time, so commands do not make it run ahead of the clock); published at once
+        # only if that keeps within publish_rate, else by the timer
         self.advance(lead=True)
-        self.publish(self.sim.state)
+        self.publish_if_due()
 
     def on_reset(self, request, response):
         self.sim.reset()
@@ -118,49 +136,65 @@ class HandSimNode(Node):
         self.pacer.reset()
         response.success = True
         response.message = 'hand opened, state cleared, actuator force set to 0 N'
-        self.publish(self.sim.state)
+        self.publish_if_due()
         return response
 
-    def on_set_parameters(self, params: list[Parameter]) -> SetParametersResult:
-        changes = {p.name: p.value for p in params if p.name.startswith('workpiece.')}
-        if not changes:
-            return SetParametersResult(successful=True)
-        type_ = changes.get('workpiece.type', self.sim.workpiece.type)
-        keep = 'workpiece.type' not in changes        # a new type starts from its own defaults
-        size = changes.get('workpiece.size', self.v['workpiece.size'] if keep else [0.0])
-        pose = changes.get('workpiece.pose', self.v['workpiece.pose'] if keep else [0.0])
-        try:
-            wp = workpiece_from(str(type_), [float(x) for x in size], [float(x) for x in pose])
-        except (WorkpieceError, TypeError, ValueError) as exc:
-            return SetParametersResult(successful=False, reason=str(exc))
-        self.v.update({'workpiece.type': wp.type, 'workpiece.size': list(size), 'workpiece.pose': list(pose)})
-        self.sim.set_workpiece(wp)
-        self.get_logger().info(f'workpiece now {wp.type} {list(wp.size)} at {list(wp.pose)}')
-        return SetParametersResult(successful=True)
+    def follow_type(self, changes: dict) -> dict:
+        """A new workpiece.type starts from its own default size and centred pose, and the parameters
+        say so (a `ros2 param dump` then loads back), unless the same call sets them."""
+        if 'workpiece.type' in changes and changes['workpiece.type'] != self.v['workpiece.type']:
+            return {'workpiece.size': [0.0], 'workpiece.pose': [0.0]}
+        return {}
+
+    def on_change(self, changes: dict) -> str:
+        """Run-time parameters (watch_parameters): validate all, then apply; '' or the reason."""
+        wp = None
+        if any(k.startswith('workpiece.') for k in changes):
+            try:
+                wp = workpiece_from(str(changes.get('workpiece.type', self.v['workpiece.type'])),
+                                    changes.get('workpiece.size', self.v['workpiece.size']),
+                                    changes.get('workpiece.pose', self.v['workpiece.pose']))
+            except WorkpieceError as exc:
+                return str(exc)
+        self.v.update(changes)
+        if wp is not None:
+            self.sim.set_workpiece(wp)
+            self.get_logger().info(f'workpiece now {wp.type} {list(wp.size)} at {list(wp.pose)}')
+        return ''
 
     # -- stepping and outputs ------------------------------------------------------------------------
     def advance(self, lead: bool = False) -> None:
         """Take the steps due at the node's clock (StepPacer; a stall beyond 0.5 s is skipped)."""
-        for _ in range(self.pacer.due(self.get_clock().now().nanoseconds * 1e-9, lead=lead)):
+        for _ in range(self.pacer.due(self.now(), lead=lead)):
             self.sim.step(self.command, self.dt)
 
     def on_timer(self) -> None:
         self.advance()
         self.publish(self.sim.state)
 
+    def publish_if_due(self) -> None:
+        """Publish now if the last publication is a period old, and restart the timer's period from
+        now, so that joint_states and contact_forces never exceed publish_rate."""
+        if self.last_publish is None or self.now() - self.last_publish >= self.period:
+            self.publish(self.sim.state)
+            self.publish_timer.reset()
+
     def publish(self, st: HandState) -> None:
-        stamp = self.get_clock().now().to_msg()
+        now = self.get_clock().now()
+        self.last_publish = now.nanoseconds * 1e-9
+        stamp = now.to_msg()
         frame = self.v['frame_id']
+        prefix = self.v['joint_prefix']
         js = JointState()
         js.header.stamp = stamp
         js.header.frame_id = frame
         for i in range(N_FINGERS):
             for j, name in enumerate(('theta1', 'theta2', 'theta6', 'theta7')):
-                js.name.append(f'finger_{i + 1}_{name}')
+                js.name.append(f'{prefix}finger_{i + 1}_{name}')
                 js.position.append(float(st.q[i, j]))
                 js.velocity.append(float(st.qdot[i, j]))
                 js.effort.append(float(st.torque[i, j]))
-            js.name.append(f'finger_{i + 1}_actuator')
+            js.name.append(f'{prefix}finger_{i + 1}_actuator')
             js.position.append(float(st.d0[i]))
             js.velocity.append(float(st.d0dot[i]))
             js.effort.append(float(st.f10[i]))
@@ -184,8 +218,8 @@ class HandSimNode(Node):
         arr.header.stamp = self.get_clock().now().to_msg()
         level = DiagnosticStatus.WARN if self.command_problem else DiagnosticStatus.OK
         msg = self.command_problem or f'actuator_force {self.command.tolist()} N'
-        arr.status.append(DiagnosticStatus(level=level, name='hand_grasp: hand_sim command', message=msg,
-                                           hardware_id='hand_sim', values=[
+        arr.status.append(DiagnosticStatus(level=level, name=self.diag_name, message=msg,
+                                           hardware_id=self.v['hardware_id'], values=[
                                                KeyValue(key='rejected_commands', value=str(self.rejected)),
                                                KeyValue(key='sim_time', value=f'{self.sim.t:.3f}'),
                                                KeyValue(key='skipped_time', value=f'{self.pacer.skipped:.3f}')]))

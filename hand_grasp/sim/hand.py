@@ -3,6 +3,6 @@
 This re-export keeps ``from .hand import ...`` in hand_grasp.sim.quasistatic working until the
 simulator imports hand_grasp.hand itself; new code imports hand_grasp.hand.
 """
-from hand_grasp.hand import N_FINGERS, THETA2_SIGNS, HandLayout, actuator_force_problem
+from hand_grasp.hand import MAX_ACTUATOR_FORCE, N_FINGERS, THETA2_SIGNS, HandLayout, actuator_force_problem
 
-__all__ = ['N_FINGERS', 'THETA2_SIGNS', 'HandLayout', 'actuator_force_problem']
+__all__ = ['MAX_ACTUATOR_FORCE', 'N_FINGERS', 'THETA2_SIGNS', 'HandLayout', 'actuator_force_problem']
