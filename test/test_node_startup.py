@@ -9,6 +9,8 @@ import pytest
 from rcl_interfaces.msg import ParameterType
 from rcl_interfaces.srv import GetParameters
 
+from hand_grasp.hand import MAX_ACTUATOR_FORCE
+from hand_grasp.nodes import hand_sim, stability_monitor
 from hand_grasp.testing.ros import Collector, NodeProcess, executable, ros_env
 
 NODES = ['hand_sim', 'stability_monitor']
@@ -49,6 +51,11 @@ def test_malformed_params_file_is_one_line_fatal(name, content, words, tmp_path)
     assert 'bad.yaml' in line and words in line
 
 
+def test_workpiece_size_without_type_says_so():
+    line = one_fatal_line(start_and_fail('hand_sim', '-p', 'workpiece.size:=[-1.0]'), 'hand_sim')
+    assert "'workpiece.size'" in line and "workpiece.type is 'none'" in line and 'a none takes' not in line
+
+
 def test_integers_for_decimal_parameters_at_startup(tmp_path):
     """-p sim_rate:=500, -p warn_margin:=0, integers in a parameter file: taken as the numbers they are."""
     f = tmp_path / 'ints.yaml'
@@ -73,3 +80,11 @@ def test_integers_for_decimal_parameters_at_startup(tmp_path):
                     assert v.type == ParameterType.PARAMETER_DOUBLE and v.double_value == want[name][n], (n, v)
             assert proc.alive() and READY[name] in proc.output() and 'FATAL' not in proc.output(), proc.output()
         assert proc.proc.returncode == 0
+
+
+def test_max_actuator_force_is_one_constant_for_both_nodes():
+    for specs in (hand_sim.SPECS, stability_monitor.SPECS):
+        s = next(x for x in specs if x.name == 'max_actuator_force')
+        assert s.default == MAX_ACTUATOR_FORCE and s.lo == 0.0 and s.description.startswith('N, ')
+    sim = next(x for x in hand_sim.SPECS if x.name == 'max_actuator_force')
+    assert sim.hi == MAX_ACTUATOR_FORCE            # the simulator accepts no more than it handles

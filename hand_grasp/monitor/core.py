@@ -19,7 +19,7 @@ from hand_grasp.model.limits import JOINT_NAMES, joint_limits, out_of_range
 from hand_grasp.model.reasons import SINGULAR_MASK
 from hand_grasp.hand import N_FINGERS, THETA2_SIGNS, HandLayout
 
-_NAME = re.compile(r'^finger_(\d+)_(theta1|theta2|theta6|theta7|actuator)$')
+_JOINTS = r'finger_(\d+)_(theta1|theta2|theta6|theta7|actuator)$'
 
 # Levels, as diagnostic_msgs/DiagnosticStatus.
 OK, WARN, ERROR, STALE = 0, 1, 2, 3
@@ -29,9 +29,9 @@ LEVEL_NAMES = {OK: 'OK', WARN: 'WARN', ERROR: 'ERROR', STALE: 'STALE'}
 S_OK, S_EJECTION_RISK, S_SINGULAR, S_UNDEFINED, S_NO_DATA = 0, 1, 2, 3, 4
 
 
-def joint_name(finger: int, joint: str) -> str:
-    """Joint name as hand_sim publishes it, e.g. finger_2_theta6."""
-    return f'finger_{finger}_{joint}'
+def joint_name(finger: int, joint: str, prefix: str = '') -> str:
+    """Joint name as hand_sim publishes it, e.g. finger_2_theta6 (with prefix left_: left_finger_2_theta6)."""
+    return f'{prefix}finger_{finger}_{joint}'
 
 
 @dataclass
@@ -52,12 +52,14 @@ class ParsedState:
 
 def parse_joint_state(names: Sequence[str], position: Sequence[float], velocity: Sequence[float],
                       effort: Sequence[float], *, actuator_force: Sequence[float] | None, nominal_f10: float,
-                      ignore_unknown: bool = False) -> ParsedState:
+                      ignore_unknown: bool = False, prefix: str = '') -> ParsedState:
     """Check a sensor_msgs/JointState's arrays and split them per finger.
 
     ``actuator_force`` is the last valid command (1 or 3 values) used when the state carries no
-    actuator effort; without either the parameters' nominal f10 is used (and said so).
+    actuator effort; without either the parameters' nominal f10 is used (and said so). The hand's
+    joints are named ``prefix + finger_<i>_<joint>``; other names are unknown joints.
     """
+    pattern = re.compile('^' + re.escape(prefix) + _JOINTS)
     n = len(names)
     problems: list[str] = []
     if len(position) != n:
@@ -73,7 +75,7 @@ def parse_joint_state(names: Sequence[str], position: Sequence[float], velocity:
     index: dict[tuple[int, str], int] = {}
     unknown = []
     for i, name in enumerate(names):
-        m = _NAME.match(name)
+        m = pattern.match(name)
         if m and 1 <= int(m.group(1)) <= N_FINGERS:
             index[(int(m.group(1)), m.group(2))] = i
         else:
@@ -82,12 +84,12 @@ def parse_joint_state(names: Sequence[str], position: Sequence[float], velocity:
         problems.append(f'unknown joint names: {", ".join(unknown[:5])}' + (' ...' if len(unknown) > 5 else ''))
     fingers = []
     for k in range(1, N_FINGERS + 1):
-        missing = [joint_name(k, j) for j in JOINT_NAMES if (k, j) not in index]
+        missing = [joint_name(k, j, prefix) for j in JOINT_NAMES if (k, j) not in index]
         if missing:
             fingers.append(FingerInput(None, 0.0, 'none', f'missing joint(s) {", ".join(missing)}'))
             continue
         q = np.array([float(position[index[(k, j)]]) for j in JOINT_NAMES])
-        bad = [joint_name(k, j) for j, v in zip(JOINT_NAMES, q) if not math.isfinite(v)]
+        bad = [joint_name(k, j, prefix) for j, v in zip(JOINT_NAMES, q) if not math.isfinite(v)]
         if bad:
             fingers.append(FingerInput(None, 0.0, 'none', f'non-finite position of {", ".join(bad)}'))
             continue
@@ -283,15 +285,15 @@ class Monitor:
             return 'spherical'
         return 'unknown'
 
-    def stale(self) -> GraspResult:
-        """Every finger STALE (no joint state for stale_timeout)."""
+    def stale(self, elapsed: float | None = None) -> GraspResult:
+        """Every finger STALE: no joint state for ``elapsed`` s (more than stale_timeout), or none
+        received yet (None)."""
         before = [t.level for t in self._tracks] + [self._grasp_level]
+        why = 'no joint state received yet' if elapsed is None else f'no joint state for {elapsed:.2f} s'
         results = []
         for i in range(N_FINGERS):
             self._tracks[i] = _Track(STALE, STALE, 0)
             results.append(self._result(i + 1, np.zeros(4), np.zeros(4, bool), S_NO_DATA, STALE,
-                                        f'finger {i + 1}: no joint state for {self.config.stale_timeout:g} s',
-                                        None, 0.0))
+                                        f'finger {i + 1}: {why}', None, 0.0))
         self._grasp_level = STALE
-        return GraspResult(results, False, 'unknown', STALE,
-                           f'no joint state for {self.config.stale_timeout:g} s', before != [STALE] * 4)
+        return GraspResult(results, False, 'unknown', STALE, why, before != [STALE] * 4)

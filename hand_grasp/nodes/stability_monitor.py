@@ -10,21 +10,25 @@ from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
-from hand_grasp.monitor.core import (ERROR, LEVEL_NAMES, N_FINGERS, GraspResult, Monitor, MonitorConfig,
-                                     parse_joint_state)
-from hand_grasp.hand import HandLayout, actuator_force_problem
+from hand_grasp.hand import MAX_ACTUATOR_FORCE, HandLayout, actuator_force_problem
+from hand_grasp.monitor.core import (ERROR, LEVEL_NAMES, N_FINGERS, STALE, WARN, GraspResult, Monitor,
+                                     MonitorConfig, parse_joint_state)
 from hand_grasp_msgs.msg import ContactForces, FingerStability, GraspStability
 
-from .common import Param, StartupError, declare, finger_params, finger_params_spec, run
+from .common import (Param, StartupError, declare, finger_params, finger_params_spec, run, watch_parameters,
+                     with_namespace)
 
 SUMMARY = __doc__
 TOPICS = """topics:
-  subscribes joint_states (sensor_msgs/msg/JointState): finger_<i>_theta1|theta2|theta6|theta7 (rad),
-             finger_<i>_actuator effort = f10 (N), i = 1..3
+  subscribes joint_states (sensor_msgs/msg/JointState): <joint_prefix>finger_<i>_theta1|theta2|theta6|theta7
+             (rad), <joint_prefix>finger_<i>_actuator effort = f10 (N), i = 1..3
   subscribes contact_forces (hand_grasp_msgs/msg/ContactForces): closed contacts and where (optional)
   subscribes actuator_force (std_msgs/msg/Float64MultiArray): f10 when joint states carry no effort
   publishes  grasp_stability (hand_grasp_msgs/msg/GraspStability), one per processed joint state
-  publishes  /diagnostics (diagnostic_msgs/msg/DiagnosticArray): one status per finger and one for the grasp"""
+  publishes  /diagnostics (diagnostic_msgs/msg/DiagnosticArray): one status per finger and one for the grasp,
+             named 'hand_grasp: ...' (under a namespace NS: 'NS/hand_grasp: ...')
+topics are relative: --ros-args -r __ns:=/left_hand puts them under /left_hand; /diagnostics stays global
+parameters other than finger.*, hand.* and joint_prefix can be set at run time (ros2 param set)"""
 
 SPECS = [
     Param('warn_margin', 0.0, 'N: WARN when a considered f_i is below this (f_i < 0: ejection risk)', -100.0, 100.0),
@@ -35,9 +39,14 @@ SPECS = [
           0.01, 60.0),
     Param('max_rate', 0.0, 'Hz cap of grasp_stability (0: one per joint state)', 0.0, 100000.0),
     Param('contact_timeout', 0.5, 's after which a contact_forces message no longer counts', 0.0, 3600.0),
-    Param('hardware_id', 'hand_grasp', 'hardware_id of the diagnostic statuses'),
+    Param('hardware_id', 'hand_grasp', "hardware_id of the diagnostic statuses (default 'hand_grasp', under a "
+          "namespace NS 'NS/hand_grasp')"),
     Param('ignore_unknown_joints', False, 'accept joint states that carry other joints too'),
     Param('mode_threshold', 0.05, 'rad: |theta2 - home| of fingers 2, 3 below which the grasp is neutral', 0.0, 3.0),
+    Param('joint_prefix', '', "prefix of the hand's joint names, as hand_sim's joint_prefix (e.g. left_)",
+          read_only=True),
+    Param('max_actuator_force', MAX_ACTUATOR_FORCE, 'N, largest actuator_force accepted as f10 (above it a '
+          'command is ignored, with a warning)', 0.0, 1000.0),
     Param('hand.palm_radius', HandLayout().palm_radius, 'm, the hand layout that places the measured contacts',
           0.001, 1.0, read_only=True),
     Param('hand.finger_spacing', HandLayout().finger_spacing, 'm, distance between fingers 2 and 3', 0.001, 1.0,
@@ -50,7 +59,7 @@ class StabilityMonitorNode(Node):
 
     def __init__(self) -> None:
         super().__init__('stability_monitor')
-        v = declare(self, SPECS)
+        v = declare(self, SPECS, {'hardware_id': with_namespace(self, 'hand_grasp')})
         self.v = v
         self.params = finger_params(v)
         cfg = MonitorConfig(warn_margin=v['warn_margin'], hysteresis=v['hysteresis'], debounce=v['debounce'],
@@ -61,32 +70,66 @@ class StabilityMonitorNode(Node):
         except ValueError as exc:
             raise StartupError(str(exc)) from None
         self.monitor = Monitor(self.params, cfg, mode_threshold=v['mode_threshold'], hand=hand)
+        self.name_prefix = with_namespace(self, 'hand_grasp')     # of the diagnostic status names
         self.command: list[float] | None = None                 # last valid actuator_force, N
+        self.command_problem = ''                               # why the last actuator_force was ignored
+        self.rejected = 0
         self.contacts: tuple[np.ndarray, np.ndarray, float] | None = None   # closed (3, 4), points (3, 4, 3), time
         self.last_js: float | None = None                       # s, receive time of the last joint state
         self.last_pub: float | None = None
         self.last_result: GraspResult | None = None
+        self.logged = [STALE] * (N_FINGERS + 1)                 # levels last logged: fingers, grasp
         qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
         self.pub_gs = self.create_publisher(GraspStability, 'grasp_stability', qos)
         self.pub_diag = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
         self.create_subscription(JointState, 'joint_states', self.on_joint_state, qos)
         self.create_subscription(ContactForces, 'contact_forces', self.on_contacts, qos)
         self.create_subscription(Float64MultiArray, 'actuator_force', self.on_command, 10)
-        self.create_timer(v['diagnostics_period'], self.publish_diagnostics)
-        self.create_timer(min(0.1, v['stale_timeout'] / 2), self.check_stale)
+        self.diag_timer = self.create_timer(v['diagnostics_period'], self.publish_diagnostics)
+        self.stale_timer = self.create_timer(self.stale_period(v['stale_timeout']), self.check_stale)
+        watch_parameters(self, SPECS, self.on_change)
         self.get_logger().info(f'monitoring joint_states: warn_margin {cfg.warn_margin} N, '
                                f'stale after {cfg.stale_timeout} s')
+
+    @staticmethod
+    def stale_period(timeout: float) -> float:
+        """s between two checks for STALE."""
+        return min(0.1, timeout / 2)
 
     def now(self) -> float:
         return self.get_clock().now().nanoseconds * 1e-9
 
+    def on_change(self, changes: dict) -> str:
+        """Run-time parameters (watch_parameters): validate all, then apply; '' or the reason."""
+        if 'hardware_id' in changes and not str(changes['hardware_id']).strip():
+            return "parameter 'hardware_id': must not be empty"
+        self.v.update(changes)
+        cfg = self.monitor.config
+        for name in ('warn_margin', 'hysteresis', 'debounce', 'stale_timeout'):
+            if name in changes:
+                setattr(cfg, name, changes[name])
+        if 'mode_threshold' in changes:
+            self.monitor.mode_threshold = changes['mode_threshold']
+        if 'stale_timeout' in changes:
+            self.stale_timer.timer_period_ns = int(self.stale_period(changes['stale_timeout']) * 1e9)
+        if 'diagnostics_period' in changes:
+            self.diag_timer.timer_period_ns = int(changes['diagnostics_period'] * 1e9)
+        self.get_logger().info('parameters now ' + ', '.join(f'{k} = {v!r}' for k, v in sorted(changes.items())))
+        return ''
+
     def on_command(self, msg: Float64MultiArray) -> None:
         data = list(msg.data)
-        problem = actuator_force_problem(data)
+        problem = actuator_force_problem(data, self.v['max_actuator_force'])
         if problem:
+            self.rejected += 1
+            self.command_problem = problem
             self.get_logger().warn(f'actuator_force ignored: {problem}', throttle_duration_sec=1.0)
+            self.publish_diagnostics()
         else:
             self.command = data
+            if self.command_problem:
+                self.command_problem = ''
+                self.publish_diagnostics()
 
     def on_contacts(self, msg: ContactForces) -> None:
         closed = np.zeros((N_FINGERS, 4), bool)
@@ -104,33 +147,65 @@ class StabilityMonitorNode(Node):
         now = self.now()
         self.last_js = now
         parsed = parse_joint_state(msg.name, msg.position, msg.velocity, msg.effort, actuator_force=self.command,
-                                   nominal_f10=self.params.f10, ignore_unknown=self.v['ignore_unknown_joints'])
+                                   nominal_f10=self.params.f10, ignore_unknown=self.v['ignore_unknown_joints'],
+                                   prefix=self.v['joint_prefix'])
         contacts = positions = None
         if self.contacts is not None and now - self.contacts[2] <= self.v['contact_timeout']:
             contacts, positions = self.contacts[0], self.contacts[1]
         res = self.monitor.evaluate(parsed, contacts, positions)
         self.last_result = res
-        if res.level == ERROR:
-            self.get_logger().error(res.message, throttle_duration_sec=1.0)
         rate = self.v['max_rate']
         if rate <= 0 or self.last_pub is None or now - self.last_pub >= 1.0 / rate or res.changed:
             self.pub_gs.publish(grasp_stability_msg(res, msg.header))
             self.last_pub = now
         if res.changed:
+            self.log_changes(res)
             self.publish_diagnostics()
 
+    def stale_for(self, now: float) -> float | None:
+        """s since the last joint state (None: none received yet)."""
+        return None if self.last_js is None else now - self.last_js
+
     def check_stale(self) -> None:
-        if self.last_js is None or self.now() - self.last_js > self.v['stale_timeout']:
-            res = self.monitor.stale()
+        now = self.now()
+        if self.last_js is None or now - self.last_js > self.monitor.config.stale_timeout:
+            res = self.monitor.stale(self.stale_for(now))
             self.last_result = res
             if res.changed:
+                self.log_changes(res)
                 self.publish_diagnostics()
 
+    def log_changes(self, res: GraspResult) -> None:
+        """Each reported level change once, in the node's log at its level (OK: info)."""
+        before, self.logged = self.logged, [r.level for r in res.fingers] + [res.level]
+        if res.level == STALE or before[-1] == STALE:         # one line for the whole hand
+            changes = [(before[-1], res.level, res.message)]
+        else:
+            changes = [(b, r.level, r.message) for b, r in zip(before, res.fingers) if b != r.level]
+            if not changes and before[-1] != res.level:
+                changes = [(before[-1], res.level, res.message)]
+        log = self.get_logger()
+        for old, new, message in changes:
+            text = f'{LEVEL_NAMES[old]} -> {LEVEL_NAMES[new]}: {message}'
+            if new == ERROR:
+                log.error(text)
+            elif new in (WARN, STALE):
+                log.warn(text)
+            else:
+                log.info(text)
+
     def publish_diagnostics(self) -> None:
-        if self.last_result is None:
-            self.last_result = self.monitor.stale()
-        self.pub_diag.publish(diagnostics_msg(self.last_result, self.v['hardware_id'],
-                                              self.get_clock().now().to_msg()))
+        t = self.get_clock().now()
+        if self.last_result is None or self.last_result.level == STALE:     # with the time since now
+            self.last_result = self.monitor.stale(self.stale_for(t.nanoseconds * 1e-9))
+        arr = diagnostics_msg(self.last_result, self.v['hardware_id'], t.to_msg(), self.name_prefix)
+        if self.rejected:           # only once a command was ignored: the outputs stay as before otherwise
+            level = DiagnosticStatus.WARN if self.command_problem else DiagnosticStatus.OK
+            arr.status.append(DiagnosticStatus(
+                level=level, name=f'{self.name_prefix}: stability_monitor command', hardware_id=self.v['hardware_id'],
+                message=self.command_problem or f'actuator_force {self.command} N',
+                values=[KeyValue(key='rejected_commands', value=str(self.rejected))]))
+        self.pub_diag.publish(arr)
 
 
 def grasp_stability_msg(res: GraspResult, header) -> GraspStability:
@@ -142,7 +217,8 @@ def grasp_stability_msg(res: GraspResult, header) -> GraspStability:
     return out
 
 
-def diagnostics_msg(res: GraspResult, hardware_id: str, stamp) -> DiagnosticArray:
+def diagnostics_msg(res: GraspResult, hardware_id: str, stamp, prefix: str = 'hand_grasp') -> DiagnosticArray:
+    """One status per finger, '<prefix>: finger <i> stability', and '<prefix>: grasp stability'."""
     arr = DiagnosticArray()
     arr.header.stamp = stamp
     for r in res.fingers:
@@ -152,10 +228,10 @@ def diagnostics_msg(res: GraspResult, hardware_id: str, stamp) -> DiagnosticArra
             values += [KeyValue(key=k, value=f'{x:.6g}') for k, x in
                        zip(('theta1', 'theta2', 'theta6', 'theta7'), r.q)]
         values.append(KeyValue(key='f10', value=f'{r.f10:.6g}'))
-        arr.status.append(DiagnosticStatus(level=bytes([r.level]), name=f'hand_grasp: finger {r.finger} stability',
+        arr.status.append(DiagnosticStatus(level=bytes([r.level]), name=f'{prefix}: finger {r.finger} stability',
                                            message=r.message, hardware_id=hardware_id, values=values))
     arr.status.append(DiagnosticStatus(
-        level=bytes([res.level]), name='hand_grasp: grasp stability', message=res.message, hardware_id=hardware_id,
+        level=bytes([res.level]), name=f'{prefix}: grasp stability', message=res.message, hardware_id=hardware_id,
         values=[KeyValue(key='stable', value=str(res.stable)), KeyValue(key='grasp_mode', value=res.grasp_mode),
                 KeyValue(key='level', value=LEVEL_NAMES[res.level])]))
     return arr
