@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 
 from hand_grasp.model import evaluate
-from hand_grasp.monitor.core import (ERROR, OK, STALE, WARN, S_EJECTION_RISK, S_NO_DATA, S_OK, S_UNDEFINED, Monitor,
-                                     MonitorConfig, parse_joint_state)
+from hand_grasp.monitor.core import (ERROR, OK, STALE, WARN, S_EJECTION_RISK, S_NO_DATA, S_OK, S_SINGULAR, S_UNDEFINED,
+                                     Monitor, MonitorConfig, parse_joint_state)
 
 from monitor_cases import cases, joint_state_arrays
 
@@ -119,6 +119,14 @@ def test_stale_and_change_flag():
     assert not mon.stale().changed
 
 
+def test_stale_message_says_how_long():
+    mon, _ = run([Q_OK] * 3)
+    s = mon.stale(2.345)
+    assert s.message == 'no joint state for 2.35 s' and s.fingers[1].message == 'finger 2: no joint state for 2.35 s'
+    assert mon.stale(7.0).message == 'no joint state for 7.00 s'
+    assert 'yet' in Monitor(P, MonitorConfig()).stale().message      # none received at all
+
+
 def test_contacts_considered_and_f10_sources():
     mon = Monitor(P, MonitorConfig())
     names, pos, vel, eff = joint_state_arrays([Q_BAD] * 3)
@@ -166,3 +174,76 @@ def test_measured_contact_locations_enter_J():
     assert 'contact locations from contact_forces' in r.fingers[0].message
     nominal = mon.evaluate(parsed, st.in_contact)
     assert np.max(np.abs(np.array([f.f for f in r.fingers]) - np.array([f.f for f in nominal.fingers]))) > 1e-4
+
+
+@pytest.mark.parametrize('bad', [float('nan'), float('inf'), -1.0])
+def test_invalid_actuator_force_is_a_finger_error(bad):
+    """f10 from the actuator joint's effort (or actuator_force) must be finite and >= 0: with a NaN
+    the criterion gives NaN forces, which no comparison flags, and the finger would be reported OK."""
+    def f10_of_finger_2(n, p, v, e):
+        e = list(e)
+        e[n.index('finger_2_actuator')] = bad
+        return n, p, v, e
+    _, r = run([Q_OK] * 3, a=f10_of_finger_2)
+    assert r.fingers[1].level == ERROR and r.fingers[1].status == S_NO_DATA and not r.fingers[1].stable
+    assert 'invalid actuator force' in r.fingers[1].message and '(effort)' in r.fingers[1].message
+    assert r.fingers[0].level == OK and r.level == ERROR and not r.stable
+    assert np.all(np.isfinite(r.fingers[1].f))
+    names, pos, vel, _ = joint_state_arrays([Q_OK] * 3)
+    st = parse_joint_state(names, pos, vel, [], actuator_force=[1.0, bad, 1.0], nominal_f10=1.0)
+    r = Monitor(P, MonitorConfig()).evaluate(st)
+    assert r.fingers[1].level == ERROR and 'invalid actuator force' in r.fingers[1].message
+
+
+def test_singular_j_is_reported_singular():
+    """A contact at the joint that carries it (S3 at O6, k3 = 0) leaves J rank-deficient: the
+    model flags singular_j and the monitor reports that finger SINGULAR (ERROR), naming it."""
+    from hand_grasp.model import evaluate_at, kernel, reason_name
+    from hand_grasp.model.links import links_from_points
+    from hand_grasp.model.reasons import Reason
+    k = np.array([[P.k1, P.k2, 0.0, P.k4]])
+    c = evaluate_at(P, Q_OK[None], k)
+    assert not c.valid[0] and int(c.reason[0]) & Reason.SINGULAR_J and reason_name(int(c.reason[0])) == 'singular_j'
+    mon = Monitor(P, MonitorConfig())
+    q = np.stack([Q_OK] * 3)
+    links = links_from_points(P, kernel.run(mon._prm, q, full=True)[0])
+    kk = np.tile([P.k1, P.k2, P.k3, P.k4], (3, 1))
+    kk[0, 2] = 0.0                                              # finger 1's S3 at O6
+    local = links.base[..., 0] + kk[..., None] * links.dir[..., 0]          # finger frames
+    positions = np.einsum('fij,fkj->fki', mon.R, local) + mon.G[:, None]  # hand frame, as contact_forces
+    names, pos, vel, eff = joint_state_arrays(q)
+    r = mon.evaluate(parse_joint_state(names, pos, vel, eff, actuator_force=None, nominal_f10=1.0),
+                     np.ones((3, 4), bool), positions)
+    assert r.fingers[0].status == S_SINGULAR and r.fingers[0].level == ERROR
+    assert 'singular configuration (singular_j)' in r.fingers[0].message
+    assert [f.status for f in r.fingers[1:]] == [S_OK, S_OK]
+
+
+def test_criterion_stable_means_valid_and_every_f_nonnegative():
+    """Criterion.stable on the monitor's cases: stable, ejection risk, undefined (and their mix)."""
+    c = evaluate(P, np.stack([Q_OK, Q_BAD, Q_UNDEF]))
+    assert c.valid.tolist() == [True, True, False]
+    assert np.all(c.f[0] >= 0) and np.any(c.f[1] < 0)
+    assert c.stable.tolist() == [True, False, False]
+    assert c.stable_fraction == 0.5
+
+
+def test_joint_prefix():
+    names, pos, vel, eff = joint_state_arrays([Q_OK] * 3)
+    left = ['left_' + n for n in names]
+    mon = Monitor(P, MonitorConfig())
+    r = mon.evaluate(parse_joint_state(left, pos, vel, eff, actuator_force=None, nominal_f10=1.0, prefix='left_'))
+    assert r.level == OK and r.stable
+    r = mon.evaluate(parse_joint_state(names, pos, vel, eff, actuator_force=None, nominal_f10=1.0, prefix='left_'))
+    assert r.level == ERROR and 'unknown joint names: finger_1_theta1' in r.message
+    assert 'missing joint(s) left_finger_1_theta1' in r.fingers[0].message
+
+
+def test_config_defaults_are_the_nodes():
+    """MonitorConfig's defaults are stability_monitor's declared ones (the README's table)."""
+    from hand_grasp.nodes.stability_monitor import SPECS
+    declared = {s.name: s.default for s in SPECS}
+    cfg = MonitorConfig()
+    assert (cfg.warn_margin, cfg.hysteresis, cfg.debounce, cfg.stale_timeout) == \
+        (declared['warn_margin'], declared['hysteresis'], declared['debounce'], declared['stale_timeout']) == \
+        (0.0, 0.01, 1, 1.0)
