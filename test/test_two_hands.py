@@ -1,0 +1,103 @@
+"""Two hands side by side in one domain (issue 13): hand_sim and stability_monitor under /left_hand and
+/right_hand, with joint prefixes, keep their commands, states, verdicts and diagnostics apart."""
+from __future__ import annotations
+
+import os
+from contextlib import ExitStack
+
+from diagnostic_msgs.msg import DiagnosticArray
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64MultiArray
+
+from hand_grasp.testing.ros import Collector, NodeProcess
+from hand_grasp_msgs.msg import GraspStability
+
+from monitor_cases import STABLE_PARAMS
+
+SIDES = ('left', 'right')
+
+
+def statuses(c: Collector) -> dict:
+    """The latest status of each name on /diagnostics."""
+    out = {}
+    for a in c.messages['/diagnostics']:
+        for s in a.status:
+            out[s.name] = s
+    return out
+
+
+def test_two_namespaced_hands_keep_apart():
+    domain = int(os.environ['ROS_DOMAIN_ID']) + 55
+    topics = {'/diagnostics': DiagnosticArray}
+    for side in SIDES:
+        topics[f'/{side}_hand/joint_states'] = JointState
+        topics[f'/{side}_hand/grasp_stability'] = GraspStability
+    with ExitStack() as stack:
+        procs = {}
+        for side in SIDES:
+            ns = ['--ros-args', '-r', f'__ns:=/{side}_hand']          # as `ros2 run ... -r __ns:=/left_hand`
+            procs[f'{side} sim'] = stack.enter_context(NodeProcess(
+                'hand_sim', domain_id=domain, args=ns, params_file=str(STABLE_PARAMS),
+                params={'workpiece.type': 'cylinder', 'publish_rate': 50.0, 'joint_prefix': f'{side}_'}))
+            procs[f'{side} monitor'] = stack.enter_context(NodeProcess(
+                'stability_monitor', domain_id=domain, args=ns, params_file=str(STABLE_PARAMS),
+                params={'joint_prefix': f'{side}_', 'diagnostics_period': 0.2}))
+        c = stack.enter_context(Collector(topics, domain_id=domain))
+
+        def out() -> str:
+            return '\n'.join(f'--- {k}\n{p.output()[-1500:]}' for k, p in procs.items())
+        left_cmd = c.publisher(Float64MultiArray, '/left_hand/actuator_force')
+        assert c.wait_for_subscribers(left_cmd, 2, timeout=30), out()          # the left sim and monitor
+        assert all(c.wait_for_publishers(t, timeout=30) for t in topics if t != '/diagnostics'), out()
+        assert c.node.count_subscribers('/actuator_force') == 0 and c.node.count_publishers('/joint_states') == 0
+
+        def last(side: str, what: str):
+            return c.messages[f'/{side}_hand/{what}'][-1]
+
+        def closed_left() -> bool:
+            left_cmd.publish(Float64MultiArray(data=[2.0]))
+            js = last('left', 'joint_states') if c.count('/left_hand/joint_states') else None
+            s = statuses(c).get('left_hand/hand_grasp: finger 1 stability')
+            return js is not None and js.effort[4] == 2.0 and s is not None and \
+                {kv.key: kv.value for kv in s.values}.get('f10') == '2'
+        assert c.wait(closed_left, 30), out()
+        names = {f'{side}_hand/hand_grasp: {what}' for side in SIDES
+                 for what in ('grasp stability', 'hand_sim command', 'finger 1 stability')}
+        assert c.wait(lambda: names <= set(statuses(c)), 15), sorted(statuses(c))     # the sims' at 1 Hz
+        c.spin(0.5)
+
+        # the command moved the left hand only
+        left, right = last('left', 'joint_states'), last('right', 'joint_states')
+        assert left.name[0] == 'left_finger_1_theta1' and right.name[0] == 'right_finger_1_theta1'
+        assert all(n.startswith('left_finger_') for n in left.name) and all(n.startswith('right_finger_')
+                                                                         for n in right.name)
+        assert [left.effort[k] for k in (4, 9, 14)] == [2.0] * 3
+        assert [right.effort[k] for k in (4, 9, 14)] == [0.0] * 3
+        assert all(m.effort[4] == 0.0 for m in c.messages['/right_hand/joint_states'])
+        assert left.position[4] != right.position[4]                       # d0: the left actuator moved
+
+        # every diagnostic status names its hand, in its name and hardware_id
+        st = statuses(c)
+        for side, f10 in (('left', '2'), ('right', '0')):
+            ns = f'{side}_hand'
+            grasp = st[f'{ns}/hand_grasp: grasp stability']
+            assert grasp.hardware_id == f'{ns}/hand_grasp'
+            for i in (1, 2, 3):
+                s = st[f'{ns}/hand_grasp: finger {i} stability']
+                assert s.hardware_id == f'{ns}/hand_grasp'
+                assert {kv.key: kv.value for kv in s.values}['f10'] == f10     # its own hand's actuator
+            assert f'{ns}/hand_grasp: hand_sim command' in st, sorted(st)
+            sim = st[f'{ns}/hand_grasp: hand_sim command']
+            assert sim.hardware_id == f'{ns}/hand_sim' and f'[{float(f10)}, {float(f10)}, {float(f10)}]' in sim.message
+            assert 'invalid joint state' not in grasp.message and 'unknown joint' not in grasp.message
+        assert not [n for n in st if not n.startswith(('left_hand/', 'right_hand/'))], sorted(st)
+
+        # each monitor judged its own hand's joint states (the header of the state evaluated)
+        for side, other in (('left', 'right'), ('right', 'left')):
+            own = {(m.header.stamp.sec, m.header.stamp.nanosec) for m in c.messages[f'/{side}_hand/joint_states']}
+            theirs = {(m.header.stamp.sec, m.header.stamp.nanosec) for m in c.messages[f'/{other}_hand/joint_states']}
+            replies = [(g.header.stamp.sec, g.header.stamp.nanosec) for g in c.messages[f'/{side}_hand/grasp_stability']]
+            matched = [r for r in replies if r in own]
+            assert matched and not [r for r in replies if r in theirs and r not in own], \
+                (side, len(matched), len(replies), len(own), replies[-3:], sorted(own)[-3:])
+        assert all(p.alive() for p in procs.values()), out()
