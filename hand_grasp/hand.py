@@ -4,8 +4,9 @@ Used alike by the simulator (hand_grasp.sim) and the monitor (hand_grasp.monitor
 imports the other; numpy only.
 
 Hand frame H (REP-103): origin at the palm centre, z_H out of the palm, x_H from finger 1 towards
-fingers 2 and 3. Each finger's frame F (model.geometry) sits at G_i (the point C of finger i), with
-z_F = z_H and x_F its closing direction at home. Finger 1 at (-R, 0, 0) closes along +x_H; fingers 2
+fingers 2 and 3; the palm plane z_H = 0 holds the fingers' flexion axes O1. Each finger's frame F
+(model.geometry) sits at G_i, the point C of finger i at home, l1/2 above the palm (C is z1 sin(x/2)
+= l1/2 above P1 on O1), with z_F = z_H and x_F its closing direction at home. Finger 1 at (-R, 0, 0) closes along +x_H; fingers 2
 and 3 at (R, +-s, 0) close towards -x_H turned by the neutral yaw (docs/sim.md): with theta2 the
 closing planes of fingers 2 and 3 turn (about 75 deg per rad) between the cylindrical arrangement
 (parallel, opposing finger 1) and the spherical one (towards the palm centre). Finger 3 is the mirror
@@ -16,9 +17,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Sequence
+from typing import TYPE_CHECKING, Sequence
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from hand_grasp.model import FingerParams
 
 N_FINGERS = 3
 
@@ -44,8 +48,8 @@ def actuator_force_problem(data: Sequence[float], max_force: float = MAX_ACTUATO
 
 @dataclass(frozen=True)
 class HandLayout:
-    palm_radius: float = 0.05     # m, R: |x| of the fingers' points C
-    finger_spacing: float = 0.07  # m, 2 s: distance between fingers 2 and 3
+    palm_radius: float = 0.025    # m, R: |x| of the fingers' points C (G_i)
+    finger_spacing: float = 0.05  # m, 2 s: distance between the points C of fingers 2 and 3
 
     def validate(self) -> None:
         for name in ('palm_radius', 'finger_spacing'):
@@ -58,15 +62,15 @@ class HandLayout:
         """rad, angle between the cylindrical and the spherical closing directions of fingers 2, 3."""
         return math.atan2(self.finger_spacing / 2, self.palm_radius)
 
-    def base(self, i: int) -> tuple[np.ndarray, np.ndarray]:
-        """(G_i (3,), R_i (3, 3)) of finger i = 1..3: p_H = G_i + R_i p_F."""
-        R, s = self.palm_radius, self.finger_spacing / 2
+    def base(self, i: int, p: 'FingerParams') -> tuple[np.ndarray, np.ndarray]:
+        """(G_i (3,), R_i (3, 3)) of finger i = 1..3 of design p: p_H = G_i + R_i p_F."""
+        R, s, h = self.palm_radius, self.finger_spacing / 2, p.l1 / 2
         if i == 1:
-            g, yaw = (-R, 0.0, 0.0), 0.0
+            g, yaw = (-R, 0.0, h), 0.0
         elif i == 2:
-            g, yaw = (R, s, 0.0), math.pi + self.beta / 2
+            g, yaw = (R, s, h), math.pi + self.beta / 2
         elif i == 3:
-            g, yaw = (R, -s, 0.0), math.pi - self.beta / 2
+            g, yaw = (R, -s, h), math.pi - self.beta / 2
         else:
             raise ValueError(f'finger index must be 1..3 (got {i})')
         c, sn = math.cos(yaw), math.sin(yaw)
@@ -75,9 +79,9 @@ class HandLayout:
             rot = rot @ np.diag([1.0, -1.0, 1.0])          # mirror image of finger 2
         return np.array(g), rot
 
-    def bases(self) -> tuple[np.ndarray, np.ndarray]:
-        """G (3, 3) and R (3, 3, 3) of the three fingers."""
-        gs, rs = zip(*(self.base(i) for i in range(1, N_FINGERS + 1)))
+    def bases(self, p: 'FingerParams') -> tuple[np.ndarray, np.ndarray]:
+        """G (3, 3) and R (3, 3, 3) of the three fingers of design p."""
+        gs, rs = zip(*(self.base(i, p) for i in range(1, N_FINGERS + 1)))
         return np.stack(gs), np.stack(rs)
 
 

@@ -23,7 +23,7 @@ def finger_polyline(p: FingerParams, hand: HandLayout, i: int, q: np.ndarray) ->
     g = geometry(p, q)
     tip = g.O7.value() + p.l3 * g.d7.value()
     pts_f = np.stack([np.zeros(3), g.O6.value(), g.O7.value(), tip])
-    G, R = hand.base(i)
+    G, R = hand.base(i, p)
     return G + pts_f @ R.T
 
 
@@ -49,7 +49,7 @@ def main(argv: list[str] | None = None) -> int:
             ax.plot(line[:, 0] * 1e3, line[:, 1] * 1e3, style, color=f'C{i - 1}',
                     label=f'finger {i}, {mode}' if i == 2 else None)
     for i in (1, 2, 3):
-        G, _ = hand.base(i)
+        G, _ = hand.base(i, p)
         ax.plot(G[0] * 1e3, G[1] * 1e3, 'ko')
         ax.annotate(f'G{i}', (G[0] * 1e3, G[1] * 1e3), textcoords='offset points', xytext=(5, 5))
     ax.set_title('top view: theta2 turns the closing planes of fingers 2, 3')

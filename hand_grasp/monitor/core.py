@@ -157,7 +157,7 @@ class Monitor:
                  hand: HandLayout = HandLayout()) -> None:
         self.params = params
         self._block = block(params)                    # the kernel's parameter block, once
-        self.G, self.R = hand.bases()
+        self.G, self.R = hand.bases(params)
         self._k_nominal = np.array([params.k1, params.k2, params.k3, params.k4])
         self.config = config
         self.mode_threshold = mode_threshold

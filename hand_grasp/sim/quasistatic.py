@@ -222,7 +222,7 @@ class HandSim:
         self.workpiece = workpiece
         self.home = home(params)
         self.limits = joint_limits(params)
-        self.G, self.R = hand.bases()
+        self.G, self.R = hand.bases(params)
         self._lay = layout(params)
         self._block = block(params)
         self._L = lengths(params)

@@ -10,20 +10,27 @@ from typing import Sequence
 
 import numpy as np
 
-from hand_grasp.model.kernel import njit
+from hand_grasp.model.dualmath import njit
 
 TYPES = ('none', 'sphere', 'cylinder', 'box')
 SIZE_LEN = {'none': (0,), 'sphere': (1,), 'cylinder': (2,), 'box': (3,)}
 SIZE_DOC = {'none': '[]', 'sphere': '[radius]', 'cylinder': '[radius, length]', 'box': '[x, y, z]'}
 
-# Where each type sits when no pose is given: centred in the grasp (docs/sim.md).
-DEFAULT_POSE = {
-    'none': (0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
-    'sphere': (0.0, 0.0, 0.045, 0.0, 0.0, 0.0),
-    'cylinder': (0.0, 0.0, 0.045, math.pi / 2, 0.0, 0.0),   # axis along y_H, between fingers 2 and 3
-    'box': (0.0, 0.0, 0.045, 0.0, 0.0, 0.0),
-}
-DEFAULT_SIZE = {'none': (), 'sphere': (0.03,), 'cylinder': (0.025, 0.12), 'box': (0.05, 0.05, 0.05)}
+DEFAULT_SIZE = {'none': (), 'sphere': (0.035,), 'cylinder': (0.03, 0.12), 'box': (0.05, 0.05, 0.05)}
+#: m, the gap between the palm (z_H = 0) and a workpiece placed by default
+PALM_CLEARANCE = 0.005
+# orientation when no pose is given: the cylinder's axis along y_H, between fingers 2 and 3
+DEFAULT_RPY = {'none': (0.0, 0.0, 0.0), 'sphere': (0.0, 0.0, 0.0), 'cylinder': (math.pi / 2, 0.0, 0.0),
+               'box': (0.0, 0.0, 0.0)}
+
+
+def default_pose(type_: str, size: Sequence[float]) -> tuple[float, ...]:
+    """Where a workpiece sits when no pose is given: centred over the palm, PALM_CLEARANCE above it
+    (docs/sim.md)."""
+    if type_ == 'none':
+        return (0.0,) * 6
+    half = size[2] / 2 if type_ == 'box' else size[0]       # the lying cylinder's radius, the sphere's
+    return (0.0, 0.0, half + PALM_CLEARANCE, *DEFAULT_RPY[type_])
 
 
 class WorkpieceError(ValueError):
@@ -43,7 +50,7 @@ def rpy_matrix(roll: float, pitch: float, yaw: float) -> np.ndarray:
 class Workpiece:
     type: str = 'none'
     size: tuple[float, ...] = ()
-    pose: tuple[float, ...] = DEFAULT_POSE['none']   # x, y, z (m), roll, pitch, yaw (rad), hand frame
+    pose: tuple[float, ...] = (0.0,) * 6              # x, y, z (m), roll, pitch, yaw (rad), hand frame
 
     @staticmethod
     def make(type_: str, size: Sequence[float] | None = None, pose: Sequence[float] | None = None) -> 'Workpiece':
@@ -56,7 +63,7 @@ class Workpiece:
                                  f"(got {list(size)})")
         if not all(math.isfinite(x) and x > 0 for x in size):
             raise WorkpieceError(f"parameter 'workpiece.size': sizes must be finite and > 0 m (got {list(size)})")
-        pose = tuple(float(x) for x in (pose or DEFAULT_POSE[type_]))
+        pose = tuple(float(x) for x in (pose or default_pose(type_, size)))
         if len(pose) != 6 or not all(math.isfinite(x) for x in pose):
             raise WorkpieceError("parameter 'workpiece.pose': [x, y, z, roll, pitch, yaw] (m, rad), 6 finite "
                                  f"values (got {list(pose)})")
