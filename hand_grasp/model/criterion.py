@@ -147,6 +147,55 @@ def evaluate_at(p: FingerParams, q: np.ndarray, k: np.ndarray, f10: float | np.n
     return _evaluate(p, q, f10a, k)
 
 
+def held_joints(closed: np.ndarray) -> np.ndarray:
+    """bool (..., 4): the joints that the closed contacts (..., 4) hold, one per unknown force: theta1 by
+    S1 or S2, theta2 by both of them, theta6 by S3, theta7 by S4 (J is lower block-triangular, Eq. JJ)."""
+    closed = np.asarray(closed, bool)
+    prox = closed[..., 0] | closed[..., 1]
+    return np.stack([prox, closed[..., 0] & closed[..., 1], closed[..., 2], closed[..., 3]], -1)
+
+
+def evaluate_closed(p: FingerParams, q: np.ndarray, closed: np.ndarray, f10: float | np.ndarray | None = None,
+                    k: np.ndarray | None = None, tau: np.ndarray | None = None) -> Criterion:
+    """The criterion on the closed contacts only: J_c^T f_c = f10 g + tau on the joints they hold.
+
+    q (N, 4) rad; closed (N, 4) bool; k (N, 4) m contact locations (None: the parameters' k_i); tau
+    (N, 4) N m: other joint torques to balance (the return springs, -K (q - q_free)), None for none
+    (the paper neglects the springs). A finger that rests on fewer than four contacts holds its other
+    joints by springs or stops: the closed contacts balance only the joints they hold
+    (:func:`held_joints`). f of an open contact is 0. With all four closed and tau None this is
+    :func:`evaluate`; with no contact closed, f = 0 (valid).
+    """
+    q = np.atleast_2d(np.asarray(q, dtype=float))
+    closed = np.broadcast_to(np.asarray(closed, bool), q.shape)
+    f10a = np.broadcast_to(np.asarray(p.f10 if f10 is None else f10, dtype=float), q.shape[:1])
+    kk = np.broadcast_to(np.array([p.k1, p.k2, p.k3, p.k4]) if k is None else np.asarray(k, float), q.shape)
+    c = _evaluate(p, q, f10a, np.ascontiguousarray(kk))
+    rhs = f10a[:, None] * c.g + (0.0 if tau is None else np.broadcast_to(np.asarray(tau, float), q.shape))
+    held = held_joints(closed)
+    f = np.zeros(q.shape)
+    reason = c.reason & ~np.uint16(Reason.SINGULAR_J)           # J_c, not J, must be regular
+    cond = np.ones(len(q))
+    for pattern in np.unique(closed, axis=0):
+        rows = np.all(closed == pattern, axis=-1)
+        ci = np.nonzero(pattern)[0]
+        if not len(ci):
+            continue
+        ji = np.nonzero(held_joints(pattern))[0]
+        A = np.swapaxes(c.J[rows][:, ci][:, :, ji], -1, -2)          # (n, joints, contacts) = J_c^T
+        with np.errstate(all='ignore'):
+            cond[rows] = np.linalg.cond(A, 1)
+            bad = ~(cond[rows] < COND_MAX)
+            sol = np.linalg.solve(np.where(bad[:, None, None], np.eye(len(ci)), A), rhs[rows][:, ji][..., None])[..., 0]
+        fr = np.zeros((rows.sum(), 4))
+        fr[:, ci] = sol
+        f[rows] = fr
+        reason[rows] |= np.where(bad, Reason.SINGULAR_J, 0).astype(np.uint16)
+    valid = reason == 0
+    f[~valid] = np.nan
+    return Criterion(f=f, J=c.J, g=c.g, valid=valid, reason=reason, cond_J=cond, d0=c.d0)
+
+
 def f_printed_inverse(J: np.ndarray, T: np.ndarray, f10: float) -> np.ndarray:
     """The paper's printed form f = J^-T T^-T t with this T, kept to show that it fails virtual power."""
     t = np.zeros(T.shape[:-1])

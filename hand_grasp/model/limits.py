@@ -1,8 +1,12 @@
-"""Joint ranges of the finger: the configurations the monitor accepts and the simulator's stops.
+"""Joint ranges of the finger: the simulator's mechanical stops, and the configurations the monitor accepts.
 
-The paper gives no joint limits. The ranges below are offsets from home (rad), wide enough for the
-grasps of the paper (closing by up to ~1.6 rad per joint, theta2 turning +-0.8 rad) and inside the
-domain where every loop of the Table's design closes (docs/model.md).
+The paper gives no joint limits; these are ours (docs/sim.md gives the reasons), as offsets from home
+(rad): theta6 and theta7 stop at the straight finger (no hyperextension: their preloaded springs hold
+them there until the actuator lifts them, so the proximal phalanx moves first) and close by up to
+1.6 rad; theta1 opens by 0.4 rad (the open hand clears a 45 mm sphere) and closes by 1.2 rad, short of
+the actuator's line passing through the flexion axis (T singular at +1.48 rad for the Table, +1.29 for
+config/hand_stable.yaml); theta2 turns +-0.6 rad, past the cylindrical and spherical arrangements of
+the palm (+-0.23 rad). The model is defined over the whole range (docs/model.md §1).
 """
 from __future__ import annotations
 
@@ -13,7 +17,7 @@ from .params import FingerParams
 
 JOINT_NAMES = ('theta1', 'theta2', 'theta6', 'theta7')
 #: (min, max) offsets from home, rad, for theta1, theta2, theta6, theta7
-LIMIT_OFFSETS = np.array([[-0.5, 1.6], [-0.8, 0.8], [-0.6, 1.8], [-0.6, 1.8]])
+LIMIT_OFFSETS = np.array([[-0.4, 1.2], [-0.6, 0.6], [0.0, 1.6], [0.0, 1.6]])
 
 
 def joint_limits(p: FingerParams) -> np.ndarray:

@@ -12,7 +12,7 @@ from typing import Sequence
 
 import numpy as np
 
-from hand_grasp.model import FingerParams, evaluate, evaluate_at, home, kernel, reason_name
+from hand_grasp.model import FingerParams, evaluate, evaluate_closed, home, kernel, reason_name
 from hand_grasp.model.geometry import block
 from hand_grasp.model.links import links_from_points, locate
 from hand_grasp.model.limits import JOINT_NAMES, joint_limits, out_of_range
@@ -26,7 +26,7 @@ OK, WARN, ERROR, STALE = 0, 1, 2, 3
 LEVEL_NAMES = {OK: 'OK', WARN: 'WARN', ERROR: 'ERROR', STALE: 'STALE'}
 
 # FingerStability.status
-S_OK, S_EJECTION_RISK, S_SINGULAR, S_UNDEFINED, S_NO_DATA = 0, 1, 2, 3, 4
+S_OK, S_EJECTION_RISK, S_SINGULAR, S_UNDEFINED, S_NO_DATA, S_CLOSING, S_NO_CONTACT = 0, 1, 2, 3, 4, 5, 6
 
 
 def joint_name(finger: int, joint: str, prefix: str = '') -> str:
@@ -42,6 +42,7 @@ class FingerInput:
     f10: float                         # N
     f10_source: str                    # 'effort', 'actuator_force' or 'nominal'
     error: str = ''                    # why the input is unusable ('' when usable)
+    qdot: np.ndarray | None = None     # rad/s, (4,); None when the joint state carries no velocities
 
 
 @dataclass
@@ -97,7 +98,9 @@ def parse_joint_state(names: Sequence[str], position: Sequence[float], velocity:
         if not (math.isfinite(f10) and f10 >= 0.0):
             fingers.append(FingerInput(None, 0.0, source, f'invalid actuator force {f10!r} N ({source})'))
             continue
-        fingers.append(FingerInput(q, f10, source))
+        qdot = np.array([float(velocity[index[(k, j)]]) for j in JOINT_NAMES]) if len(velocity) else None
+        fingers.append(FingerInput(q, f10, source, qdot=qdot if qdot is not None and np.all(np.isfinite(qdot))
+                                   else None))
     return ParsedState(fingers, '; '.join(problems))
 
 
@@ -117,6 +120,11 @@ class MonitorConfig:
     hysteresis: float = 0.01       # N: back to OK only when the margin exceeds warn_margin + hysteresis
     debounce: int = 1              # evaluations a new OK/WARN level must persist before it is reported
     stale_timeout: float = 1.0     # s without a joint state: STALE
+    rest_speed: float = 0.01       # rad/s: a finger whose joints all move slower is at rest
+    # the return springs (N m/rad, theta1, 2, 6, 7) and their free angles minus home (rad), when the
+    # criterion is to include them (the paper neglects them: None)
+    spring_stiffness: tuple[float, float, float, float] | None = None
+    spring_rest_offset: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
 
 
 @dataclass
@@ -192,21 +200,33 @@ class Monitor:
         k = locate(links_from_points(self.params, pts), local)
         return np.where(closed, k, self._k_nominal)
 
+    def spring_torque(self, q: np.ndarray) -> np.ndarray | None:
+        """N m, (3, 4): the configured return springs' torques -K (q - q_free), None when not configured."""
+        K = self.config.spring_stiffness
+        if K is None:
+            return None
+        return -np.asarray(K, float) * (q - (self._home.q + np.asarray(self.config.spring_rest_offset, float)))
+
     def evaluate(self, state: ParsedState, contacts: np.ndarray | None = None,
                  positions: np.ndarray | None = None) -> GraspResult:
         """Criterion for every finger of ``state``.
 
-        contacts: bool (3, 4) closed contacts, or None (all four considered); positions: the measured
-        contact points (3, 4, 3) m in the hand frame, or None (the nominal locations k1..k4).
+        contacts: bool (3, 4) closed contacts, or None (unknown: all four considered, the paper's
+        criterion); positions: the measured contact points (3, 4, 3) m in the hand frame, or None (the
+        nominal locations k1..k4). With contacts known, each finger is judged on the contacts it has
+        closed (model.evaluate_closed: they balance the joints they hold, with the springs when
+        configured); a finger still moving with a contact open is CLOSING, one at rest with a force
+        commanded and no contact closed NO_CONTACT.
         """
         before = [t.level for t in self._tracks] + [self._grasp_level]
         considered = np.ones((N_FINGERS, 4), bool) if contacts is None else np.asarray(contacts, bool)
         usable = [fi.q is not None for fi in state.fingers]
         q = np.stack([fi.q if fi.q is not None else self._home.q for fi in state.fingers])
         f10 = np.array([fi.f10 for fi in state.fingers])
-        if positions is not None and contacts is not None:
-            k = self.contact_locations(q, np.asarray(positions, float), considered)
-            crit = evaluate_at(self.params, q, k, f10)     # J at the measured contact locations
+        if contacts is not None:
+            k = (self.contact_locations(q, np.asarray(positions, float), considered) if positions is not None
+                 else self._k_nominal)
+            crit = evaluate_closed(self.params, q, considered, f10, k, self.spring_torque(q))
         else:
             crit = evaluate(self.params, q, f10)           # one vectorized call for the three fingers
         oor = out_of_range(self.params, q)
@@ -234,7 +254,9 @@ class Monitor:
                                    f'finger {k}: {word} configuration ({reason_name(code)})', q[i], fi.f10)
             else:
                 f = crit.f[i]
-                res = self._judge(i, f, cons, q[i], fi.f10, f'{src}; {loc}')
+                moving = fi.qdot is not None and float(np.max(np.abs(fi.qdot))) > self.config.rest_speed
+                res = self._judge(i, f, cons, q[i], fi.f10, f'{src}; {loc}',
+                                  known=contacts is not None, moving=moving)
             res.level = self._report(i, res.level)
             results.append(res)
         stable = all(r.stable for r in results)
@@ -249,10 +271,18 @@ class Monitor:
         return GraspResult(results, stable and not state.error, self.grasp_mode(q, usable), level, message,
                            before != after)
 
-    def _judge(self, i: int, f: np.ndarray, cons: np.ndarray, q: np.ndarray, f10: float, note: str) -> FingerResult:
+    def _judge(self, i: int, f: np.ndarray, cons: np.ndarray, q: np.ndarray, f10: float, note: str, *,
+               known: bool = False, moving: bool = False) -> FingerResult:
+        """The verdict on finger i's closed (``known``) or assumed (all four) contacts."""
         k = i + 1
+        closed = ', '.join(f'S{n + 1}' for n in range(4) if cons[n]) or 'none'
         if not cons.any():
-            return self._result(k, f, cons, S_OK, OK, f'finger {k}: no contact closed; {note}', q, f10,
+            if moving:
+                return self._result(k, f, cons, S_CLOSING, OK, f'finger {k}: closing, no contact yet; {note}', q, f10)
+            if f10 > 0.0:
+                return self._result(k, f, cons, S_NO_CONTACT, WARN, f'finger {k}: at rest with f10 = {f10:.4g} N '
+                                    f'and no contact closed: nothing grasped; {note}', q, f10)
+            return self._result(k, f, cons, S_OK, OK, f'finger {k}: open, no force; {note}', q, f10,
                                 stable=True, margin=0.0)
         margin = float(np.min(f[cons]))
         stable = bool(np.all(f[cons] >= 0.0))
@@ -264,8 +294,11 @@ class Monitor:
             what = 'ejection risk' if not stable else f'margin below {threshold:.4g} N'
             return self._result(k, f, cons, S_EJECTION_RISK, WARN, f'finger {k}: {what}: {", ".join(low)}; {note}',
                                 q, f10, stable=stable, margin=margin)
-        return self._result(k, f, cons, S_OK, OK, f'finger {k}: stable, margin {margin:.4g} N; {note}', q, f10,
-                            stable=stable, margin=margin)
+        if known and moving and not cons.all():
+            return self._result(k, f, cons, S_CLOSING, OK, f'finger {k}: closing on {closed}, margin {margin:.4g} N; '
+                                f'{note}', q, f10, stable=False, margin=margin)
+        return self._result(k, f, cons, S_OK, OK, f'finger {k}: stable on {closed}, margin {margin:.4g} N; {note}',
+                            q, f10, stable=stable, margin=margin)
 
     @staticmethod
     def _result(k, f, cons, status, level, message, q, f10, *, stable=False, margin=0.0) -> FingerResult:

@@ -53,13 +53,14 @@ SPECS = [
     Param('sim.stiffness', list(_DEF.stiffness), 'N m/rad, return springs of theta1, theta2, theta6, theta7',
           read_only=True),
     Param('sim.damping', list(_DEF.damping), 'N m s/rad, joint damping of the quasi-static law', read_only=True),
-    Param('sim.rest_offset', list(_DEF.rest_offset), 'rad, rest (open) posture minus home', read_only=True),
+    Param('sim.rest_offset', list(_DEF.rest_offset), "rad, the springs' free angles minus home (beyond a stop: "
+          'a preload)', read_only=True),
     Param('sim.link_thickness', _DEF.link_thickness, 'm, thickness of the links (contact faces)', 0.0, 0.05,
           read_only=True),
-    Param('hand.palm_radius', _HAND.palm_radius, 'm, distance of the fingers from the palm centre', 0.001, 1.0,
-          read_only=True),
-    Param('hand.finger_spacing', _HAND.finger_spacing, 'm, distance between fingers 2 and 3', 0.001, 1.0,
-          read_only=True),
+    Param('hand.palm_radius', _HAND.palm_radius, "m, |x| of the fingers' base points (flexion axes) from the palm "
+          'centre', 0.001, 1.0, read_only=True),
+    Param('hand.finger_spacing', _HAND.finger_spacing, 'm, distance between the base points of fingers 2 and 3',
+          0.001, 1.0, read_only=True),
 ] + finger_params_spec()
 
 

@@ -10,7 +10,8 @@ from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
-from hand_grasp.hand import MAX_ACTUATOR_FORCE, HandLayout, actuator_force_problem
+from hand_grasp.hand import (MAX_ACTUATOR_FORCE, SPRING_REST_OFFSET, SPRING_STIFFNESS, HandLayout,
+                             actuator_force_problem)
 from hand_grasp.monitor.core import (ERROR, LEVEL_NAMES, N_FINGERS, STALE, WARN, GraspResult, Monitor,
                                      MonitorConfig, parse_joint_state)
 from hand_grasp_msgs.msg import ContactForces, FingerStability, GraspStability
@@ -43,14 +44,22 @@ SPECS = [
           "namespace NS 'NS/hand_grasp')"),
     Param('ignore_unknown_joints', False, 'accept joint states that carry other joints too'),
     Param('mode_threshold', 0.05, 'rad: |theta2 - home| of fingers 2, 3 below which the grasp is neutral', 0.0, 3.0),
+    Param('rest_speed', 0.01, 'rad/s: a finger whose joints all move slower is at rest (faster, with a contact '
+          'open: closing)', 0.0, 100.0),
+    Param('springs.enabled', False, 'include the return springs in the criterion (the paper neglects them)',
+          read_only=True),
+    Param('springs.stiffness', list(SPRING_STIFFNESS), 'N m/rad, return springs of theta1, theta2, theta6, theta7 '
+          '(as hand_sim\'s sim.stiffness)', read_only=True),
+    Param('springs.rest_offset', list(SPRING_REST_OFFSET), 'rad, their free angles minus home (as hand_sim\'s '
+          'sim.rest_offset)', read_only=True),
     Param('joint_prefix', '', "prefix of the hand's joint names, as hand_sim's joint_prefix (e.g. left_)",
           read_only=True),
     Param('max_actuator_force', MAX_ACTUATOR_FORCE, 'N, largest actuator_force accepted as f10 (above it a '
           'command is ignored, with a warning)', 0.0, 1000.0),
-    Param('hand.palm_radius', HandLayout().palm_radius, 'm, the hand layout that places the measured contacts',
-          0.001, 1.0, read_only=True),
-    Param('hand.finger_spacing', HandLayout().finger_spacing, 'm, distance between fingers 2 and 3', 0.001, 1.0,
-          read_only=True),
+    Param('hand.palm_radius', HandLayout().palm_radius, "m, |x| of the fingers' base points: the hand layout that "
+          'places the measured contacts', 0.001, 1.0, read_only=True),
+    Param('hand.finger_spacing', HandLayout().finger_spacing, 'm, distance between the base points of fingers 2 '
+          'and 3', 0.001, 1.0, read_only=True),
 ] + finger_params_spec()
 
 
@@ -62,8 +71,16 @@ class StabilityMonitorNode(Node):
         v = declare(self, SPECS, {'hardware_id': with_namespace(self, 'hand_grasp')})
         self.v = v
         self.params = finger_params(v)
+        for name in ('springs.stiffness', 'springs.rest_offset'):
+            if len(v[name]) != 4 or not all(np.isfinite(v[name])):
+                raise StartupError(f"parameter '{name}': 4 finite values (got {list(v[name])})")
+        if any(x < 0 for x in v['springs.stiffness']):
+            raise StartupError("parameter 'springs.stiffness': must be >= 0 N m/rad "
+                               f"(got {list(v['springs.stiffness'])})")
         cfg = MonitorConfig(warn_margin=v['warn_margin'], hysteresis=v['hysteresis'], debounce=v['debounce'],
-                            stale_timeout=v['stale_timeout'])
+                            stale_timeout=v['stale_timeout'], rest_speed=v['rest_speed'],
+                            spring_stiffness=tuple(v['springs.stiffness']) if v['springs.enabled'] else None,
+                            spring_rest_offset=tuple(v['springs.rest_offset']))
         try:
             hand = HandLayout(v['hand.palm_radius'], v['hand.finger_spacing'])
             hand.validate()
@@ -105,7 +122,7 @@ class StabilityMonitorNode(Node):
             return "parameter 'hardware_id': must not be empty"
         self.v.update(changes)
         cfg = self.monitor.config
-        for name in ('warn_margin', 'hysteresis', 'debounce', 'stale_timeout'):
+        for name in ('warn_margin', 'hysteresis', 'debounce', 'stale_timeout', 'rest_speed'):
             if name in changes:
                 setattr(cfg, name, changes[name])
         if 'mode_threshold' in changes:

@@ -25,7 +25,7 @@ from hand_grasp.model.kernel import Ang
 from hand_grasp.model.limits import joint_limits
 from hand_grasp.model.links import lengths, links_from_points
 
-from .hand import N_FINGERS, HandLayout
+from hand_grasp.hand import N_FINGERS, SPRING_REST_OFFSET, SPRING_STIFFNESS, HandLayout
 from .workpiece import Workpiece
 
 N_SAMPLES = 33                # points per link face where the gap is sampled (refined by a parabola)
@@ -37,9 +37,9 @@ OPEN, MOVING, CONTACT, STALLED = 0, 1, 2, 3
 
 @dataclass(frozen=True)
 class SimConfig:
-    stiffness: tuple[float, float, float, float] = (0.02, 0.3, 0.003, 0.003)   # N m/rad, theta1, 2, 6, 7
-    damping: tuple[float, float, float, float] = (0.004, 0.004, 0.002, 0.002)  # N m s/rad
-    rest_offset: tuple[float, float, float, float] = (-0.4, 0.0, 0.0, 0.0)    # rad, rest posture - home
+    stiffness: tuple[float, float, float, float] = SPRING_STIFFNESS      # N m/rad, theta1, 2, 6, 7
+    damping: tuple[float, float, float, float] = (0.002, 0.002, 0.001, 0.0004)  # N m s/rad
+    rest_offset: tuple[float, float, float, float] = SPRING_REST_OFFSET  # rad, the springs' free angles - home
     link_thickness: float = 0.008      # m: contact faces at half of it along the force directions
     rest_speed: float = 1e-3           # rad/s: below this a finger in contact is stalled
 
@@ -229,7 +229,8 @@ class HandSim:
         self._k_nominal = np.array([params.k1, params.k2, params.k3, params.k4])
         self.K = np.asarray(config.stiffness, float)
         self.Cinv = 1.0 / np.asarray(config.damping, float)
-        self.q_rest = np.clip(self.home.q + np.asarray(config.rest_offset), self.limits[:, 0], self.limits[:, 1])
+        self.q_free = self.home.q + np.asarray(config.rest_offset)       # the springs' free angles (preload)
+        self.q_rest = np.clip(self.q_free, self.limits[:, 0], self.limits[:, 1])   # where they hold the open hand
         self.reset()
 
     # -- state ---------------------------------------------------------------------------------
@@ -280,7 +281,7 @@ class HandSim:
         """Advance by dt (s) with actuator forces f10 (3,) N >= 0."""
         f10 = np.broadcast_to(np.asarray(f10, float), (N_FINGERS,)).copy()
         lk = self._lk                               # links at the current q (computed by the last step)
-        tau = f10[:, None] * lk['g'] - self.K * (self.q - self.q_rest)                       # (3, 4)
+        tau = f10[:, None] * lk['g'] + self.spring_torque                                   # (3, 4)
         qdot = np.zeros((N_FINGERS, 4))
         force = np.zeros((N_FINGERS, 4))
         for i in range(N_FINGERS):
@@ -303,6 +304,11 @@ class HandSim:
         self.force = force
         self._refresh()
         return self.state
+
+    @property
+    def spring_torque(self) -> np.ndarray:
+        """N m, (3, 4): the return springs' torques on the joints, -K (q - q_free)."""
+        return -self.K * (self.q - self.q_free)
 
     def _refresh(self) -> None:
         """Links at the current q (used by the next step) and the state they give."""
