@@ -55,7 +55,7 @@ def ros_session(params_file: Path, bag: Path, f10: float = 2.0, seconds: float =
     from rclpy.time import Time
     from std_msgs.msg import Float64MultiArray
 
-    from hand_grasp.bag.format import open_bag
+    from hand_grasp.bag import open_bag
     from hand_grasp_msgs.msg import FingerStability, GraspStability
     from hand_grasp.testing.ros import Collector, NodeProcess, executable, isolated_domain_id, ros_env
 

@@ -21,8 +21,9 @@ import time
 
 import numpy as np
 
-from hand_grasp.bag.format import BagError, open_bag
+from hand_grasp.bag import BagError, open_bag
 from hand_grasp.bag.msgtypes import message_class
+from hand_grasp.bag.qos import is_reliable, is_transient_local
 
 
 def parse(argv: list[str]) -> argparse.Namespace:
@@ -51,11 +52,12 @@ def parse(argv: list[str]) -> argparse.Namespace:
 
 def qos_profile(offered: list[dict]):
     from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
-    rel = bool(offered) and all(q.get('reliability') == 'reliable' for q in offered)
-    tl = bool(offered) and all(q.get('durability') == 'transient_local' for q in offered)
+    """The QoS to replay a topic with: reliable unless a publisher offered best effort, transient local
+    when every publisher offered it, keep last 1000."""
     return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
-                      reliability=ReliabilityPolicy.RELIABLE if rel or not offered else ReliabilityPolicy.BEST_EFFORT,
-                      durability=DurabilityPolicy.TRANSIENT_LOCAL if tl else DurabilityPolicy.VOLATILE)
+                      reliability=ReliabilityPolicy.RELIABLE if is_reliable(offered) else ReliabilityPolicy.BEST_EFFORT,
+                      durability=DurabilityPolicy.TRANSIENT_LOCAL if is_transient_local(offered)
+                      else DurabilityPolicy.VOLATILE)
 
 
 def next_tick(tick: float, period: float, now: float) -> float:

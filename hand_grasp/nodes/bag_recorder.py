@@ -25,26 +25,15 @@ import sys
 import time
 from dataclasses import dataclass
 
-from hand_grasp.bag.format import BagError, BagWriter, repair
+from hand_grasp.bag import BagError, BagWriter, repair
 from hand_grasp.bag.msgtypes import message_class
+from hand_grasp.bag.qos import profile_dict
 from hand_grasp.bag.simclock import SimClock
 
 DEFAULT_TOPICS = ['actuator_force', 'joint_states', 'contact_forces', 'grasp_stability', '/diagnostics']
 QUEUE_DEPTH = 5000          # per subscription: 0.5 s of joint_states at 10 kHz while a chunk is written
 DISCOVERY_PERIOD = 0.1      # s between graph scans for new topics
 WAIT_TIMEOUT_NS = 50_000_000
-
-
-def qos_dict(profile) -> dict:
-    """rclpy QoSProfile -> rosbag2 v9 metadata layout."""
-    def dur(d):
-        return {'sec': d.nanoseconds // 1_000_000_000, 'nsec': d.nanoseconds % 1_000_000_000}
-    name = lambda e: e.name.lower()  # noqa: E731
-    return {'history': name(profile.history), 'depth': int(profile.depth), 'reliability': name(profile.reliability),
-            'durability': name(profile.durability), 'deadline': dur(profile.deadline),
-            'lifespan': dur(profile.lifespan), 'liveliness': name(profile.liveliness),
-            'liveliness_lease_duration': dur(profile.liveliness_lease_duration),
-            'avoid_ros_namespace_conventions': bool(profile.avoid_ros_namespace_conventions)}
 
 
 def parse(argv: list[str]) -> argparse.Namespace:
@@ -131,7 +120,7 @@ class Recorder:
             try:
                 hashes = {str(i.topic_type_hash) for i in infos}      # 'INVALID' when not announced
                 type_hash = hashes.pop() if len(hashes) == 1 else ''
-                self.writer.add_topic(topic, types[0], [qos_dict(i.qos_profile) for i in infos],
+                self.writer.add_topic(topic, types[0], [profile_dict(i.qos_profile) for i in infos],
                                       type_hash if type_hash.startswith('RIHS') else '')
                 mtype = message_class(types[0])
             except (BagError, ImportError, AttributeError) as exc:

@@ -18,7 +18,7 @@ from contextlib import ExitStack
 from dataclasses import dataclass
 from pathlib import Path
 
-from hand_grasp.bag.format import open_bag
+from hand_grasp.bag import open_bag
 from hand_grasp.bag.msgtypes import message_class
 
 from .ros import Collector, NodeProcess, isolated_domain_id
