@@ -15,6 +15,7 @@ from sensor_msgs.msg import JointState
 
 from hand_grasp.bag.format import BagError, BagWriter, open_bag, read_metadata_record, repair
 from hand_grasp.testing.ros import Collector, executable, ros_env, stop_process
+from test_bag_format import sequences
 
 HERE = Path(__file__).resolve().parent
 MSG_DIR = HERE.parent / 'msg_defs' / 'msg'
@@ -95,6 +96,8 @@ def test_record_under_load_finalizes_on_signal_with_no_loss(tmp_path, stop):
         assert schema.encoding == 'ros2msg' and b'MSG: hand_grasp_msgs/FingerContact' in schema.data
         assert all(c.message_encoding == 'cdr' for c in s.channels.values())
     assert 'serialized_metadata' in read_metadata_record(out / f'{out.name}_0.mcap')
+    # each record's MCAP sequence is its index in its topic
+    assert sequences(out) == {'/joint_states': list(range(nj)), '/contact_forces': list(range(nc))}
     # stamps as rosbag2 writes them: log time = reception, publish time = the publisher's source time
     with open(out / f'{out.name}_0.mcap', 'rb') as fh:
         stamps = [(m.log_time, m.publish_time) for _, _, m in make_reader(fh).iter_messages()]
