@@ -1,10 +1,11 @@
 """Subprocess of test_bags.py: publish joint_states and contact_forces at a rate, print what was sent.
 
-    python ros_load_publisher.py RATE_HZ SECONDS [MIN_SUBSCRIBERS]
+    python ros_load_publisher.py RATE_HZ SECONDS [MIN_SUBSCRIBERS] [--ros-args ...]
 
-Waits for MIN_SUBSCRIBERS (default 1) on both topics, publishes, then prints
+Waits for MIN_SUBSCRIBERS (default 1) on both topics, publishes, waits until every matched
+subscription has acknowledged every message (reliable: they are in its queue), then prints
 'sent <joint_states> <contact_forces> <monotonic start> <monotonic end>'; keeps running (idle) until
-killed if the environment variable HOLD is set.
+killed if the environment variable HOLD is set. The topic names are relative (--ros-args -r __ns:=/x).
 """
 from __future__ import annotations
 
@@ -13,6 +14,8 @@ import sys
 import time
 
 import rclpy
+import rclpy.utilities
+from rclpy.duration import Duration
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
 
@@ -20,8 +23,9 @@ from hand_grasp_msgs.msg import ContactForces, FingerContact
 
 
 def main() -> None:
-    rate, seconds = float(sys.argv[1]), float(sys.argv[2])
-    need = int(sys.argv[3]) if len(sys.argv) > 3 else 1
+    argv = rclpy.utilities.remove_ros_args(sys.argv)
+    rate, seconds = float(argv[1]), float(argv[2])
+    need = int(argv[3]) if len(argv) > 3 else 1
     rclpy.init()
     node = rclpy.create_node('load_publisher')
     qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
@@ -50,7 +54,11 @@ def main() -> None:
         wait = t0 + nj * period - time.monotonic()
         if wait > 0:
             time.sleep(wait)
-    print(f'sent {nj} {nc} {t0} {time.monotonic()}', flush=True)
+    t1 = time.monotonic()
+    if need:
+        for p in (pj, pc):
+            p.wait_for_all_acked(Duration(seconds=60))
+    print(f'sent {nj} {nc} {t0} {t1}', flush=True)
     while os.environ.get('HOLD'):
         time.sleep(0.1)
     time.sleep(1.0)

@@ -25,8 +25,11 @@ def domain(k: int) -> int:
     return int(os.environ['ROS_DOMAIN_ID']) + 30 + k
 
 
-def record(tmp_path: Path, k: int, *, rate=1000.0, seconds=2.0, stop=signal.SIGINT, args=(), hold=False):
-    """Recorder + load publisher; stop the recorder with ``stop``. Returns (bag dir, recorder output, sent)."""
+def record(tmp_path: Path, k: int, *, rate=1000.0, seconds=2.0, stop=signal.SIGINT, args=(), hold=False,
+           before_stop=None):
+    """Recorder + load publisher; once the recorder has acknowledged every message (all are in its queue),
+    ``before_stop(bag dir, messages sent)`` if given, then stop the recorder with ``stop``.
+    Returns (bag dir, recorder output, sent, recorder exit code)."""
     out = tmp_path / f'bag{k}'
     env = ros_env(domain(k))
     rec = subprocess.Popen([executable('bag_recorder'), '-o', str(out), '--topics', 'joint_states', 'contact_forces',
@@ -35,14 +38,48 @@ def record(tmp_path: Path, k: int, *, rate=1000.0, seconds=2.0, stop=signal.SIGI
     pub = subprocess.Popen([sys.executable, str(HERE / 'ros_load_publisher.py'), str(rate), str(seconds)],
                            env=penv, stdout=subprocess.PIPE, text=True)
     line = pub.stdout.readline().split()
-    sent = (int(line[1]), int(line[2]), float(line[3]), float(line[4]))
-    time.sleep(0.5)
-    rec.send_signal(stop)
     try:
-        text = rec.communicate(timeout=30)[0]
+        sent = (int(line[1]), int(line[2]), float(line[3]), float(line[4]))
+        if before_stop is not None:
+            before_stop(out, sent[0] + sent[1])
     finally:
-        stop_process(pub)
+        rec.send_signal(stop)
+        try:
+            text = rec.communicate(timeout=30)[0]
+        finally:
+            stop_process(pub)
     return out, text, sent, rec.returncode
+
+
+class Lines:
+    """The output of a running process, read line by line in a thread (so a test can wait for a line)."""
+
+    def __init__(self, proc: subprocess.Popen) -> None:
+        import threading
+        self.proc, self.lines, self._cv = proc, [], threading.Condition()
+        self._thread = threading.Thread(target=self._read, daemon=True)
+        self._thread.start()
+
+    def _read(self) -> None:
+        for line in self.proc.stdout:
+            with self._cv:
+                self.lines.append(line)
+                self._cv.notify_all()
+        with self._cv:
+            self.lines.append(None)          # end of output
+            self._cv.notify_all()
+
+    def wait_for(self, text: str, timeout: float = 60.0) -> bool:
+        """Until a line containing ``text`` was printed (False: the output ended or ``timeout`` s passed)."""
+        with self._cv:
+            return self._cv.wait_for(lambda: any(text in ln for ln in self.lines if ln) or None in self.lines,
+                                     timeout) and any(text in ln for ln in self.lines if ln)
+
+    def text(self, timeout: float = 30.0) -> str:
+        """Everything printed, once the process has exited."""
+        self.proc.wait(timeout)
+        self._thread.join(timeout)
+        return ''.join(ln for ln in self.lines if ln)
 
 
 def decode_all(bag_dir: Path) -> int:
@@ -404,8 +441,7 @@ def test_two_publishers_on_a_topic_give_no_false_loss(tmp_path):
     pubs = [subprocess.Popen([sys.executable, str(HERE / 'ros_load_publisher.py'), '500', '2'], env=env,
                              stdout=subprocess.PIPE, text=True) for _ in range(2)]
     try:
-        sent = [p.stdout.readline().split() for p in pubs]
-        time.sleep(0.5)
+        sent = [p.stdout.readline().split() for p in pubs]      # each after every message was acknowledged
     finally:
         rec.send_signal(signal.SIGINT)
         text = rec.communicate(timeout=30)[0]
@@ -417,6 +453,41 @@ def test_two_publishers_on_a_topic_give_no_false_loss(tmp_path):
         in text, text
     assert f'/contact_forces: received {nc}, written {nc}, lost 0' in text, text
     assert len(open_bag(out).messages()) == nj + nc
+
+
+def test_recorder_in_a_namespace_records_its_topics_and_reports_those_that_never_appear(tmp_path):
+    """--ros-args -r __ns:=/left: relative names (the default topics, --topics T) resolve in /left; a
+    topic asked for that never appears is warned about while waiting and listed at the end."""
+    out = tmp_path / 'ns'
+    env = ros_env(domain(16))
+    rec = subprocess.Popen([executable('bag_recorder'), '-o', str(out), '--topics', 'joint_states', 'contact_forces',
+                            'no_such_topic', '/diagnostics', '--ros-args', '-r', '__ns:=/left'],
+                           env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    rec_out = Lines(rec)
+    # the global topics have a publisher too (it waits for nobody): they must not be recorded
+    glob = subprocess.Popen([sys.executable, str(HERE / 'ros_load_publisher.py'), '200', '1', '0'], env=env,
+                            stdout=subprocess.PIPE, text=True)
+    left = subprocess.Popen([sys.executable, str(HERE / 'ros_load_publisher.py'), '200', '1', '1',
+                             '--ros-args', '-r', '__ns:=/left'], env=env, stdout=subprocess.PIPE, text=True)
+    try:
+        sent = left.stdout.readline().split()          # after the recorder's subscriptions acknowledged all
+        assert sent and sent[0] == 'sent', rec_out.lines
+        assert rec_out.wait_for('/left/no_such_topic not recorded yet'), rec_out.lines
+    finally:
+        rec.send_signal(signal.SIGINT)
+        text = rec_out.text()
+        for p in (glob, left):
+            stop_process(p)
+    nj, nc = int(sent[1]), int(sent[2])
+    assert rec.returncode == 0, text
+    assert f'/left/joint_states: received {nj}, written {nj}, lost 0' in text, text
+    assert f'/left/contact_forces: received {nc}, written {nc}, lost 0' in text, text
+    assert '/left/no_such_topic: not recorded (no publisher seen)' in text, text
+    assert '/diagnostics: not recorded (no publisher seen)' in text, text
+    assert 'warning: 2 topic(s) asked for were not recorded: /left/no_such_topic, /diagnostics' in text, text
+    bag = open_bag(out)
+    assert set(bag.topics) == {'/left/joint_states', '/left/contact_forces'}, sorted(bag.topics)
+    assert len(bag.messages(['/left/joint_states'])) == nj
 
 
 def test_all_records_every_discovered_topic(tmp_path):

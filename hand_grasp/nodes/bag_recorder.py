@@ -11,6 +11,12 @@ messages received and written per topic, and any loss: messages received but not
 for a topic with a single publisher, the samples the transport dropped (gaps in the publication
 sequence numbers). Exits 1 on any loss or write error.
 
+Topic names are resolved as every ROS node resolves them: a relative name (the default topics, or
+`--topics joint_states`) in the node's namespace (`--ros-args -r __ns:=/left` records
+/left/joint_states ...), with the node's remappings. A topic asked for that has no publisher yet is
+warned about after MISSING_WARN_AFTER s of waiting, and every topic asked for but not recorded is
+listed at the end with the reason (no publisher seen, several types, a type this installation lacks).
+
 Messages are stamped as rosbag2 on Jazzy stamps them: log time = reception time, publish time =
 the publisher's source timestamp (with --use-sim-time, log time = the simulated time when the
 message was received: the last /clock received before it, by DDS reception time, so that a batch
@@ -34,6 +40,7 @@ DEFAULT_TOPICS = ['actuator_force', 'joint_states', 'contact_forces', 'grasp_sta
 QUEUE_DEPTH = 5000          # per subscription: 0.5 s of joint_states at 10 kHz while a chunk is written
 DISCOVERY_PERIOD = 0.1      # s between graph scans for new topics
 WAIT_TIMEOUT_NS = 50_000_000
+MISSING_WARN_AFTER = 2.0    # s of waiting before a topic asked for without a publisher is warned about
 
 
 def parse(argv: list[str]) -> argparse.Namespace:
@@ -88,6 +95,9 @@ class Recorder:
         self.node, self.writer, self.wanted = node, writer, wanted
         self.topics: dict[str, _Topic] = {}
         self.skipped: set[str] = set()
+        self.why_not: dict[str, str] = {}       # topic asked for -> why it is not (yet) recorded
+        self._started = time.monotonic()
+        self._warned: set[str] = set()
         self.failure: str = ''
         self.stopping = False       # set by the SIGINT/SIGTERM handler; the loop ends within one wait
         self._ws = None
@@ -108,9 +118,11 @@ class Recorder:
             if topic in self.topics or topic in self.skipped or (self.wanted is not None and topic not in self.wanted):
                 continue
             if len(types) != 1:
+                self.why_not[topic] = f'several types: {", ".join(sorted(types))}'
                 continue
             infos = node.get_publishers_info_by_topic(topic)
             if not infos:
+                self.why_not[topic] = 'no publisher seen (subscribers only)'
                 continue
             rel = all(i.qos_profile.reliability == ReliabilityPolicy.RELIABLE for i in infos)
             tl = all(i.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL for i in infos)
@@ -126,7 +138,9 @@ class Recorder:
             except (BagError, ImportError, AttributeError) as exc:
                 node.get_logger().warn(f'not recording {topic}: {exc}')
                 self.skipped.add(topic)
+                self.why_not[topic] = f'cannot record its type {types[0]}: {exc}'
                 continue
+            self.why_not.pop(topic, None)
             sub = node.create_subscription(mtype, topic, lambda _d: None, qos, raw=True)
             self.topics[topic] = _Topic(topic, sub, single=len(infos) == 1)
             self._ws = None
@@ -134,6 +148,22 @@ class Recorder:
         for t in self.topics.values():   # sequence numbers are per publisher: only trust a single one
             if t.single and node.count_publishers(t.name) > 1:
                 t.single = False
+        self._warn_missing()
+
+    def missing(self) -> dict[str, str]:
+        """The topics asked for that are not recorded, each with the reason."""
+        if self.wanted is None:
+            return {}
+        return {t: self.why_not.get(t, 'no publisher seen') for t in self.wanted if t not in self.topics}
+
+    def _warn_missing(self) -> None:
+        """Once per topic, after MISSING_WARN_AFTER s: a topic asked for that is still not recorded."""
+        if time.monotonic() - self._started < MISSING_WARN_AFTER:
+            return
+        for t, why in self.missing().items():
+            if t not in self._warned:
+                self._warned.add(t)
+                self.node.get_logger().warn(f'{t} not recorded yet ({why}); waiting for it')
 
     # -- loop -------------------------------------------------------------------------------------
     def _wait_set(self):
@@ -243,13 +273,6 @@ def main(argv: list[str] | None = None) -> int:
         info = meta['rosbag2_bagfile_information']
         print(f'repaired {a.repair}: {info["message_count"]} messages in {len(info["files"])} file(s)')
         return 0
-    try:
-        writer = BagWriter(a.output, compression=a.compression, max_bytes=a.max_size, max_duration=a.max_duration,
-                           flush_interval=a.flush_interval)
-    except BagError as exc:
-        print(f'bag_recorder: error: {exc}', file=sys.stderr)
-        return 1
-
     import rclpy
     from rclpy.signals import SignalHandlerOptions
 
@@ -258,7 +281,15 @@ def main(argv: list[str] | None = None) -> int:
     rclpy.init(args=argv[ros_at:] and ['bag_recorder', *argv[ros_at:]],
                signal_handler_options=SignalHandlerOptions.NO)
     node = rclpy.create_node('bag_recorder')
-    wanted = None if a.all else [n if n.startswith('/') else '/' + n for n in (a.topics or DEFAULT_TOPICS)]
+    try:
+        wanted = None if a.all else resolve_topics(node, a.topics or DEFAULT_TOPICS)
+        writer = BagWriter(a.output, compression=a.compression, max_bytes=a.max_size, max_duration=a.max_duration,
+                           flush_interval=a.flush_interval)
+    except (BagError, ValueError) as exc:
+        print(f'bag_recorder: error: {exc}', file=sys.stderr)
+        node.destroy_node()
+        rclpy.try_shutdown()
+        return 1
     # --use-sim-time, or the ROS way: --ros-args -p use_sim_time:=true
     sim = a.use_sim_time or bool(node.get_parameter('use_sim_time').value)
     rec = Recorder(node, writer, wanted, use_sim_time=sim)
@@ -283,6 +314,12 @@ def main(argv: list[str] | None = None) -> int:
     for t in sorted(rec.topics.values(), key=lambda t: t.name):
         print(f'{t.name}: received {t.received}, written {t.written}, lost {t.lost} '
               f'(dropped in transport: {t.gaps if t.single else "unknown, several publishers"})')
+    missing = rec.missing()
+    for name, why in missing.items():
+        print(f'{name}: not recorded ({why})')
+    if missing:
+        print(f'bag_recorder: warning: {len(missing)} topic(s) asked for were not recorded: '
+              f'{", ".join(missing)}', file=sys.stderr)
     if meta is not None:
         info = meta['rosbag2_bagfile_information']
         print(f'wrote {a.output}: {info["message_count"]} messages, {len(info["files"])} file(s), '
@@ -295,6 +332,17 @@ def main(argv: list[str] | None = None) -> int:
         print(f'bag_recorder: lost {lost} messages', file=sys.stderr)
         return 1
     return 0
+
+
+def resolve_topics(node, names: list[str]) -> list[str]:
+    """Fully qualified names as the node resolves them (namespace, remappings); ValueError naming a bad one."""
+    out = []
+    for n in names:
+        try:
+            out.append(node.resolve_topic_name(n))
+        except Exception as exc:  # noqa: BLE001 - rclpy raises its own RCLError for an invalid name
+            raise ValueError(f'invalid topic name {n!r}: {exc}') from None
+    return out
 
 
 if __name__ == '__main__':
