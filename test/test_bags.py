@@ -147,9 +147,24 @@ def test_record_under_load_finalizes_on_signal_with_no_loss(tmp_path, stop):
     assert sum(1 for _ in read_ros2_messages(str(out / f'{out.name}_0.mcap'))) == nj + nc
 
 
-def test_sigkill_loses_at_most_the_flush_interval_and_repair_rebuilds(tmp_path):
+def _on_disk(bag_dir: Path, n: int, timeout: float = 60.0) -> None:
+    """Until the bag's files read back ``n`` messages (complete chunks only), at most ``timeout`` s."""
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        try:
+            if len(open_bag(bag_dir, strict=False).messages()) >= n:
+                return
+        except BagError:
+            pass                                 # the file's header is not written yet
+        time.sleep(0.1)
+    raise AssertionError(f'{n} messages not written through to {bag_dir} within {timeout:g} s')
+
+
+def test_sigkill_keeps_what_was_written_through_and_repair_rebuilds(tmp_path):
+    """The recorder writes its chunks through without being stopped (every --flush-interval; the
+    chunk size alone, 1 MiB, would hold all of them in memory); SIGKILL then loses none of them."""
     out, text, (nj, nc, t0, t1), rc = record(tmp_path, 2, rate=500.0, seconds=3.0, stop=signal.SIGKILL,
-                                             args=('--flush-interval', '0.5'), hold=True)
+                                             args=('--flush-interval', '0.5'), hold=True, before_stop=_on_disk)
     assert rc == -signal.SIGKILL
     assert not (out / 'metadata.yaml').exists()
     with pytest.raises(BagError, match='metadata.yaml: missing'):
@@ -159,10 +174,8 @@ def test_sigkill_loses_at_most_the_flush_interval_and_repair_rebuilds(tmp_path):
     r = subprocess.run([executable('bag_recorder'), '--repair', str(out)], capture_output=True, text=True, timeout=60)
     assert r.returncode == 0, r.stderr
     bag = open_bag(out)                           # strict: now complete
-    got = len(bag.messages())
-    # killed 0.5 s after the publisher finished; a chunk is written at least every 0.5 s
-    assert got == nj + nc or got >= 0.9 * (nj + nc)
-    assert decode_all(out) == got
+    assert len(bag.messages()) == nj + nc
+    assert decode_all(out) == nj + nc
     assert list(out.glob('*.damaged'))
 
 
