@@ -249,7 +249,8 @@ def test_damaged_bags_are_clear_errors_never_tracebacks(tmp_path):
     r = subprocess.run([executable('bag_player'), str(bag), '--delay', '0'], capture_output=True, text=True,
                        timeout=60, env=ros_env(domain(4)))
     assert r.returncode == 1 and 'b_0.mcap' in r.stderr and 'Traceback' not in r.stderr
-    r = subprocess.run([executable('bag_player'), str(bag), '--delay', '0', '--keep-going', '--rate', '100'],
+    r = subprocess.run([executable('bag_player'), str(bag), '--delay', '0', '--discovery', '0', '--keep-going',
+                        '--rate', '100'],
                        capture_output=True, text=True, timeout=60, env=ros_env(domain(4)))
     assert r.returncode == 0 and 'warning' in r.stderr and 'played' in r.stdout, r.stderr
     played = int(r.stdout.split('played ')[1].split()[0])
@@ -388,6 +389,42 @@ def test_player_start_offset_skips_the_first_seconds(tmp_path):
     assert p.returncode == 0, err
     assert _positions(c) == list(range(100, 200))
     assert 'played 100 messages' in out
+
+
+def test_player_by_default_loses_nothing_to_listeners_already_running(tmp_path):
+    """No option: the player finds the listeners in the graph (Fast DDS can take up to its 3 s
+    announcement period to show participants already running), waits until they are matched,
+    and before it exits until they have acknowledged every message."""
+    bag = _small_bag(tmp_path)                     # 200 messages 5 ms apart, position i
+    dom = domain(17)
+    with Collector({'/joint_states': JointState}, domain_id=dom, name='listener_a') as la, \
+            Collector({'/joint_states': JointState}, domain_id=dom, name='listener_b') as lb:
+        la.spin(0.1)
+        lb.spin(0.1)
+        r = subprocess.run([executable('bag_player'), str(bag)], env=ros_env(dom), capture_output=True, text=True,
+                           timeout=120)
+        assert r.returncode == 0, r.stderr
+        for c in (la, lb):                        # every message is in their queues: take them
+            assert c.wait(lambda c=c: c.count('/joint_states') >= 200, 10), (c.count('/joint_states'), r.stderr)
+            c.spin(0.1)
+    assert _positions(la) == list(range(200)) and _positions(lb) == list(range(200))
+    assert 'played 200 messages' in r.stdout
+
+
+def test_player_preroll_waits_for_what_the_graph_shows_then_settles():
+    """The pre-roll's rule without ROS: the graph's subscriptions (at least N) matched, the graph
+    watched for --discovery s, nothing new for --delay s."""
+    from hand_grasp.nodes.bag_player import Preroll
+    pre = Preroll(n=0, discovery=3.0, delay=0.5, start=10.0)
+    assert pre.missing({'/a': 0}, {'/a': 0}, 10.0) == []
+    assert not pre.ready([], 12.9)                                  # still discovering
+    assert pre.missing({'/a': 2}, {'/a': 1}, 13.0) == ['/a']        # the graph shows two, one matched
+    assert not pre.ready(['/a'], 14.0)
+    assert pre.missing({'/a': 2}, {'/a': 2}, 14.0) == []            # the second one matched at 14.0 s
+    assert not pre.ready([], 14.4) and pre.ready([], 14.5)          # then 0.5 s without change
+    strict = Preroll(n=1, discovery=0.0, delay=0.2, start=0.0)
+    assert strict.missing({'/a': 0}, {'/a': 0}, 0.0) == ['/a'] and strict.short_of_n({'/a': 0}) == ['/a']
+    assert strict.missing({'/a': 1}, {'/a': 1}, 1.0) == [] and strict.ready([], 1.25) and not strict.ready([], 1.1)
 
 
 def test_player_waiting_for_subscribers_gives_up_with_a_clear_error(tmp_path):

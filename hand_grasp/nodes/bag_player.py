@@ -1,16 +1,25 @@
 """bag_player: replay a rosbag2 MCAP bag with its recorded timing.
 
     bag_player DIR [--rate R] [--loop] [--topics T ...] [--clock HZ] [--start-offset S]
-               [--delay S] [--wait-for-subscribers N [--wait-timeout S]] [--keep-going]
+               [--delay S] [--discovery S] [--wait-for-subscribers N] [--wait-timeout S] [--keep-going]
 
 Publishes the serialized messages as recorded (no deserialization), each topic with the QoS its
 publishers offered, at the recorded times scaled by 1/--rate; publishes /clock (rosgraph_msgs/Clock,
-the bag's time) at --clock Hz when asked, from the start of --delay on (so that sim-time nodes have
-the bag's start time before its first message); exits when done, or loops. With
---wait-for-subscribers N it first waits until every played topic (and /clock, with --clock) is
-matched with N subscriptions, then --delay: what a test needs so that no message is lost to
-discovery. A damaged bag is an error naming the file and the problem; --keep-going plays what can
-be read.
+the bag's time) at --clock Hz when asked, from the start of the pre-roll on (so that sim-time nodes
+have the bag's start time before its first message); exits when done, or loops. Before the last
+publishers go, it waits until their messages are acknowledged (reliable subscriptions).
+
+The pre-roll, so that subscribers that are already running lose nothing to discovery: the player
+watches the ROS graph for at least --discovery s (default 3 s, one announcement period of Fast
+DDS's discovery, within which every participant already running makes itself known to a newcomer;
+0 with --wait-for-subscribers) and waits until every QoS-compatible subscription the graph shows on
+a played topic (and on /clock, with --clock) is matched, and at least N with --wait-for-subscribers
+N; it plays once that has held, with nothing newly matched, for --delay s (the subscribers' side of
+discovery settles) and every reliable /clock subscriber has acknowledged the start time.
+--wait-timeout bounds the pre-roll: N subscriptions missing then is an error (exit 1); a
+subscription the graph shows that never matches is a warning, and the player plays.
+
+A damaged bag is an error naming the file and the problem; --keep-going plays what can be read.
 """
 from __future__ import annotations
 
@@ -18,12 +27,17 @@ import argparse
 import math
 import sys
 import time
+from dataclasses import dataclass
 
 import numpy as np
 
 from hand_grasp.bag import BagError, open_bag
 from hand_grasp.bag.msgtypes import message_class
 from hand_grasp.bag.qos import is_reliable, is_transient_local
+
+
+DISCOVERY = 3.0          # s: Fast DDS's participant announcement period (leaseDuration_announcementperiod)
+ACK_TIMEOUT = 10.0       # s: at most this long for the subscribers to acknowledge the last messages
 
 
 def parse(argv: list[str]) -> argparse.Namespace:
@@ -35,18 +49,24 @@ def parse(argv: list[str]) -> argparse.Namespace:
     ap.add_argument('--topics', nargs='+', default=None, help='only these topics')
     ap.add_argument('--clock', type=float, default=0.0, metavar='HZ', help='publish /clock at HZ (0: no)')
     ap.add_argument('--start-offset', type=float, default=0.0, metavar='S', help='skip the first S s of the bag')
-    ap.add_argument('--delay', type=float, default=0.5, metavar='S', help='wait S s after creating publishers')
+    ap.add_argument('--delay', type=float, default=0.5, metavar='S',
+                    help='play once the subscriptions have been matched, with no new match, for S s')
+    ap.add_argument('--discovery', type=float, default=None, metavar='S',
+                    help='watch the graph for subscribers for at least S s before playing '
+                         f'(default {DISCOVERY:g}; 0 with --wait-for-subscribers)')
     ap.add_argument('--wait-for-subscribers', type=int, default=0, metavar='N',
-                    help='before --delay, wait until every played topic (and /clock with --clock) '
-                         'has N matched subscriptions')
+                    help='also wait until every played topic (and /clock with --clock) has N matched subscriptions')
     ap.add_argument('--wait-timeout', type=float, default=30.0, metavar='S',
-                    help='give up (exit 1) if --wait-for-subscribers is not met within S s')
+                    help='longest pre-roll: give up (exit 1) if --wait-for-subscribers is not met within S s')
     ap.add_argument('--keep-going', action='store_true', help='play what can be read of a damaged bag')
     a = ap.parse_args(argv)
     if not a.rate > 0:
         ap.error('--rate must be > 0')
-    if a.clock < 0 or a.start_offset < 0 or a.delay < 0 or a.wait_for_subscribers < 0 or a.wait_timeout < 0:
-        ap.error('--clock, --start-offset, --delay, --wait-for-subscribers and --wait-timeout must be >= 0')
+    if a.discovery is None:
+        a.discovery = 0.0 if a.wait_for_subscribers else DISCOVERY
+    if min(a.clock, a.start_offset, a.delay, a.discovery, a.wait_for_subscribers, a.wait_timeout) < 0:
+        ap.error('--clock, --start-offset, --delay, --discovery, --wait-for-subscribers and --wait-timeout '
+                 'must be >= 0')
     return a
 
 
@@ -77,9 +97,44 @@ def sleep_time(now: float, due: float, next_clock: float | None, cap: float = 0.
     return min(max(wake - now, 0.0), cap)
 
 
-def unmatched(pubs: dict, n: int) -> list[str]:
-    """The topics whose publisher has fewer than ``n`` matched subscriptions."""
-    return [t for t, p in pubs.items() if p.get_subscription_count() < n] if n else []
+def compatible_subscriptions(node, topic: str, pub) -> int:
+    """How many subscriptions the node's graph shows on ``topic`` that ``pub``'s QoS can match."""
+    from rclpy.qos import QoSCompatibility, qos_check_compatible
+    n = 0
+    for info in node.get_subscriptions_info_by_topic(topic):
+        compatibility, _ = qos_check_compatible(pub.qos_profile, info.qos_profile)
+        n += compatibility != QoSCompatibility.ERROR
+    return n
+
+
+@dataclass
+class Preroll:
+    """When to start playing: every subscription the graph shows (at least ``n``) matched, the graph
+    watched for ``discovery`` s, and nothing newly shown or matched for ``delay`` s (times in s)."""
+
+    n: int
+    discovery: float
+    delay: float
+    start: float
+    last_change: float = 0.0
+    seen: tuple | None = None      # (shown, matched) at the last change
+
+    def __post_init__(self) -> None:
+        self.last_change = self.start
+
+    def missing(self, shown: dict[str, int], matched: dict[str, int], now: float) -> list[str]:
+        """The topics short of their subscriptions; notes the time of any change in the picture."""
+        if (shown, matched) != self.seen:
+            self.seen = (dict(shown), dict(matched))
+            self.last_change = now
+        return [t for t in matched if matched[t] < max(self.n, shown.get(t, 0))]
+
+    def ready(self, missing: list[str], now: float) -> bool:
+        return not missing and now - self.start >= self.discovery and now - self.last_change >= self.delay
+
+    def short_of_n(self, matched: dict[str, int]) -> list[str]:
+        """The topics with fewer than ``n`` matched subscriptions (--wait-for-subscribers)."""
+        return [t for t, m in matched.items() if m < self.n]
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -102,6 +157,7 @@ def main(argv: list[str] | None = None) -> int:
     msgs = [m for m in msgs if m.log_time >= t0]
 
     import rclpy
+    from rclpy.duration import Duration
     from rclpy.executors import ExternalShutdownException
     from rosgraph_msgs.msg import Clock
 
@@ -135,18 +191,27 @@ def main(argv: list[str] | None = None) -> int:
         time.sleep(min(seconds, 1.0 / a.clock if clock_pub is not None else 1.0))
 
     try:
-        # matched on the writer's side first, then --delay: the readers' side of discovery settles
         waited = dict(pubs, **({'/clock': clock_pub} if clock_pub is not None else {}))
-        give_up = time.monotonic() + a.wait_timeout
-        while missing := unmatched(waited, a.wait_for_subscribers):
-            if time.monotonic() >= give_up:
-                print(f'bag_player: error: no {a.wait_for_subscribers} subscription(s) within '
-                      f'{a.wait_timeout:g} s on {", ".join(missing)}', file=sys.stderr)
-                return 1
+        pre = Preroll(a.wait_for_subscribers, a.discovery, a.delay, time.monotonic())
+        while True:
+            now = time.monotonic()
+            shown = {t: compatible_subscriptions(node, t, p) for t, p in waited.items()}
+            matched = {t: p.get_subscription_count() for t, p in waited.items()}
+            missing = pre.missing(shown, matched, now)
+            # a reliable /clock subscriber that acknowledged has matched us on its side too
+            acked = clock_pub is None or clock_pub.wait_for_all_acked(Duration(seconds=0))
+            if pre.ready(missing, now) and acked:
+                break
+            if now - pre.start >= a.wait_timeout:
+                if short := pre.short_of_n(matched):
+                    print(f'bag_player: error: no {a.wait_for_subscribers} subscription(s) within '
+                          f'{a.wait_timeout:g} s on {", ".join(short)}', file=sys.stderr)
+                    return 1
+                if missing:
+                    print(f'bag_player: warning: after {a.wait_timeout:g} s, subscriptions the graph shows are '
+                          f'not matched on {", ".join(missing)}; playing', file=sys.stderr)
+                break
             idle(0.01)
-        end_delay = time.monotonic() + a.delay
-        while (left := end_delay - time.monotonic()) > 0:
-            idle(left)
         while True:
             start = time.monotonic()
             next_clock = start
@@ -170,7 +235,12 @@ def main(argv: list[str] | None = None) -> int:
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
-        time.sleep(0.2)              # let the last messages leave before the publishers go
+        acked_by = time.monotonic() + ACK_TIMEOUT    # the last messages reach the subscribers before we go
+        for p in [*pubs.values(), *([clock_pub] if clock_pub is not None else [])]:
+            try:
+                p.wait_for_all_acked(Duration(nanoseconds=max(0, int((acked_by - time.monotonic()) * 1e9))))
+            except Exception:  # noqa: BLE001 - the context is already shut down (Ctrl-C): nothing to wait for
+                break
         node.destroy_node()
         rclpy.try_shutdown()
     e = np.array(errors) * 1e3
