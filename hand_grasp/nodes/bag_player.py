@@ -15,7 +15,7 @@ DDS's discovery, within which every participant already running makes itself kno
 0 with --wait-for-subscribers) and waits until every QoS-compatible subscription the graph shows on
 a played topic (and on /clock, with --clock) is matched, and at least N with --wait-for-subscribers
 N; it plays once that has held, with nothing newly matched, for --delay s (the subscribers' side of
-discovery settles) and every reliable /clock subscriber has acknowledged the start time.
+discovery settles) and every reliable /clock subscriber has received the start time.
 --wait-timeout bounds the pre-roll: N subscriptions missing then is an error (exit 1); a
 subscription the graph shows that never matches is a warning, and the player plays.
 
@@ -193,15 +193,18 @@ def main(argv: list[str] | None = None) -> int:
     try:
         waited = dict(pubs, **({'/clock': clock_pub} if clock_pub is not None else {}))
         pre = Preroll(a.wait_for_subscribers, a.discovery, a.delay, time.monotonic())
+        acked_before = False
         while True:
             now = time.monotonic()
             shown = {t: compatible_subscriptions(node, t, p) for t, p in waited.items()}
             matched = {t: p.get_subscription_count() for t, p in waited.items()}
             missing = pre.missing(shown, matched, now)
-            # a reliable /clock subscriber that acknowledged has matched us on its side too
+            # a reliable /clock subscriber that acknowledged has matched us on its side too; acknowledged
+            # twice in a row, it has received the start time published in between
             acked = clock_pub is None or clock_pub.wait_for_all_acked(Duration(seconds=0))
-            if pre.ready(missing, now) and acked:
+            if pre.ready(missing, now) and acked and acked_before:
                 break
+            acked_before = acked
             if now - pre.start >= a.wait_timeout:
                 if short := pre.short_of_n(matched):
                     print(f'bag_player: error: no {a.wait_for_subscribers} subscription(s) within '
