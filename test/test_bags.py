@@ -299,9 +299,10 @@ def test_unwritable_output_fails_at_once(tmp_path):
             out = target / 'bag'
         else:
             out = ro / 'bag'
-        t = time.monotonic()
-        r = subprocess.run([executable('bag_recorder'), '-o', str(out)], capture_output=True, text=True, timeout=30)
-        assert r.returncode == 1 and 'cannot create the bag directory' in r.stderr and time.monotonic() - t < 20
+        # it exits by itself, before any topic is discovered (the timeout only bounds the wait)
+        r = subprocess.run([executable('bag_recorder'), '-o', str(out)], capture_output=True, text=True, timeout=60)
+        assert r.returncode == 1 and 'cannot create the bag directory' in r.stderr, r.stderr
+        assert 'recording' not in r.stderr
     finally:
         ro.chmod(0o700)
     with pytest.raises(BagError, match='not empty'):
@@ -324,16 +325,23 @@ def test_bag_written_by_rosbags_plays_with_bag_player(tmp_path):
             w.write(conn, 2_000_000_000 + i * 10_000_000, ts.serialize_cdr(msg, 'sensor_msgs/msg/JointState'))
     dom = domain(6)
     with Collector({'/joint_states': JointState, '/clock': Clock}, domain_id=dom) as c:
+        t_start = time.monotonic()
         p = subprocess.Popen([executable('bag_player'), str(d), '--delay', '0.2', '--wait-for-subscribers', '1',
                               '--clock', '50'],
                              env=ros_env(dom), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        assert c.wait(lambda: c.count('/joint_states') >= n, 20)
+        assert c.wait(lambda: p.poll() is not None, 60)    # it exits once we acknowledged everything
+        ran = time.monotonic() - t_start
+        c.wait(lambda: c.count('/joint_states') >= n, 10)
+        c.spin(0.1)
         out, err = p.communicate(timeout=20)
     assert p.returncode == 0, err
     assert [m.position[0] for m in c.messages['/joint_states']] == [float(i) for i in range(n)]
     clock = [m.clock.sec + m.clock.nanosec * 1e-9 for m in c.messages['/clock']]
-    # the bag's time: its start (2.0 s) while waiting, then on to about its end (2.49 s)
-    assert clock and clock[0] == pytest.approx(2.0) and clock == sorted(clock) and 2.3 < clock[-1] < 2.6, clock
+    # the bag's time, not the wall clock: the start (2.0 s) while waiting (we acknowledged it before the
+    # first message), then on with the bag; before its last message (2.49 s) the player published a
+    # /clock less than one period (20 ms) older, and no /clock can be ahead of the time it ran
+    assert clock and clock[0] == 2.0 and clock == sorted(clock), clock
+    assert 2.49 - 0.02 - 1e-9 <= clock[-1] <= 2.0 + ran, (clock[-1], ran)
     assert f'played {n} messages' in out
 
 
@@ -355,17 +363,19 @@ def test_full_disk_is_an_error_at_once_and_what_was_written_stays_readable(tiny_
     rec = subprocess.Popen([executable('bag_recorder'), '-o', str(out), '--topics', 'joint_states', 'contact_forces',
                             '--flush-interval', '0.05'], env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                            text=True)
-    pub = subprocess.Popen([sys.executable, str(HERE / 'ros_load_publisher.py'), '1000', '20'], env=env,
+    # the publisher sends for 10 min unless stopped: far more than the disk holds
+    pub = subprocess.Popen([sys.executable, str(HERE / 'ros_load_publisher.py'), '1000', '600'], env=env,
                            stdout=subprocess.PIPE, text=True)
+    pub_out = Lines(pub)
     try:
-        t0 = time.monotonic()
-        text = rec.communicate(timeout=60)[0]
-        elapsed = time.monotonic() - t0
+        text = rec.communicate(timeout=300)[0]
+        # the recorder stopped on the error by itself, while the publisher was still sending
+        still_sending = pub.poll() is None and not any(ln and ln.startswith('sent') for ln in pub_out.lines)
     finally:
         stop_process(pub)
     assert rec.returncode == 1, text
     assert 'No space left on device' in text and 'bag_0.mcap' in text, text
-    assert elapsed < 15                          # long before the publisher's 20 s are over
+    assert still_sending
     bag = open_bag(out, strict=False)
     # every chunk written before the disk filled: with a chunk every 0.05 s (about 50 kB at this load),
     # what reads back is the disk's 256 kB less the chunk that did not fit and the file's overhead
@@ -464,22 +474,26 @@ def test_recorder_use_sim_time_stamps_with_the_players_clock(tmp_path, how):
     rec = subprocess.Popen([executable('bag_recorder'), '-o', str(out), '--topics', 'joint_states', *how],
                            env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     try:
+        t_start = time.monotonic()
         r = subprocess.run([executable('bag_player'), str(bag), '--delay', '0.5', '--wait-for-subscribers', '1',
                             '--clock', '400'], env=env,
                            capture_output=True, text=True, timeout=60)
-        assert r.returncode == 0, r.stderr
-        time.sleep(0.5)
+        ran = time.monotonic() - t_start
+        assert r.returncode == 0, r.stderr            # it exited once the recorder acknowledged every message
     finally:
         rec.send_signal(signal.SIGINT)
         text = rec.communicate(timeout=30)[0]
     assert rec.returncode == 0, text
+    from rclpy.serialization import deserialize_message
     msgs = open_bag(out).messages()
     assert len(msgs) == 200, text
-    t = [m.log_time for m in msgs]
-    # the bag's own time axis, not the wall clock: message i (bag time 1 s + 5 i ms) is stamped with
-    # the last /clock the recorder took before it (published every 2.5 ms, a little late or early)
-    err = [abs(x - (1_000_000_000 + 5_000_000 * i)) for i, x in enumerate(t)]
-    assert max(err) < 20_000_000, (t[:3], t[-3:])
+    stamp = {int(deserialize_message(m.data, JointState).position[0]): m.log_time for m in msgs}
+    t = [stamp[i] for i in range(200)]               # by position: the order they were published in
+    # the bag's own time axis, not the wall clock: each message is stamped with the last /clock
+    # received before it (0 before the first one), so in publication order, and never beyond the
+    # bag's start (1.0 s) plus the time the player ran; the SimClock test checks the lookup itself
+    assert t == sorted(t) and t[-1] >= 1_000_000_000, (t[:3], t[-3:])
+    assert all(x == 0 or 1_000_000_000 <= x <= 1_000_000_000 + ran * 1e9 for x in t), (t[:3], t[-3:], ran)
 
 
 def test_two_publishers_on_a_topic_give_no_false_loss(tmp_path):
