@@ -108,17 +108,37 @@ def test_reset_opens_the_hand(sim):
 
 
 def test_simulated_time_follows_the_clock():
-    # 70 Hz simulation, 50 Hz timer: 1.4 steps per tick, a fraction that must be carried, not dropped
+    """70 Hz simulation, 50 Hz timer: 1.4 steps per tick, a fraction that must be carried, not dropped.
+
+    On simulated time (use_sim_time, /clock from the test, 20 ms a step, each step taken only once
+    the node has published the joint state of its tick) the node's clock is the test's, whatever the
+    load: over 3 s of clock, sim_time + skipped_time follows it within two ticks and two steps.
+    """
+    from rosgraph_msgs.msg import Clock
     domain = int(os.environ['ROS_DOMAIN_ID']) + 2    # not the integration test's (+ 1)
-    with NodeProcess('hand_sim', domain_id=domain, params={'sim_rate': 70.0, 'publish_rate': 50.0}) as proc, \
-            Collector({'/diagnostics': DiagnosticArray}, domain_id=domain) as c:
+    with NodeProcess('hand_sim', domain_id=domain, params={'sim_rate': 70.0, 'publish_rate': 50.0,
+                                                          'use_sim_time': True}) as proc, \
+            Collector({'/diagnostics': DiagnosticArray, 'joint_states': JointState}, domain_id=domain) as c:
+        clock = c.publisher(Clock, '/clock')
+        assert c.wait_for_subscribers(clock), proc.output()
+        assert c.wait_for_publishers('joint_states'), proc.output()
 
         def readings():
             return [(a.header.stamp.sec + a.header.stamp.nanosec * 1e-9,
                      {kv.key: float(kv.value) for kv in s.values if kv.key in ('sim_time', 'skipped_time')})
                     for a in c.messages['/diagnostics'] for s in a.status if s.name == 'hand_grasp: hand_sim command']
-        assert c.wait(lambda: len(readings()) >= 5, 30), proc.output()
-    (t1, v1), (t2, v2) = readings()[1], readings()[-1]
-    assert t2 - t1 >= 2.5
+
+        def stamp_ns(m) -> int:
+            return m.header.stamp.sec * 1_000_000_000 + m.header.stamp.nanosec
+        for k in range(1, 201):                      # 20 ms ... 4 s of clock
+            t = k * 20_000_000
+            msg = Clock()
+            msg.clock.sec, msg.clock.nanosec = divmod(t, 1_000_000_000)
+            assert c.wait(lambda: (clock.publish(msg) or True) and bool(c.messages['joint_states']) and
+                          stamp_ns(c.messages['joint_states'][-1]) >= t, 30), (k, proc.output())
+        assert c.wait(lambda: len(readings()) >= 4, 10), proc.output()
+        log = proc.output()
+    (t1, v1), (t2, v2) = readings()[0], readings()[-1]
+    assert t2 - t1 >= 2.5, readings()
     simulated = v2['sim_time'] - v1['sim_time'] + v2['skipped_time'] - v1['skipped_time']
-    assert simulated / (t2 - t1) == pytest.approx(1.0, abs=0.05), (readings(), proc.output())
+    assert abs(simulated - (t2 - t1)) <= 2 * (1 / 50 + 1 / 70) + 0.002, (readings(), log)
