@@ -32,11 +32,11 @@ def levels(diag_msgs: list[DiagnosticArray]) -> list[tuple[str, bytes]]:
     return out
 
 
-def run(golden: Path, offset: int):
+def run(golden: Path, offset: int, env: dict | None = None):
     sc = yaml.safe_load((golden.parent / f'{golden.name}.yaml').read_text())
-    res = replay(golden, nodes=[('stability_monitor', {'params_file': str(ROOT / sc['params_file'])})],
+    res = replay(golden, nodes=[('stability_monitor', {'params_file': str(ROOT / sc['params_file']), 'env': env})],
                  inputs=sc['inputs'], outputs=OUT, step_topic='/joint_states', reply_topic='/grasp_stability',
-                 domain_id=int(os.environ['ROS_DOMAIN_ID']) + offset)
+                 domain_id=int(os.environ['ROS_DOMAIN_ID']) + offset, startup_timeout=600.0)
     assert res.timeouts == 0
     gs = [deserialize_message(d, GraspStability) for d in res.messages['/grasp_stability']]
     dg = [deserialize_message(d, DiagnosticArray) for d in res.messages['/diagnostics']]
@@ -111,3 +111,15 @@ def test_replay_reproduces_recorded_outputs_exactly_and_twice(golden):
     k = Monitor(p, MonitorConfig()).contact_locations(q, pts, closed)
     np.testing.assert_allclose([f.f for f in want_gs[-1].fingers], evaluate_at(p, q, k, f10).f, rtol=1e-12)
     assert [list(f.contact_considered) for f in want_gs[-1].fingers] == closed.tolist()
+
+
+def test_replay_on_a_cold_kernel_cache_gives_the_recorded_levels(tmp_path):
+    """A fresh machine: the monitor's numba cache is empty. It compiles its kernels before it
+    subscribes (about 20 s here), so its first joint state is answered at once and it is not judged
+    STALE meanwhile (before: the first evaluation compiled for > 1 s, then an extra STALE level)."""
+    golden = GOLDEN[0]
+    want_gs, want_dg = recorded(golden)
+    gs, dg = run(golden, 22, env={'NUMBA_CACHE_DIR': str(tmp_path / 'numba')})
+    assert (tmp_path / 'numba').is_dir()                # it did compile, into the empty cache
+    assert levels(dg) == levels(want_dg)
+    assert gs == want_gs

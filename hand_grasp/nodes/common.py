@@ -92,14 +92,32 @@ def help_text(prog: str, summary: str, specs: Sequence[Param], topics: str) -> s
     return '\n'.join(lines)
 
 
+def warm_up_model() -> None:
+    """Compile the model's kernels (or load them from numba's cache) before a node exists.
+
+    numba compiles a kernel at its first call: about 20 s here with a cold cache, 0.5 s from the
+    cache. A node that did it on its first message would have subscribed long before it could
+    answer, and stability_monitor, whose timers cannot run meanwhile, then judged the silence
+    STALE. Done here, the node's topics appear only once it is ready. Shapes and dtypes are those
+    of the nodes' calls (three fingers, float64), so no later call compiles again.
+    """
+    import numpy as np
+
+    from hand_grasp.model import FingerParams, evaluate, home
+    p = FingerParams()
+    evaluate(p, np.tile(home(p).q, (3, 1)), np.full(3, p.f10))
+
+
 def run(prog: str, summary: str, specs: Sequence[Param], topics: str, make_node: Callable[[], Any],
         argv: list[str] | None = None) -> int:
-    """Entry point: --help without ROS, else init, build the node, spin until SIGINT/SIGTERM."""
+    """Entry point: --help without ROS, else warm the model up, init, build the node, spin until
+    SIGINT/SIGTERM."""
     argv = sys.argv if argv is None else argv
     ros_at = argv.index('--ros-args') if '--ros-args' in argv else len(argv)
     if any(a in ('-h', '--help') for a in argv[1:ros_at]):
         print(help_text(prog, summary, specs, topics))
         return 0
+    warm_up_model()
     import rclpy
     from rclpy.executors import ExternalShutdownException
 

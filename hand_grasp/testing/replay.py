@@ -33,8 +33,12 @@ class ReplayResult:
 
 def replay(bag_dir: str | Path, *, nodes: list[tuple[str, dict]], inputs: list[str], outputs: dict,
            step_topic: str | None = None, reply_topic: str | None = None, domain_id: int | None = None,
-           settle: float = 0.02, reply_timeout: float = 5.0, startup_timeout: float = 30.0) -> ReplayResult:
-    """Start ``nodes`` (executable, NodeProcess keyword arguments), replay, stop them, return outputs."""
+           settle: float = 0.02, reply_timeout: float = 5.0, startup_timeout: float = 120.0) -> ReplayResult:
+    """Start ``nodes`` (executable, NodeProcess keyword arguments), replay, stop them, return outputs.
+
+    Times in s. ``startup_timeout`` bounds the wait for the nodes' subscriptions and publications (a
+    node compiles its kernels before it subscribes: about 20 s on a cold numba cache).
+    """
     bag = open_bag(bag_dir)
     msgs = bag.messages(inputs)
     domain = domain_id if domain_id is not None else isolated_domain_id(int(time.time()) % 97 + 3)

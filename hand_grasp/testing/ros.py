@@ -92,13 +92,14 @@ class NodeProcess:
     """
 
     def __init__(self, name: str, *, domain_id: int, params: dict | None = None, params_file: str | None = None,
-                 args: list[str] | None = None) -> None:
+                 args: list[str] | None = None, env: dict[str, str] | None = None) -> None:
+        """``env``: variables set for this process on top of ros_env(domain_id)."""
         self.cmd = [executable(name), *(args or []), '--ros-args']
         if params_file:
             self.cmd += ['--params-file', params_file]
         for k, v in (params or {}).items():
             self.cmd += ['-p', f'{k}:={_ros_value(v)}']
-        self.env = ros_env(domain_id)
+        self.env = dict(ros_env(domain_id), **(env or {}))
         self.proc = None
         self.log = None
 
