@@ -12,6 +12,7 @@ from rclpy.serialization import deserialize_message
 
 from hand_grasp.bag.format import open_bag
 from hand_grasp.testing.replay import replay
+from hand_grasp.testing.ros import suite_domain
 from hand_grasp_msgs.msg import GraspStability
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -32,11 +33,12 @@ def levels(diag_msgs: list[DiagnosticArray]) -> list[tuple[str, bytes]]:
     return out
 
 
-def run(golden: Path, offset: int, env: dict | None = None):
+def run(golden: Path, k: int, env: dict | None = None):
+    """Replay on the session's k-th domain."""
     sc = yaml.safe_load((golden.parent / f'{golden.name}.yaml').read_text())
     res = replay(golden, nodes=[('stability_monitor', {'params_file': str(ROOT / sc['params_file']), 'env': env})],
                  inputs=sc['inputs'], outputs=OUT, step_topic='/joint_states', reply_topic='/grasp_stability',
-                 domain_id=int(os.environ['ROS_DOMAIN_ID']) + offset, startup_timeout=600.0)
+                 domain_id=suite_domain(k), startup_timeout=600.0)
     assert res.timeouts == 0
     gs = [deserialize_message(d, GraspStability) for d in res.messages['/grasp_stability']]
     dg = [deserialize_message(d, DiagnosticArray) for d in res.messages['/diagnostics']]
@@ -81,8 +83,8 @@ def test_golden_actuator_velocity_is_the_rate_of_its_length(golden):
 def test_replay_reproduces_recorded_outputs_exactly_and_twice(golden):
     want_gs, want_dg = recorded(golden)
     assert len(want_gs) > 50
-    first = run(golden, 20)
-    second = run(golden, 21)
+    first = run(golden, 1)
+    second = run(golden, 2)
     for got_gs, got_dg in (first, second):
         assert len(got_gs) == len(want_gs)
         for a, b in zip(got_gs, want_gs):
@@ -119,7 +121,7 @@ def test_replay_on_a_cold_kernel_cache_gives_the_recorded_levels(tmp_path):
     STALE meanwhile (before: the first evaluation compiled for > 1 s, then an extra STALE level)."""
     golden = GOLDEN[0]
     want_gs, want_dg = recorded(golden)
-    gs, dg = run(golden, 22, env={'NUMBA_CACHE_DIR': str(tmp_path / 'numba')})
+    gs, dg = run(golden, 3, env={'NUMBA_CACHE_DIR': str(tmp_path / 'numba')})
     assert (tmp_path / 'numba').is_dir()                # it did compile, into the empty cache
     assert levels(dg) == levels(want_dg)
     assert gs == want_gs

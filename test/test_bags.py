@@ -14,7 +14,7 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
 from hand_grasp.bag.format import BagError, BagWriter, open_bag, read_metadata_record, repair
-from hand_grasp.testing.ros import Collector, executable, ros_env, stop_process
+from hand_grasp.testing.ros import Collector, executable, ros_env, stop_process, suite_domain
 from test_bag_format import sequences
 
 HERE = Path(__file__).resolve().parent
@@ -22,7 +22,8 @@ MSG_DIR = HERE.parent / 'msg_defs' / 'msg'
 
 
 def domain(k: int) -> int:
-    return int(os.environ['ROS_DOMAIN_ID']) + 30 + k
+    """The session's domain for the test numbered k (consecutive tests: different domains)."""
+    return suite_domain(k)
 
 
 def record(tmp_path: Path, k: int, *, rate=1000.0, seconds=2.0, stop=signal.SIGINT, args=(), hold=False,

@@ -16,7 +16,7 @@ from std_srvs.srv import Trigger
 
 from hand_grasp.model import FingerParams
 from hand_grasp.sim.quasistatic import HandSim
-from hand_grasp.testing.ros import Collector, NodeProcess
+from hand_grasp.testing.ros import Collector, NodeProcess, suite_domain
 from hand_grasp_msgs.msg import ContactForces
 
 TOPICS = {'joint_states': JointState, 'contact_forces': ContactForces, '/diagnostics': DiagnosticArray}
@@ -31,7 +31,7 @@ def command(c, pub, values, pred, timeout=15.0):
 
 @pytest.fixture(scope='module')
 def sim():
-    domain = int(os.environ['ROS_DOMAIN_ID'])
+    domain = suite_domain(0)
     with NodeProcess('hand_sim', domain_id=domain, params={'workpiece.type': 'cylinder', 'publish_rate': 50.0}) as proc, \
             Collector(TOPICS, domain_id=domain) as c:
         pub = c.publisher(Float64MultiArray, 'actuator_force')
@@ -115,7 +115,7 @@ def test_simulated_time_follows_the_clock():
     load: over 3 s of clock, sim_time + skipped_time follows it within two ticks and two steps.
     """
     from rosgraph_msgs.msg import Clock
-    domain = int(os.environ['ROS_DOMAIN_ID']) + 2    # not the integration test's (+ 1)
+    domain = suite_domain(2)    # not the module's hand_sim (0), nor the integration test's (1)
     with NodeProcess('hand_sim', domain_id=domain, params={'sim_rate': 70.0, 'publish_rate': 50.0,
                                                           'use_sim_time': True}) as proc, \
             Collector({'/diagnostics': DiagnosticArray, 'joint_states': JointState}, domain_id=domain) as c:

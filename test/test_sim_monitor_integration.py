@@ -16,7 +16,7 @@ from std_msgs.msg import Float64MultiArray
 from hand_grasp.model import evaluate, evaluate_at, load_params
 from hand_grasp.monitor.core import Monitor, MonitorConfig
 from hand_grasp.nodes.stability_monitor import SPECS as MONITOR_SPECS
-from hand_grasp.testing.ros import Collector, NodeProcess
+from hand_grasp.testing.ros import Collector, NodeProcess, suite_domain
 from hand_grasp_msgs.msg import ContactForces, FingerStability, GraspStability
 
 from monitor_cases import STABLE_PARAMS
@@ -35,7 +35,7 @@ def command(c, pub, values, pred, timeout=15.0):
 
 def test_with_stability_monitor_the_monitor_follows_the_model():
     """hand_sim and stability_monitor with the stable design: every reply is the model's criterion."""
-    domain = int(os.environ['ROS_DOMAIN_ID']) + 1
+    domain = suite_domain(1)
     p = load_params(STABLE_PARAMS)
     with NodeProcess('hand_sim', domain_id=domain, params_file=str(STABLE_PARAMS),
                      params={'workpiece.type': 'cylinder', 'publish_rate': 50.0}) as sim_proc, \

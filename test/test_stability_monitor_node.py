@@ -7,7 +7,7 @@ import pytest
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from sensor_msgs.msg import JointState
 
-from hand_grasp.testing.ros import Collector, NodeProcess
+from hand_grasp.testing.ros import Collector, NodeProcess, suite_domain
 from hand_grasp_msgs.msg import FingerStability, GraspStability
 
 from monitor_cases import STABLE_PARAMS, cases, joint_state_arrays
@@ -35,7 +35,7 @@ def statuses(c: Collector, since: int) -> list[dict[str, DiagnosticStatus]]:
 
 @pytest.fixture(scope='module')
 def monitor():
-    domain = int(os.environ['ROS_DOMAIN_ID'])
+    domain = suite_domain(0)
     with NodeProcess('stability_monitor', domain_id=domain, params_file=str(STABLE_PARAMS),
                      params={'stale_timeout': 1.0, 'diagnostics_period': 0.2, 'hardware_id': 'test_hand'}) as proc, \
             Collector({'grasp_stability': GraspStability, '/diagnostics': DiagnosticArray}, domain_id=domain) as c:

@@ -1,12 +1,107 @@
-"""Helpers for tests that start real ROS 2 processes: an isolated ROS_DOMAIN_ID, a clean environment."""
+"""Helpers for tests that start real ROS 2 processes: isolated ROS_DOMAIN_IDs, a clean environment,
+node processes, an in-process collector node.
+
+Domain ids stay in 0..101 (DOMAIN_ID_MAX: with Fast DDS's port formula, higher ids reach the
+ephemeral port range on Linux). An id is reserved for this process by binding TCP port
+32768 + id, the convention of ROS's domain_coordinator (ament_cmake_ros's isolated tests), so
+test runs side by side on one machine never share a domain.
+"""
 from __future__ import annotations
 
 import os
+import socket
+
+DOMAIN_ID_MAX = 101
+RESERVATION_PORT_BASE = 32768          # domain_coordinator's: port 32768 + id held = id in use
+SUITE_DOMAINS_VAR = 'HAND_GRASP_TEST_DOMAINS'
+_reserved: dict[int, socket.socket] = {}
+
+
+def _try_reserve(domain: int) -> bool:
+    if domain in _reserved:
+        return True
+    s = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
+    try:
+        s.bind(('', RESERVATION_PORT_BASE + domain))
+    except OSError:
+        s.close()
+        return False
+    _reserved[domain] = s
+    return True
+
+
+def reserve_domain_ids(n: int, first: int | None = None) -> list[int]:
+    """``n`` ROS_DOMAIN_IDs in 1..DOMAIN_ID_MAX that no other process has reserved, held until this
+    process exits (or release_domain_ids). The search starts at ``first`` (default: from the process
+    id). RuntimeError when fewer than ``n`` are free."""
+    start = (os.getpid() % DOMAIN_ID_MAX) if first is None else first - 1
+    out = []
+    for k in range(DOMAIN_ID_MAX):
+        d = 1 + (start + k) % DOMAIN_ID_MAX
+        if d not in out and _try_reserve(d):
+            out.append(d)
+            if len(out) == n:
+                return out
+    release_domain_ids(out)
+    raise RuntimeError(f'only {len(out)} of the {n} ROS domain ids needed are free in 1..{DOMAIN_ID_MAX} '
+                       f'(ports {RESERVATION_PORT_BASE + 1}..{RESERVATION_PORT_BASE + DOMAIN_ID_MAX} in use)')
+
+
+def release_domain_ids(ids) -> None:
+    """Give reserved ids back."""
+    for d in ids:
+        s = _reserved.pop(d, None)
+        if s is not None:
+            s.close()
 
 
 def isolated_domain_id(offset: int = 0) -> int:
-    """A ROS_DOMAIN_ID in [1, 101] derived from the process id, so parallel test runs do not meet."""
-    return 1 + (os.getpid() + offset) % 101
+    """A ROS_DOMAIN_ID in [1, 101] reserved for this process (see reserve_domain_ids), so that parallel
+    runs do not meet; ``offset`` starts the search elsewhere, for a second id."""
+    return reserve_domain_ids(1, first=1 + (os.getpid() + offset) % DOMAIN_ID_MAX)[0]
+
+
+def suite_domain_ids(env: dict | None = None, n: int = 4) -> tuple[list[int], bool]:
+    """The ``n`` domain ids a test session uses, and whether they were given (not reserved by it).
+
+    In this order: HAND_GRASP_TEST_DOMAINS=a,b,... (an outer session's, e.g. around `colcon test`);
+    ROS_DOMAIN_ID=D: D, D+1, ..., D+n-1, which must fit in 0..DOMAIN_ID_MAX (ValueError otherwise;
+    reserved too where still free, so that other sessions keep off them); else n ids reserved
+    for this process.
+    """
+    env = os.environ if env is None else env
+    listed = env.get(SUITE_DOMAINS_VAR, '').strip()
+    if listed:
+        try:
+            ids = [int(x) for x in listed.split(',')]
+        except ValueError:
+            raise ValueError(f'{SUITE_DOMAINS_VAR}={listed!r} is not a list of integers') from None
+        if len(ids) < n or len(set(ids)) != len(ids) or not all(0 <= d <= DOMAIN_ID_MAX for d in ids):
+            raise ValueError(f'{SUITE_DOMAINS_VAR}={listed!r}: {n} different ids in 0..{DOMAIN_ID_MAX} needed')
+        return ids, True
+    given = env.get('ROS_DOMAIN_ID', '').strip()
+    if given:
+        try:
+            d = int(given)
+        except ValueError:
+            raise ValueError(f'ROS_DOMAIN_ID={given!r} is not an integer') from None
+        if not 0 <= d <= DOMAIN_ID_MAX - (n - 1):
+            raise ValueError(f'ROS_DOMAIN_ID={d}: the test suite uses ids {d}..{d + n - 1}, which must lie in '
+                             f'0..{DOMAIN_ID_MAX}: set ROS_DOMAIN_ID to at most {DOMAIN_ID_MAX - (n - 1)}')
+        ids = [d + k for k in range(n)]
+        for x in ids:
+            _try_reserve(x)
+        return ids, True
+    return reserve_domain_ids(n), False
+
+
+def suite_domain(k: int = 0) -> int:
+    """The k-th domain of this test session (k taken modulo their number): tests that run at the same
+    time (a module's node and another test) or one right after another use different k."""
+    ids = [int(x) for x in os.environ.get(SUITE_DOMAINS_VAR, '').split(',') if x.strip()]
+    if not ids:
+        ids = [int(os.environ.get('ROS_DOMAIN_ID') or 0)]
+    return ids[k % len(ids)]
 
 
 def ros_env(domain_id: int) -> dict[str, str]:
@@ -37,7 +132,9 @@ def stop_process(proc, timeout: float = 10.0):
 
 
 def remove_zombie_shm(min_age: float = 5.0, directory: str = '/dev/shm') -> int:
-    """Remove the Fast DDS shared-memory files whose owner is gone (killed); returns how many locks.
+    """Remove the Fast DDS shared-memory files whose owner is gone (killed), whoever it was, as
+    ``fastdds shm clean`` does; returns how many locks. A test session removes only what its own
+    processes left (testing.shm.ShmTracker).
 
     Each segment ``fastrtps_<16 hex>`` and each port ``fastrtps_port<N>`` (with its
     ``sem.fastrtps_port<N>_mutex``) has a lock file ``<name>_el`` that its live owner holds (flock);

@@ -1,0 +1,186 @@
+"""The suite's own machinery: ROS domain ids (a set ROS_DOMAIN_ID respected, ids in range, reserved
+across processes) and the removal of only the shared memory this session's processes left."""
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from hand_grasp.testing.ros import (DOMAIN_ID_MAX, SUITE_DOMAINS_VAR, release_domain_ids, reserve_domain_ids,
+                                    suite_domain, suite_domain_ids)
+from hand_grasp.testing.shm import ShmTracker, is_descendant, lock_holders
+
+HERE = Path(__file__).resolve().parent
+
+
+def test_a_set_ros_domain_id_is_the_first_of_the_suites_ids():
+    assert suite_domain_ids({'ROS_DOMAIN_ID': '7'}) == ([7, 8, 9, 10], True)
+    assert suite_domain_ids({'ROS_DOMAIN_ID': '98'})[0] == [98, 99, 100, 101]
+    with pytest.raises(ValueError, match='at most 98'):
+        suite_domain_ids({'ROS_DOMAIN_ID': '99'})
+    with pytest.raises(ValueError, match='not an integer'):
+        suite_domain_ids({'ROS_DOMAIN_ID': 'seven'})
+    # an outer session's ids, named outright, win
+    assert suite_domain_ids({SUITE_DOMAINS_VAR: '3,50,7,9', 'ROS_DOMAIN_ID': '3'}) == ([3, 50, 7, 9], True)
+    with pytest.raises(ValueError):
+        suite_domain_ids({SUITE_DOMAINS_VAR: '3,3,7,9'})
+    release_domain_ids([7, 8, 9, 10, 98, 99, 100, 101])
+
+
+def test_this_session_runs_on_its_ids_and_every_one_is_in_range():
+    ids = [int(x) for x in os.environ[SUITE_DOMAINS_VAR].split(',')]
+    assert len(set(ids)) == 4 and all(0 <= d <= DOMAIN_ID_MAX for d in ids)
+    assert int(os.environ['ROS_DOMAIN_ID']) == ids[0] == suite_domain(0)
+    assert {suite_domain(k) for k in range(100)} == set(ids)
+
+
+@pytest.mark.skipif(not os.environ.get('HAND_GRASP_DOMAIN_PROBE'), reason='run by the next test, in its own session')
+def test_domain_probe():
+    Path(os.environ['HAND_GRASP_DOMAIN_PROBE']).write_text(
+        f"{os.environ['ROS_DOMAIN_ID']} {' '.join(str(suite_domain(k)) for k in range(4))}")
+
+
+def test_a_session_started_with_ros_domain_id_uses_it(tmp_path):
+    """A whole pytest session (this conftest) started with ROS_DOMAIN_ID=61 runs on 61..64."""
+    probe = tmp_path / 'probe'
+    env = {k: v for k, v in os.environ.items() if k != SUITE_DOMAINS_VAR}
+    env.update(ROS_DOMAIN_ID='61', HAND_GRASP_DOMAIN_PROBE=str(probe))
+    r = subprocess.run([sys.executable, '-m', 'pytest', '-q', '-p', 'no:cacheprovider',
+                        f'{Path(__file__).name}::test_domain_probe'], cwd=HERE, env=env, capture_output=True,
+                       text=True, timeout=600)
+    assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
+    assert probe.read_text() == '61 61 62 63 64'
+
+
+def test_reserved_ids_are_not_given_to_another_process():
+    code = ('import sys, time; from hand_grasp.testing.ros import reserve_domain_ids; '
+            'print(*reserve_domain_ids(3, first=40), flush=True); time.sleep(60)')
+    p = subprocess.Popen([sys.executable, '-c', code], stdout=subprocess.PIPE, text=True)
+    try:
+        theirs = [int(x) for x in p.stdout.readline().split()]
+        assert len(theirs) == 3 and all(1 <= d <= DOMAIN_ID_MAX for d in theirs)
+        ours = reserve_domain_ids(3, first=min(theirs))
+        assert not set(ours) & set(theirs) and all(1 <= d <= DOMAIN_ID_MAX for d in ours)
+        release_domain_ids(ours)
+    finally:
+        p.kill()
+        p.wait()
+
+
+# --- shared memory -------------------------------------------------------------------------------
+HOLD = ('import fcntl, sys, time\n'
+        'fds = [open(f, "ab") for f in sys.argv[1:]]\n'
+        'for fd in fds: fcntl.flock(fd, fcntl.LOCK_EX)\n'
+        'print("held", flush=True)\n'
+        'time.sleep(600)\n')
+# a process that is not ours: the child forks, the grandchild (re-parented when the child exits)
+# holds the locks and prints its pid
+HOLD_ORPHAN = ('import fcntl, os, sys, time\n'
+               'if os.fork():\n'
+               '    os._exit(0)\n'
+               'fds = [open(f, "ab") for f in sys.argv[1:]]\n'
+               'for fd in fds: fcntl.flock(fd, fcntl.LOCK_EX)\n'
+               'print(os.getpid(), flush=True)\n'
+               'time.sleep(600)\n')
+
+
+@pytest.fixture
+def shm_dir():
+    """A directory in /dev/shm (tmpfs, where Fast DDS puts its files), removed afterwards."""
+    import shutil
+    import tempfile
+    d = Path(tempfile.mkdtemp(prefix='hand_grasp_test_', dir='/dev/shm' if os.path.isdir('/dev/shm') else None))
+    yield d
+    shutil.rmtree(d, ignore_errors=True)
+
+
+def _make(root: Path, name: str) -> list[Path]:
+    """A Fast DDS segment or port with its lock file (and mutex), as Fast DDS names them."""
+    files = [root / name, root / f'{name}_el'] + ([root / f'sem.{name}_mutex'] if 'port' in name else [])
+    for f in files:
+        f.write_bytes(b'')
+    return files
+
+
+def _wait_free(lock: Path, timeout: float = 30.0) -> None:
+    import fcntl
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        with open(lock, 'ab') as fd:
+            try:
+                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+                return
+            except OSError:
+                time.sleep(0.05)
+    raise AssertionError(f'{lock} still held')
+
+
+def test_only_the_shared_memory_our_killed_processes_left_is_removed(shm_dir):
+    root = shm_dir
+    before = _make(root, 'fastrtps_00000000000000b0')          # there before the session: left alone
+    tracker = ShmTracker(root=root)
+    killed = _make(root, 'fastrtps_00000000000000a1') + _make(root, 'fastrtps_port7411')
+    alive = _make(root, 'fastrtps_00000000000000a2')            # ours, still running at the end
+    foreign = _make(root, 'fastrtps_00000000000000c3')          # another session's, killed too
+    never = _make(root, 'fastrtps_00000000000000d4')            # free, never seen held
+    ours = subprocess.Popen([sys.executable, '-c', HOLD, str(root / 'fastrtps_00000000000000a1_el'),
+                             str(root / 'fastrtps_port7411_el')], stdout=subprocess.PIPE, text=True)
+    ours_alive = subprocess.Popen([sys.executable, '-c', HOLD, str(root / 'fastrtps_00000000000000a2_el')],
+                                  stdout=subprocess.PIPE, text=True)
+    orphan = subprocess.Popen([sys.executable, '-c', HOLD_ORPHAN, str(root / 'fastrtps_00000000000000c3_el')],
+                              stdout=subprocess.PIPE, text=True)
+    try:
+        assert ours.stdout.readline().strip() == 'held' and ours_alive.stdout.readline().strip() == 'held'
+        orphan_pid = int(orphan.stdout.readline())
+        assert not is_descendant(orphan_pid, os.getpid()) and is_descendant(ours.pid, os.getpid())
+        tracker.scan()
+        assert set(tracker.owned) == {'fastrtps_00000000000000a1_el', 'fastrtps_port7411_el',
+                                      'fastrtps_00000000000000a2_el'}
+        ours.send_signal(signal.SIGKILL)
+        ours.wait()
+        os.kill(orphan_pid, signal.SIGKILL)
+        _wait_free(root / 'fastrtps_00000000000000c3_el')
+        assert tracker.remove_left_behind() == 2                  # the segment and the port of the killed one
+        left = {p.name for p in root.iterdir()}
+        assert not {p.name for p in killed} & left
+        assert {p.name for p in before + alive + foreign + never} <= left
+    finally:
+        for p in (ours, ours_alive, orphan):
+            p.kill()
+            p.wait()
+        try:
+            os.kill(orphan_pid, signal.SIGKILL)
+        except (OSError, NameError):
+            pass
+
+
+def test_a_name_created_again_by_someone_else_is_left_alone(shm_dir):
+    root = shm_dir
+    _make(root, 'fastrtps_00000000000000e5')
+    tracker = ShmTracker(root=root)
+    p = subprocess.Popen([sys.executable, '-c', HOLD, str(root / 'fastrtps_00000000000000e5_el')],
+                         stdout=subprocess.PIPE, text=True)
+    try:
+        assert p.stdout.readline().strip() == 'held'
+        tracker.scan()
+        assert 'fastrtps_00000000000000e5_el' in tracker.owned
+    finally:
+        p.kill()
+        p.wait()
+    for name in ('fastrtps_00000000000000e5', 'fastrtps_00000000000000e5_el'):     # a new file, same name
+        (root / name).unlink()
+    _make(root, 'fastrtps_00000000000000e5')
+    assert tracker.remove_left_behind() == 0 and (root / 'fastrtps_00000000000000e5').exists()
+
+
+def test_proc_locks_lines_are_read():
+    text = ('1: FLOCK  ADVISORY  WRITE 26644 00:1c:10180 0 EOF\n'
+            '2: POSIX  ADVISORY  WRITE 300 08:01:5 0 EOF\n'
+            '3: FLOCK  ADVISORY  WRITE 27000 00:1c:10181 0 EOF\n'
+            '3: -> FLOCK  ADVISORY  WRITE 27001 00:1c:10181 0 EOF\n')
+    assert lock_holders(text) == {(0, 0x1c, 10180): 26644, (0, 0x1c, 10181): 27000}
