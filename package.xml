@@ -8,12 +8,16 @@
   <maintainer email="hand-grasp@example.com">hand_grasp developers</maintainer>
   <license>Apache-2.0</license>
 
+  <!-- Every module hand_grasp/ imports is declared here (test/test_package_xml.py checks it). -->
   <exec_depend>rclpy</exec_depend>
+  <exec_depend>rcl_interfaces</exec_depend>
+  <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>std_srvs</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>
+  <!-- not imported yet: hand_sim's MarkerArray publication (issue 13) -->
   <exec_depend>visualization_msgs</exec_depend>
   <exec_depend>hand_grasp_msgs</exec_depend>
   <exec_depend>ament_index_python</exec_depend>
@@ -21,8 +25,14 @@
   <exec_depend>python3-numba</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
+  <!-- rosdep pip rules (no apt package; see requirements-pip.txt): rosbags, and mcap-ros2-support,
+       which brings the mcap package (mcap has no rosdep key of its own) -->
+  <exec_depend>python3-rosbags-pip</exec_depend>
+  <exec_depend>mcap-ros2-support</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
+  <test_depend>builtin_interfaces</test_depend>
+  <test_depend>python3-catkin-pkg</test_depend>
 
   <export>
     <build_type>ament_python</build_type>
