@@ -41,7 +41,7 @@ def largest_reception_gap(bag: Path, topic: str = '/joint_states') -> tuple[floa
 
 
 def main() -> None:
-    from hand_grasp.testing.ros import executable, isolated_domain_id, ros_env, stop_process
+    from hand_grasp.rosproc import executable, isolated_domain_id, ros_env, stop_process
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument('--rates', type=float, nargs='+', default=[1000, 5000, 10000, 20000])
     ap.add_argument('--seconds', type=float, default=10.0)

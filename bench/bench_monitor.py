@@ -9,29 +9,53 @@ sent, and whether the latency grows during the run, i.e. a backlog). Targets (is
 from __future__ import annotations
 
 import argparse
-import os
-import sys
 import time
-from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / 'test'))
+from hand_grasp.model import default_params_path, evaluate, home, load_params
+from hand_grasp.model.limits import out_of_range
 
-from monitor_cases import STABLE_PARAMS, cases, joint_state_arrays  # noqa: E402
+STABLE_PARAMS = default_params_path().parent / 'hand_stable.yaml'
+
+
+def stable_configuration(p) -> np.ndarray:
+    """q (4,) rad of the largest min f_i on a grid around home, inside the joint limits."""
+    h = home(p)
+    axes = [np.linspace(h.theta1, h.theta1 + 0.6, 7), np.linspace(h.theta2 - 0.6, h.theta2 + 0.6, 13),
+            np.linspace(h.theta6, h.theta6 + 1.4, 15), np.linspace(h.theta7, h.theta7 + 1.4, 15)]
+    q = np.stack(np.meshgrid(*axes, indexing='ij'), -1).reshape(-1, 4)
+    q = q[~out_of_range(p, q).any(-1)]
+    c = evaluate(p, q)
+    margin = np.where(c.valid, np.nan_to_num(np.min(c.f, -1), nan=-np.inf), -np.inf)
+    return q[np.argmax(margin)]
+
+
+def joint_state_arrays(qs, f10: float = 1.0):
+    """names, positions (rad; m), velocities, efforts (N m; N) of three fingers at qs (3, 4)."""
+    names, pos, eff = [], [], []
+    for i, q in enumerate(qs, start=1):
+        for j, v in zip(('theta1', 'theta2', 'theta6', 'theta7'), q):
+            names.append(f'finger_{i}_{j}')
+            pos.append(float(v))
+            eff.append(0.0)
+        names.append(f'finger_{i}_actuator')
+        pos.append(0.1)
+        eff.append(float(f10))
+    return names, pos, [0.0] * len(names), eff
 
 
 def main() -> None:
     from sensor_msgs.msg import JointState
 
-    from hand_grasp.testing.ros import Collector, NodeProcess, isolated_domain_id
+    from hand_grasp.rosproc import Collector, NodeProcess, isolated_domain_id
     from hand_grasp_msgs.msg import GraspStability
 
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument('--rates', type=float, nargs='+', default=[100, 500, 1000, 2000])
     ap.add_argument('--seconds', type=float, default=3.0)
     a = ap.parse_args()
-    _, q_ok, _, _ = cases()
+    q_ok = stable_configuration(load_params(STABLE_PARAMS))
     names, pos, vel, eff = joint_state_arrays([q_ok] * 3)
     domain = isolated_domain_id(7)
     with NodeProcess('stability_monitor', domain_id=domain, params_file=str(STABLE_PARAMS)) as proc, \

@@ -31,7 +31,7 @@ def steps_per_second(n: int = 3000) -> float:
 def main() -> None:
     from std_msgs.msg import Float64MultiArray
 
-    from hand_grasp.testing.ros import Collector, NodeProcess, isolated_domain_id
+    from hand_grasp.rosproc import Collector, NodeProcess, isolated_domain_id
     from hand_grasp_msgs.msg import ContactForces
 
     print(f'simulation: {steps_per_second():,.0f} steps/s (three fingers, cylinder)')

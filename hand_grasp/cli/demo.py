@@ -57,7 +57,7 @@ def ros_session(params_file: Path, bag: Path, f10: float = 2.0, seconds: float =
 
     from hand_grasp.bag import open_bag
     from hand_grasp_msgs.msg import FingerStability, GraspStability
-    from hand_grasp.testing.ros import Collector, NodeProcess, executable, isolated_domain_id, ros_env
+    from hand_grasp.rosproc import Collector, NodeProcess, executable, isolated_domain_id, ros_env
 
     shutil.rmtree(bag, ignore_errors=True)
     domain = isolated_domain_id(77)
