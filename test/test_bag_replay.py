@@ -38,7 +38,8 @@ def run(golden: Path, k: int, env: dict | None = None):
     sc = yaml.safe_load((golden.parent / f'{golden.name}.yaml').read_text())
     res = replay(golden, nodes=[('stability_monitor', {'params_file': str(ROOT / sc['params_file']), 'env': env})],
                  inputs=sc['inputs'], outputs=OUT, step_topic='/joint_states', reply_topic='/grasp_stability',
-                 domain_id=suite_domain(k), startup_timeout=600.0)
+                 domain_id=suite_domain(k), startup_timeout=600.0,
+                 reply_timeout=60.0)         # bounds the wait only: every joint state is answered
     assert res.timeouts == 0
     gs = [deserialize_message(d, GraspStability) for d in res.messages['/grasp_stability']]
     dg = [deserialize_message(d, DiagnosticArray) for d in res.messages['/diagnostics']]

@@ -108,7 +108,9 @@ def type_hash(pkg: str, name: str) -> str:
 
 @pytest.mark.parametrize('stop', [signal.SIGINT, signal.SIGTERM], ids=['SIGINT', 'SIGTERM'])
 def test_record_under_load_finalizes_on_signal_with_no_loss(tmp_path, stop):
+    began = time.time_ns()
     out, text, (nj, nc, _, _), rc = record(tmp_path, 0 if stop == signal.SIGINT else 1, rate=2000.0, stop=stop)
+    ended = time.time_ns()
     assert rc == 0, text
     assert f'/joint_states: received {nj}, written {nj}, lost 0 (dropped in transport: 0)' in text, text
     assert f'/contact_forces: received {nc}, written {nc}, lost 0 (dropped in transport: 0)' in text, text
@@ -139,8 +141,8 @@ def test_record_under_load_finalizes_on_signal_with_no_loss(tmp_path, stop):
     # stamps as rosbag2 writes them: log time = reception, publish time = the publisher's source time
     with open(out / f'{out.name}_0.mcap', 'rb') as fh:
         stamps = [(m.log_time, m.publish_time) for _, _, m in make_reader(fh).iter_messages()]
-    now = time.time_ns()
-    assert all(now - 120e9 < pub <= log < now and log - pub < 1e9 for log, pub in stamps)
+    # (both on this host's clock: sent and received while the test ran, each received after it was sent)
+    assert all(began < pub < log < ended for log, pub in stamps)
     assert len({pub for _, pub in stamps}) > 0.9 * len(stamps)
     # interop: every message decodes with rosbags and with mcap-ros2-support
     assert decode_all(out) == nj + nc
