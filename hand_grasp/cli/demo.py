@@ -74,10 +74,10 @@ def ros_session(params_file: Path, bag: Path, f10: float = 2.0, seconds: float =
                     raise RuntimeError('hand_sim, stability_monitor or bag_recorder did not come up')
                 c.spin(1.0)                      # the recorder subscribes to what it discovered
                 # command for `seconds`, and on a loaded machine until as many verdicts came as at
-                # full speed (hand_sim publishes at 100 Hz), at most 30 s
+                # full speed (hand_sim publishes at 100 Hz), at most 120 s
                 start, wanted = time.monotonic(), c.count('/grasp_stability') + int(seconds * 100)
                 while time.monotonic() - start < seconds or \
-                        (c.count('/grasp_stability') < wanted and time.monotonic() - start < 30.0):
+                        (c.count('/grasp_stability') < wanted and time.monotonic() - start < 120.0):
                     pub.publish(Float64MultiArray(data=[f10]))
                     c.spin(0.1)
                 c.spin(0.5)
