@@ -97,13 +97,14 @@ def sleep_time(now: float, due: float, next_clock: float | None, cap: float = 0.
     return min(max(wake - now, 0.0), cap)
 
 
-def compatible_subscriptions(node, topic: str, pub) -> int:
-    """How many subscriptions the node's graph shows on ``topic`` that ``pub``'s QoS can match."""
+def compatible_subscriptions(node, topic: str, pub, msgtype: str) -> int:
+    """How many subscriptions the node's graph shows on ``topic`` that ``pub`` can match: of type
+    ``msgtype`` ('pkg/msg/Name') and with a QoS compatible with the publisher's."""
     from rclpy.qos import QoSCompatibility, qos_check_compatible
     n = 0
     for info in node.get_subscriptions_info_by_topic(topic):
         compatibility, _ = qos_check_compatible(pub.qos_profile, info.qos_profile)
-        n += compatibility != QoSCompatibility.ERROR
+        n += info.topic_type == msgtype and compatibility != QoSCompatibility.ERROR
     return n
 
 
@@ -192,11 +193,12 @@ def main(argv: list[str] | None = None) -> int:
 
     try:
         waited = dict(pubs, **({'/clock': clock_pub} if clock_pub is not None else {}))
+        types = {t: bag.topics[t][0] for t in pubs} | {'/clock': 'rosgraph_msgs/msg/Clock'}
         pre = Preroll(a.wait_for_subscribers, a.discovery, a.delay, time.monotonic())
         acked_before = False
         while True:
             now = time.monotonic()
-            shown = {t: compatible_subscriptions(node, t, p) for t, p in waited.items()}
+            shown = {t: compatible_subscriptions(node, t, p, types[t]) for t, p in waited.items()}
             matched = {t: p.get_subscription_count() for t, p in waited.items()}
             missing = pre.missing(shown, matched, now)
             # a reliable /clock subscriber that acknowledged has matched us on its side too; acknowledged
