@@ -14,18 +14,23 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
 from hand_grasp.bag.format import BagError, BagWriter, open_bag, read_metadata_record, repair
-from hand_grasp.testing.ros import Collector, executable, ros_env, stop_process
+from hand_grasp.testing.ros import Collector, executable, ros_env, stop_process, suite_domain
+from test_bag_format import sequences
 
 HERE = Path(__file__).resolve().parent
 MSG_DIR = HERE.parent / 'msg_defs' / 'msg'
 
 
 def domain(k: int) -> int:
-    return int(os.environ['ROS_DOMAIN_ID']) + 30 + k
+    """The session's domain for the test numbered k (consecutive tests: different domains)."""
+    return suite_domain(k)
 
 
-def record(tmp_path: Path, k: int, *, rate=1000.0, seconds=2.0, stop=signal.SIGINT, args=(), hold=False):
-    """Recorder + load publisher; stop the recorder with ``stop``. Returns (bag dir, recorder output, sent)."""
+def record(tmp_path: Path, k: int, *, rate=1000.0, seconds=2.0, stop=signal.SIGINT, args=(), hold=False,
+           before_stop=None):
+    """Recorder + load publisher; once the recorder has acknowledged every message (all are in its queue),
+    ``before_stop(bag dir, messages sent)`` if given, then stop the recorder with ``stop``.
+    Returns (bag dir, recorder output, sent, recorder exit code)."""
     out = tmp_path / f'bag{k}'
     env = ros_env(domain(k))
     rec = subprocess.Popen([executable('bag_recorder'), '-o', str(out), '--topics', 'joint_states', 'contact_forces',
@@ -34,14 +39,48 @@ def record(tmp_path: Path, k: int, *, rate=1000.0, seconds=2.0, stop=signal.SIGI
     pub = subprocess.Popen([sys.executable, str(HERE / 'ros_load_publisher.py'), str(rate), str(seconds)],
                            env=penv, stdout=subprocess.PIPE, text=True)
     line = pub.stdout.readline().split()
-    sent = (int(line[1]), int(line[2]), float(line[3]), float(line[4]))
-    time.sleep(0.5)
-    rec.send_signal(stop)
     try:
-        text = rec.communicate(timeout=30)[0]
+        sent = (int(line[1]), int(line[2]), float(line[3]), float(line[4]))
+        if before_stop is not None:
+            before_stop(out, sent[0] + sent[1])
     finally:
-        stop_process(pub)
+        rec.send_signal(stop)
+        try:
+            text = rec.communicate(timeout=30)[0]
+        finally:
+            stop_process(pub)
     return out, text, sent, rec.returncode
+
+
+class Lines:
+    """The output of a running process, read line by line in a thread (so a test can wait for a line)."""
+
+    def __init__(self, proc: subprocess.Popen) -> None:
+        import threading
+        self.proc, self.lines, self._cv = proc, [], threading.Condition()
+        self._thread = threading.Thread(target=self._read, daemon=True)
+        self._thread.start()
+
+    def _read(self) -> None:
+        for line in self.proc.stdout:
+            with self._cv:
+                self.lines.append(line)
+                self._cv.notify_all()
+        with self._cv:
+            self.lines.append(None)          # end of output
+            self._cv.notify_all()
+
+    def wait_for(self, text: str, timeout: float = 60.0) -> bool:
+        """Until a line containing ``text`` was printed (False: the output ended or ``timeout`` s passed)."""
+        with self._cv:
+            return self._cv.wait_for(lambda: any(text in ln for ln in self.lines if ln) or None in self.lines,
+                                     timeout) and any(text in ln for ln in self.lines if ln)
+
+    def text(self, timeout: float = 30.0) -> str:
+        """Everything printed, once the process has exited."""
+        self.proc.wait(timeout)
+        self._thread.join(timeout)
+        return ''.join(ln for ln in self.lines if ln)
 
 
 def decode_all(bag_dir: Path) -> int:
@@ -69,7 +108,9 @@ def type_hash(pkg: str, name: str) -> str:
 
 @pytest.mark.parametrize('stop', [signal.SIGINT, signal.SIGTERM], ids=['SIGINT', 'SIGTERM'])
 def test_record_under_load_finalizes_on_signal_with_no_loss(tmp_path, stop):
+    began = time.time_ns()
     out, text, (nj, nc, _, _), rc = record(tmp_path, 0 if stop == signal.SIGINT else 1, rate=2000.0, stop=stop)
+    ended = time.time_ns()
     assert rc == 0, text
     assert f'/joint_states: received {nj}, written {nj}, lost 0 (dropped in transport: 0)' in text, text
     assert f'/contact_forces: received {nc}, written {nc}, lost 0 (dropped in transport: 0)' in text, text
@@ -95,11 +136,13 @@ def test_record_under_load_finalizes_on_signal_with_no_loss(tmp_path, stop):
         assert schema.encoding == 'ros2msg' and b'MSG: hand_grasp_msgs/FingerContact' in schema.data
         assert all(c.message_encoding == 'cdr' for c in s.channels.values())
     assert 'serialized_metadata' in read_metadata_record(out / f'{out.name}_0.mcap')
+    # each record's MCAP sequence is its index in its topic
+    assert sequences(out) == {'/joint_states': list(range(nj)), '/contact_forces': list(range(nc))}
     # stamps as rosbag2 writes them: log time = reception, publish time = the publisher's source time
     with open(out / f'{out.name}_0.mcap', 'rb') as fh:
         stamps = [(m.log_time, m.publish_time) for _, _, m in make_reader(fh).iter_messages()]
-    now = time.time_ns()
-    assert all(now - 120e9 < pub <= log < now and log - pub < 1e9 for log, pub in stamps)
+    # (both on this host's clock: sent and received while the test ran, each received after it was sent)
+    assert all(began < pub < log < ended for log, pub in stamps)
     assert len({pub for _, pub in stamps}) > 0.9 * len(stamps)
     # interop: every message decodes with rosbags and with mcap-ros2-support
     assert decode_all(out) == nj + nc
@@ -107,9 +150,24 @@ def test_record_under_load_finalizes_on_signal_with_no_loss(tmp_path, stop):
     assert sum(1 for _ in read_ros2_messages(str(out / f'{out.name}_0.mcap'))) == nj + nc
 
 
-def test_sigkill_loses_at_most_the_flush_interval_and_repair_rebuilds(tmp_path):
+def _on_disk(bag_dir: Path, n: int, timeout: float = 60.0) -> None:
+    """Until the bag's files read back ``n`` messages (complete chunks only), at most ``timeout`` s."""
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        try:
+            if len(open_bag(bag_dir, strict=False).messages()) >= n:
+                return
+        except BagError:
+            pass                                 # the file's header is not written yet
+        time.sleep(0.1)
+    raise AssertionError(f'{n} messages not written through to {bag_dir} within {timeout:g} s')
+
+
+def test_sigkill_keeps_what_was_written_through_and_repair_rebuilds(tmp_path):
+    """The recorder writes its chunks through without being stopped (every --flush-interval; the
+    chunk size alone, 1 MiB, would hold all of them in memory); SIGKILL then loses none of them."""
     out, text, (nj, nc, t0, t1), rc = record(tmp_path, 2, rate=500.0, seconds=3.0, stop=signal.SIGKILL,
-                                             args=('--flush-interval', '0.5'), hold=True)
+                                             args=('--flush-interval', '0.5'), hold=True, before_stop=_on_disk)
     assert rc == -signal.SIGKILL
     assert not (out / 'metadata.yaml').exists()
     with pytest.raises(BagError, match='metadata.yaml: missing'):
@@ -119,10 +177,8 @@ def test_sigkill_loses_at_most_the_flush_interval_and_repair_rebuilds(tmp_path):
     r = subprocess.run([executable('bag_recorder'), '--repair', str(out)], capture_output=True, text=True, timeout=60)
     assert r.returncode == 0, r.stderr
     bag = open_bag(out)                           # strict: now complete
-    got = len(bag.messages())
-    # killed 0.5 s after the publisher finished; a chunk is written at least every 0.5 s
-    assert got == nj + nc or got >= 0.9 * (nj + nc)
-    assert decode_all(out) == got
+    assert len(bag.messages()) == nj + nc
+    assert decode_all(out) == nj + nc
     assert list(out.glob('*.damaged'))
 
 
@@ -196,7 +252,8 @@ def test_damaged_bags_are_clear_errors_never_tracebacks(tmp_path):
     r = subprocess.run([executable('bag_player'), str(bag), '--delay', '0'], capture_output=True, text=True,
                        timeout=60, env=ros_env(domain(4)))
     assert r.returncode == 1 and 'b_0.mcap' in r.stderr and 'Traceback' not in r.stderr
-    r = subprocess.run([executable('bag_player'), str(bag), '--delay', '0', '--keep-going', '--rate', '100'],
+    r = subprocess.run([executable('bag_player'), str(bag), '--delay', '0', '--discovery', '0', '--keep-going',
+                        '--rate', '100'],
                        capture_output=True, text=True, timeout=60, env=ros_env(domain(4)))
     assert r.returncode == 0 and 'warning' in r.stderr and 'played' in r.stdout, r.stderr
     played = int(r.stdout.split('played ')[1].split()[0])
@@ -245,9 +302,10 @@ def test_unwritable_output_fails_at_once(tmp_path):
             out = target / 'bag'
         else:
             out = ro / 'bag'
-        t = time.monotonic()
-        r = subprocess.run([executable('bag_recorder'), '-o', str(out)], capture_output=True, text=True, timeout=30)
-        assert r.returncode == 1 and 'cannot create the bag directory' in r.stderr and time.monotonic() - t < 20
+        # it exits by itself, before any topic is discovered (the timeout only bounds the wait)
+        r = subprocess.run([executable('bag_recorder'), '-o', str(out)], capture_output=True, text=True, timeout=60)
+        assert r.returncode == 1 and 'cannot create the bag directory' in r.stderr, r.stderr
+        assert 'recording' not in r.stderr
     finally:
         ro.chmod(0o700)
     with pytest.raises(BagError, match='not empty'):
@@ -270,16 +328,23 @@ def test_bag_written_by_rosbags_plays_with_bag_player(tmp_path):
             w.write(conn, 2_000_000_000 + i * 10_000_000, ts.serialize_cdr(msg, 'sensor_msgs/msg/JointState'))
     dom = domain(6)
     with Collector({'/joint_states': JointState, '/clock': Clock}, domain_id=dom) as c:
+        t_start = time.monotonic()
         p = subprocess.Popen([executable('bag_player'), str(d), '--delay', '0.2', '--wait-for-subscribers', '1',
                               '--clock', '50'],
                              env=ros_env(dom), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        assert c.wait(lambda: c.count('/joint_states') >= n, 20)
+        assert c.wait(lambda: p.poll() is not None, 60)    # it exits once we acknowledged everything
+        ran = time.monotonic() - t_start
+        c.wait(lambda: c.count('/joint_states') >= n, 10)
+        c.spin(0.1)
         out, err = p.communicate(timeout=20)
     assert p.returncode == 0, err
     assert [m.position[0] for m in c.messages['/joint_states']] == [float(i) for i in range(n)]
     clock = [m.clock.sec + m.clock.nanosec * 1e-9 for m in c.messages['/clock']]
-    # the bag's time: its start (2.0 s) while waiting, then on to about its end (2.49 s)
-    assert clock and clock[0] == pytest.approx(2.0) and clock == sorted(clock) and 2.3 < clock[-1] < 2.6, clock
+    # the bag's time, not the wall clock: the start (2.0 s) while waiting (we acknowledged it before the
+    # first message), then on with the bag; before its last message (2.49 s) the player published a
+    # /clock less than one period (20 ms) older, and no /clock can be ahead of the time it ran
+    assert clock and clock[0] == 2.0 and clock == sorted(clock), clock
+    assert 2.49 - 0.02 - 1e-9 <= clock[-1] <= 2.0 + ran, (clock[-1], ran)
     assert f'played {n} messages' in out
 
 
@@ -301,17 +366,19 @@ def test_full_disk_is_an_error_at_once_and_what_was_written_stays_readable(tiny_
     rec = subprocess.Popen([executable('bag_recorder'), '-o', str(out), '--topics', 'joint_states', 'contact_forces',
                             '--flush-interval', '0.05'], env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                            text=True)
-    pub = subprocess.Popen([sys.executable, str(HERE / 'ros_load_publisher.py'), '1000', '20'], env=env,
+    # the publisher sends for 10 min unless stopped: far more than the disk holds
+    pub = subprocess.Popen([sys.executable, str(HERE / 'ros_load_publisher.py'), '1000', '600'], env=env,
                            stdout=subprocess.PIPE, text=True)
+    pub_out = Lines(pub)
     try:
-        t0 = time.monotonic()
-        text = rec.communicate(timeout=60)[0]
-        elapsed = time.monotonic() - t0
+        text = rec.communicate(timeout=300)[0]
+        # the recorder stopped on the error by itself, while the publisher was still sending
+        still_sending = pub.poll() is None and not any(ln and ln.startswith('sent') for ln in pub_out.lines)
     finally:
         stop_process(pub)
     assert rec.returncode == 1, text
     assert 'No space left on device' in text and 'bag_0.mcap' in text, text
-    assert elapsed < 15                          # long before the publisher's 20 s are over
+    assert still_sending
     bag = open_bag(out, strict=False)
     # every chunk written before the disk filled: with a chunk every 0.05 s (about 50 kB at this load),
     # what reads back is the disk's 256 kB less the chunk that did not fit and the file's overhead
@@ -335,6 +402,42 @@ def test_player_start_offset_skips_the_first_seconds(tmp_path):
     assert p.returncode == 0, err
     assert _positions(c) == list(range(100, 200))
     assert 'played 100 messages' in out
+
+
+def test_player_by_default_loses_nothing_to_listeners_already_running(tmp_path):
+    """No option: the player finds the listeners in the graph (Fast DDS can take up to its 3 s
+    announcement period to show participants already running), waits until they are matched,
+    and before it exits until they have acknowledged every message."""
+    bag = _small_bag(tmp_path)                     # 200 messages 5 ms apart, position i
+    dom = domain(17)
+    with Collector({'/joint_states': JointState}, domain_id=dom, name='listener_a') as la, \
+            Collector({'/joint_states': JointState}, domain_id=dom, name='listener_b') as lb:
+        la.spin(0.1)
+        lb.spin(0.1)
+        r = subprocess.run([executable('bag_player'), str(bag)], env=ros_env(dom), capture_output=True, text=True,
+                           timeout=120)
+        assert r.returncode == 0, r.stderr
+        for c in (la, lb):                        # every message is in their queues: take them
+            assert c.wait(lambda c=c: c.count('/joint_states') >= 200, 10), (c.count('/joint_states'), r.stderr)
+            c.spin(0.1)
+    assert _positions(la) == list(range(200)) and _positions(lb) == list(range(200))
+    assert 'played 200 messages' in r.stdout
+
+
+def test_player_preroll_waits_for_what_the_graph_shows_then_settles():
+    """The pre-roll's rule without ROS: the graph's subscriptions (at least N) matched, the graph
+    watched for --discovery s, nothing new for --delay s."""
+    from hand_grasp.nodes.bag_player import Preroll
+    pre = Preroll(n=0, discovery=3.0, delay=0.5, start=10.0)
+    assert pre.missing({'/a': 0}, {'/a': 0}, 10.0) == []
+    assert not pre.ready([], 12.9)                                  # still discovering
+    assert pre.missing({'/a': 2}, {'/a': 1}, 13.0) == ['/a']        # the graph shows two, one matched
+    assert not pre.ready(['/a'], 14.0)
+    assert pre.missing({'/a': 2}, {'/a': 2}, 14.0) == []            # the second one matched at 14.0 s
+    assert not pre.ready([], 14.4) and pre.ready([], 14.5)          # then 0.5 s without change
+    strict = Preroll(n=1, discovery=0.0, delay=0.2, start=0.0)
+    assert strict.missing({'/a': 0}, {'/a': 0}, 0.0) == ['/a'] and strict.short_of_n({'/a': 0}) == ['/a']
+    assert strict.missing({'/a': 1}, {'/a': 1}, 1.0) == [] and strict.ready([], 1.25) and not strict.ready([], 1.1)
 
 
 def test_player_waiting_for_subscribers_gives_up_with_a_clear_error(tmp_path):
@@ -374,22 +477,26 @@ def test_recorder_use_sim_time_stamps_with_the_players_clock(tmp_path, how):
     rec = subprocess.Popen([executable('bag_recorder'), '-o', str(out), '--topics', 'joint_states', *how],
                            env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     try:
+        t_start = time.monotonic()
         r = subprocess.run([executable('bag_player'), str(bag), '--delay', '0.5', '--wait-for-subscribers', '1',
                             '--clock', '400'], env=env,
                            capture_output=True, text=True, timeout=60)
-        assert r.returncode == 0, r.stderr
-        time.sleep(0.5)
+        ran = time.monotonic() - t_start
+        assert r.returncode == 0, r.stderr            # it exited once the recorder acknowledged every message
     finally:
         rec.send_signal(signal.SIGINT)
         text = rec.communicate(timeout=30)[0]
     assert rec.returncode == 0, text
+    from rclpy.serialization import deserialize_message
     msgs = open_bag(out).messages()
     assert len(msgs) == 200, text
-    t = [m.log_time for m in msgs]
-    # the bag's own time axis, not the wall clock: message i (bag time 1 s + 5 i ms) is stamped with
-    # the last /clock the recorder took before it (published every 2.5 ms, a little late or early)
-    err = [abs(x - (1_000_000_000 + 5_000_000 * i)) for i, x in enumerate(t)]
-    assert max(err) < 20_000_000, (t[:3], t[-3:])
+    stamp = {int(deserialize_message(m.data, JointState).position[0]): m.log_time for m in msgs}
+    t = [stamp[i] for i in range(200)]               # by position: the order they were published in
+    # the bag's own time axis, not the wall clock: each message is stamped with the last /clock
+    # received before it (0 before the first one), so in publication order, and never beyond the
+    # bag's start (1.0 s) plus the time the player ran; the SimClock test checks the lookup itself
+    assert t == sorted(t) and t[-1] >= 1_000_000_000, (t[:3], t[-3:])
+    assert all(x == 0 or 1_000_000_000 <= x <= 1_000_000_000 + ran * 1e9 for x in t), (t[:3], t[-3:], ran)
 
 
 def test_two_publishers_on_a_topic_give_no_false_loss(tmp_path):
@@ -401,8 +508,7 @@ def test_two_publishers_on_a_topic_give_no_false_loss(tmp_path):
     pubs = [subprocess.Popen([sys.executable, str(HERE / 'ros_load_publisher.py'), '500', '2'], env=env,
                              stdout=subprocess.PIPE, text=True) for _ in range(2)]
     try:
-        sent = [p.stdout.readline().split() for p in pubs]
-        time.sleep(0.5)
+        sent = [p.stdout.readline().split() for p in pubs]      # each after every message was acknowledged
     finally:
         rec.send_signal(signal.SIGINT)
         text = rec.communicate(timeout=30)[0]
@@ -414,6 +520,41 @@ def test_two_publishers_on_a_topic_give_no_false_loss(tmp_path):
         in text, text
     assert f'/contact_forces: received {nc}, written {nc}, lost 0' in text, text
     assert len(open_bag(out).messages()) == nj + nc
+
+
+def test_recorder_in_a_namespace_records_its_topics_and_reports_those_that_never_appear(tmp_path):
+    """--ros-args -r __ns:=/left: relative names (the default topics, --topics T) resolve in /left; a
+    topic asked for that never appears is warned about while waiting and listed at the end."""
+    out = tmp_path / 'ns'
+    env = ros_env(domain(16))
+    rec = subprocess.Popen([executable('bag_recorder'), '-o', str(out), '--topics', 'joint_states', 'contact_forces',
+                            'no_such_topic', '/diagnostics', '--ros-args', '-r', '__ns:=/left'],
+                           env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    rec_out = Lines(rec)
+    # the global topics have a publisher too (it waits for nobody): they must not be recorded
+    glob = subprocess.Popen([sys.executable, str(HERE / 'ros_load_publisher.py'), '200', '1', '0'], env=env,
+                            stdout=subprocess.PIPE, text=True)
+    left = subprocess.Popen([sys.executable, str(HERE / 'ros_load_publisher.py'), '200', '1', '1',
+                             '--ros-args', '-r', '__ns:=/left'], env=env, stdout=subprocess.PIPE, text=True)
+    try:
+        sent = left.stdout.readline().split()          # after the recorder's subscriptions acknowledged all
+        assert sent and sent[0] == 'sent', rec_out.lines
+        assert rec_out.wait_for('/left/no_such_topic not recorded yet'), rec_out.lines
+    finally:
+        rec.send_signal(signal.SIGINT)
+        text = rec_out.text()
+        for p in (glob, left):
+            stop_process(p)
+    nj, nc = int(sent[1]), int(sent[2])
+    assert rec.returncode == 0, text
+    assert f'/left/joint_states: received {nj}, written {nj}, lost 0' in text, text
+    assert f'/left/contact_forces: received {nc}, written {nc}, lost 0' in text, text
+    assert '/left/no_such_topic: not recorded (no publisher seen)' in text, text
+    assert '/diagnostics: not recorded (no publisher seen)' in text, text
+    assert 'warning: 2 topic(s) asked for were not recorded: /left/no_such_topic, /diagnostics' in text, text
+    bag = open_bag(out)
+    assert set(bag.topics) == {'/left/joint_states', '/left/contact_forces'}, sorted(bag.topics)
+    assert len(bag.messages(['/left/joint_states'])) == nj
 
 
 def test_all_records_every_discovered_topic(tmp_path):

@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 import math
-import os
 import time
 
 import numpy as np
@@ -19,7 +18,7 @@ from std_srvs.srv import Trigger
 from hand_grasp.hand import MAX_ACTUATOR_FORCE
 from hand_grasp.model import FingerParams
 from hand_grasp.sim.quasistatic import HandSim
-from hand_grasp.testing.ros import Collector, NodeProcess
+from hand_grasp.testing.ros import Collector, NodeProcess, suite_domain
 from hand_grasp_msgs.msg import ContactForces
 
 TOPICS = {'joint_states': JointState, 'contact_forces': ContactForces, '/diagnostics': DiagnosticArray}
@@ -34,7 +33,7 @@ def command(c, pub, values, pred, timeout=15.0):
 
 @pytest.fixture(scope='module')
 def sim():
-    domain = int(os.environ['ROS_DOMAIN_ID'])
+    domain = suite_domain(0)
     with NodeProcess('hand_sim', domain_id=domain, params={'workpiece.type': 'cylinder', 'publish_rate': 50.0}) as proc, \
             Collector(TOPICS, domain_id=domain) as c:
         pub = c.publisher(Float64MultiArray, 'actuator_force')
@@ -141,7 +140,7 @@ def test_new_workpiece_type_resets_its_size_and_a_dump_loads_back(sim, tmp_path)
     assert wp['type'] == 'box' and wp['size'] == [0.0] and wp['pose'] == [0.0], wp
     f = tmp_path / 'dump.yaml'
     f.write_text(yaml.safe_dump(dump))
-    domain = int(os.environ['ROS_DOMAIN_ID']) + 54
+    domain = suite_domain(3)
     with NodeProcess('hand_sim', domain_id=domain, params_file=str(f)) as again:
         end = time.monotonic() + 30
         while 'hand_sim: workpiece' not in again.output() and again.alive() and time.monotonic() < end:
@@ -170,26 +169,46 @@ def test_reset_opens_the_hand(sim):
 
 
 def test_simulated_time_follows_the_clock():
-    # 70 Hz simulation, 50 Hz timer: 1.4 steps per tick, a fraction that must be carried, not dropped
-    domain = int(os.environ['ROS_DOMAIN_ID']) + 2    # not the integration test's (+ 1)
-    with NodeProcess('hand_sim', domain_id=domain, params={'sim_rate': 70.0, 'publish_rate': 50.0}) as proc, \
-            Collector({'/diagnostics': DiagnosticArray}, domain_id=domain) as c:
+    """70 Hz simulation, 50 Hz timer: 1.4 steps per tick, a fraction that must be carried, not dropped.
+
+    On simulated time (use_sim_time, /clock from the test, 20 ms a step, each step taken only once
+    the node has published the joint state of its tick) the node's clock is the test's, whatever the
+    load: over 3 s of clock, sim_time + skipped_time follows it within two ticks and two steps.
+    """
+    from rosgraph_msgs.msg import Clock
+    domain = suite_domain(2)    # not the module's hand_sim (0), nor the integration test's (1)
+    with NodeProcess('hand_sim', domain_id=domain, params={'sim_rate': 70.0, 'publish_rate': 50.0,
+                                                          'use_sim_time': True}) as proc, \
+            Collector({'/diagnostics': DiagnosticArray, 'joint_states': JointState}, domain_id=domain) as c:
+        clock = c.publisher(Clock, '/clock')
+        assert c.wait_for_subscribers(clock), proc.output()
+        assert c.wait_for_publishers('joint_states'), proc.output()
 
         def readings():
             return [(a.header.stamp.sec + a.header.stamp.nanosec * 1e-9,
                      {kv.key: float(kv.value) for kv in s.values if kv.key in ('sim_time', 'skipped_time')})
                     for a in c.messages['/diagnostics'] for s in a.status if s.name == 'hand_grasp: hand_sim command']
-        assert c.wait(lambda: len(readings()) >= 5, 30), proc.output()
-    (t1, v1), (t2, v2) = readings()[1], readings()[-1]
-    assert t2 - t1 >= 2.5
+
+        def stamp_ns(m) -> int:
+            return m.header.stamp.sec * 1_000_000_000 + m.header.stamp.nanosec
+        for k in range(1, 201):                      # 20 ms ... 4 s of clock
+            t = k * 20_000_000
+            msg = Clock()
+            msg.clock.sec, msg.clock.nanosec = divmod(t, 1_000_000_000)
+            assert c.wait(lambda: (clock.publish(msg) or True) and bool(c.messages['joint_states']) and
+                          stamp_ns(c.messages['joint_states'][-1]) >= t, 30), (k, proc.output())
+        assert c.wait(lambda: len(readings()) >= 4, 10), proc.output()
+        log = proc.output()
+    (t1, v1), (t2, v2) = readings()[0], readings()[-1]
+    assert t2 - t1 >= 2.5, readings()
     simulated = v2['sim_time'] - v1['sim_time'] + v2['skipped_time'] - v1['skipped_time']
-    assert simulated / (t2 - t1) == pytest.approx(1.0, abs=0.05), (readings(), proc.output())
+    assert abs(simulated - (t2 - t1)) <= 2 * (1 / 50 + 1 / 70) + 0.002, (readings(), log)
 
 
 def test_publications_keep_to_publish_rate_under_a_command_flood():
     """Every command acts on the simulation at once, but joint_states and contact_forces stay within
     publish_rate (they were published on every command)."""
-    domain = int(os.environ['ROS_DOMAIN_ID']) + 53
+    domain = suite_domain(3)
     rate = 5.0
     with NodeProcess('hand_sim', domain_id=domain, params={'publish_rate': rate, 'workpiece.type': 'cylinder'}) \
             as proc, Collector({'joint_states': JointState, 'contact_forces': ContactForces}, domain_id=domain) as c:

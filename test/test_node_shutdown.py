@@ -2,13 +2,12 @@
 then launch's own forwarding): every node must still exit 0 without a traceback."""
 from __future__ import annotations
 
-import os
 import signal
 import subprocess
 import tempfile
 import time
 
-from hand_grasp.testing.ros import executable, ros_env, stop_process
+from hand_grasp.testing.ros import executable, ros_env, stop_process, suite_domain
 
 # s between the two SIGINTs, and s of running before the first: varied, so that the second signal
 # lands in different moments of the shutdown (executor, destroy_node, rclpy.shutdown, interpreter exit)
@@ -38,7 +37,7 @@ class Proc:
 
 def test_two_quick_sigints_exit_cleanly():
     """hand_sim and stability_monitor together, ten times: two SIGINTs to each, 0-50 ms apart."""
-    domain = int(os.environ['ROS_DOMAIN_ID']) + 50
+    domain = suite_domain(3)
     failures = []
     for gap, running in zip(GAPS, RUNNING):
         procs = [Proc('hand_sim', domain), Proc('stability_monitor', domain)]

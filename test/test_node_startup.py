@@ -2,7 +2,6 @@
 missing or malformed parameter file stops a node with one line (exit 2), not a traceback."""
 from __future__ import annotations
 
-import os
 import subprocess
 
 import pytest
@@ -11,14 +10,14 @@ from rcl_interfaces.srv import GetParameters
 
 from hand_grasp.hand import MAX_ACTUATOR_FORCE
 from hand_grasp.nodes import hand_sim, stability_monitor
-from hand_grasp.testing.ros import Collector, NodeProcess, executable, ros_env
+from hand_grasp.testing.ros import Collector, NodeProcess, executable, ros_env, suite_domain
 
 NODES = ['hand_sim', 'stability_monitor']
 READY = {'hand_sim': 'hand_sim: workpiece', 'stability_monitor': 'monitoring joint_states'}
 
 
 def domain() -> int:
-    return int(os.environ['ROS_DOMAIN_ID']) + 57
+    return suite_domain(3)
 
 
 def start_and_fail(name: str, *ros_args: str) -> subprocess.CompletedProcess:

@@ -3,7 +3,6 @@ set`): each one applied at once, validated (a bad value is refused naming the pa
 nothing), integers accepted for decimals."""
 from __future__ import annotations
 
-import os
 import statistics
 
 import numpy as np
@@ -16,7 +15,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
 from hand_grasp.model import evaluate, home
-from hand_grasp.testing.ros import Collector, NodeProcess
+from hand_grasp.testing.ros import Collector, NodeProcess, suite_domain
 from hand_grasp_msgs.msg import ContactForces, FingerContact, GraspStability
 
 from monitor_cases import STABLE_PARAMS, cases, joint_state_arrays
@@ -39,7 +38,7 @@ def value(x) -> ParameterValue:
 
 @pytest.fixture(scope='module')
 def mon():
-    domain = int(os.environ['ROS_DOMAIN_ID']) + 51
+    domain = suite_domain(3)
     with NodeProcess('stability_monitor', domain_id=domain, params_file=str(STABLE_PARAMS),
                      params={'diagnostics_period': 0.2}) as proc, \
             Collector({'grasp_stability': GraspStability, '/diagnostics': DiagnosticArray}, domain_id=domain) as c:

@@ -3,7 +3,6 @@ its message says how long there has been no joint state. Independent of the mach
 node's clock only moves when the test publishes /clock."""
 from __future__ import annotations
 
-import os
 
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
@@ -11,7 +10,7 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
 from hand_grasp.nodes.stability_monitor import SPECS
-from hand_grasp.testing.ros import Collector, NodeProcess
+from hand_grasp.testing.ros import Collector, NodeProcess, suite_domain
 from hand_grasp_msgs.msg import GraspStability
 
 from monitor_cases import STABLE_PARAMS, cases, joint_state_arrays
@@ -23,7 +22,7 @@ GRASP = 'hand_grasp: grasp stability'
 def test_stale_after_stale_timeout_of_simulated_time_saying_how_long():
     timeout = next(s.default for s in SPECS if s.name == 'stale_timeout')
     assert timeout == 1.0                       # the README's default; the node runs with it
-    domain = int(os.environ['ROS_DOMAIN_ID']) + 52
+    domain = suite_domain(3)
     with NodeProcess('stability_monitor', domain_id=domain, params_file=str(STABLE_PARAMS),
                      params={'use_sim_time': True, 'diagnostics_period': 0.2}) as proc, \
             Collector({'grasp_stability': GraspStability, '/diagnostics': DiagnosticArray}, domain_id=domain) as c:

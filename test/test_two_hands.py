@@ -2,14 +2,13 @@
 /right_hand, with joint prefixes, keep their commands, states, verdicts and diagnostics apart."""
 from __future__ import annotations
 
-import os
 from contextlib import ExitStack
 
 from diagnostic_msgs.msg import DiagnosticArray
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
-from hand_grasp.testing.ros import Collector, NodeProcess
+from hand_grasp.testing.ros import Collector, NodeProcess, suite_domain
 from hand_grasp_msgs.msg import GraspStability
 
 from monitor_cases import STABLE_PARAMS
@@ -27,7 +26,7 @@ def statuses(c: Collector) -> dict:
 
 
 def test_two_namespaced_hands_keep_apart():
-    domain = int(os.environ['ROS_DOMAIN_ID']) + 55
+    domain = suite_domain(3)
     topics = {'/diagnostics': DiagnosticArray}
     for side in SIDES:
         topics[f'/{side}_hand/joint_states'] = JointState

@@ -172,7 +172,6 @@ def evaluate_closed(p: FingerParams, q: np.ndarray, closed: np.ndarray, f10: flo
     kk = np.broadcast_to(np.array([p.k1, p.k2, p.k3, p.k4]) if k is None else np.asarray(k, float), q.shape)
     c = _evaluate(p, q, f10a, np.ascontiguousarray(kk))
     rhs = f10a[:, None] * c.g + (0.0 if tau is None else np.broadcast_to(np.asarray(tau, float), q.shape))
-    held = held_joints(closed)
     f = np.zeros(q.shape)
     reason = c.reason & ~np.uint16(Reason.SINGULAR_J)           # J_c, not J, must be regular
     cond = np.ones(len(q))

@@ -1,43 +1,65 @@
-"""Helpers for tests that start real ROS 2 processes: an isolated ROS_DOMAIN_ID, a clean environment."""
+"""Helpers for tests that start real ROS 2 processes: the test session's domains, node processes,
+collectors, shared-memory cleanup. The process and domain helpers live in hand_grasp.rosproc (the
+demo and the benchmarks use them too) and are re-exported here, where users' tests import them.
+"""
 from __future__ import annotations
 
 import os
 
+from hand_grasp.rosproc import (DOMAIN_ID_MAX, RESERVATION_PORT_BASE, Collector, NodeProcess,  # noqa: F401
+                                executable, isolated_domain_id, release_domain_ids, reserve_domain_ids,
+                                ros_env, stop_process, try_reserve_domain_id)
 
-def isolated_domain_id(offset: int = 0) -> int:
-    """A ROS_DOMAIN_ID in [1, 101] derived from the process id, so parallel test runs do not meet."""
-    return 1 + (os.getpid() + offset) % 101
-
-
-def ros_env(domain_id: int) -> dict[str, str]:
-    """The current environment with ROS_DOMAIN_ID set and discovery limited to this host."""
-    env = dict(os.environ)
-    env['ROS_DOMAIN_ID'] = str(domain_id)
-    env['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
-    env.setdefault('RMW_IMPLEMENTATION', 'rmw_fastrtps_cpp')
-    return env
+SUITE_DOMAINS_VAR = 'HAND_GRASP_TEST_DOMAINS'
 
 
-def stop_process(proc, timeout: float = 10.0):
-    """Stop a ROS process as a user would (SIGINT), SIGKILL only if it does not exit within ``timeout`` s.
+def suite_domain_ids(env: dict | None = None, n: int = 4) -> tuple[list[int], bool]:
+    """The ``n`` domain ids a test session uses, and whether they were given (not reserved by it).
 
-    A SIGKILLed DDS participant leaves its shared-memory files in /dev/shm (remove_zombie_shm).
-    Returns the exit code.
+    In this order: HAND_GRASP_TEST_DOMAINS=a,b,... (an outer session's, e.g. around `colcon test`);
+    ROS_DOMAIN_ID=D: D, D+1, ..., D+n-1, which must fit in 0..DOMAIN_ID_MAX (ValueError otherwise;
+    reserved too where still free, so that other sessions keep off them); else n ids reserved
+    for this process.
     """
-    import signal
-    import subprocess
-    if proc.poll() is None:
-        proc.send_signal(signal.SIGINT)
+    env = os.environ if env is None else env
+    listed = env.get(SUITE_DOMAINS_VAR, '').strip()
+    if listed:
         try:
-            proc.wait(timeout=timeout)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            proc.wait()
-    return proc.returncode
+            ids = [int(x) for x in listed.split(',')]
+        except ValueError:
+            raise ValueError(f'{SUITE_DOMAINS_VAR}={listed!r} is not a list of integers') from None
+        if len(ids) < n or len(set(ids)) != len(ids) or not all(0 <= d <= DOMAIN_ID_MAX for d in ids):
+            raise ValueError(f'{SUITE_DOMAINS_VAR}={listed!r}: {n} different ids in 0..{DOMAIN_ID_MAX} needed')
+        return ids, True
+    given = env.get('ROS_DOMAIN_ID', '').strip()
+    if given:
+        try:
+            d = int(given)
+        except ValueError:
+            raise ValueError(f'ROS_DOMAIN_ID={given!r} is not an integer') from None
+        if not 0 <= d <= DOMAIN_ID_MAX - (n - 1):
+            raise ValueError(f'ROS_DOMAIN_ID={d}: the test suite uses ids {d}..{d + n - 1}, which must lie in '
+                             f'0..{DOMAIN_ID_MAX}: set ROS_DOMAIN_ID to at most {DOMAIN_ID_MAX - (n - 1)}')
+        ids = [d + k for k in range(n)]
+        for x in ids:
+            try_reserve_domain_id(x)
+        return ids, True
+    return reserve_domain_ids(n), False
+
+
+def suite_domain(k: int = 0) -> int:
+    """The k-th domain of this test session (k taken modulo their number): tests that run at the same
+    time (a module's node and another test) or one right after another use different k."""
+    ids = [int(x) for x in os.environ.get(SUITE_DOMAINS_VAR, '').split(',') if x.strip()]
+    if not ids:
+        ids = [int(os.environ.get('ROS_DOMAIN_ID') or 0)]
+    return ids[k % len(ids)]
 
 
 def remove_zombie_shm(min_age: float = 5.0, directory: str = '/dev/shm') -> int:
-    """Remove the Fast DDS shared-memory files whose owner is gone (killed); returns how many locks.
+    """Remove the Fast DDS shared-memory files whose owner is gone (killed), whoever it was, as
+    ``fastdds shm clean`` does; returns how many locks. A test session removes only what its own
+    processes left (testing.shm.ShmTracker).
 
     Each segment ``fastrtps_<16 hex>`` and each port ``fastrtps_port<N>`` (with its
     ``sem.fastrtps_port<N>_mutex``) has a lock file ``<name>_el`` that its live owner holds (flock);
@@ -72,154 +94,3 @@ def remove_zombie_shm(min_age: float = 5.0, directory: str = '/dev/shm') -> int:
         except OSError:
             continue
     return removed
-
-
-def executable(name: str, package: str = 'hand_grasp') -> str:
-    """Path of an installed executable, resolved as `ros2 run PACKAGE NAME` does."""
-    from pathlib import Path
-
-    from ament_index_python.packages import get_package_prefix
-    path = Path(get_package_prefix(package)) / 'lib' / package / name
-    if not path.is_file():
-        raise FileNotFoundError(f'{path} (is the workspace built and sourced?)')
-    return str(path)
-
-
-class NodeProcess:
-    """Run an installed node as a subprocess on a ROS domain; stops it (SIGINT, then SIGKILL) on exit.
-
-    >>> with NodeProcess('stability_monitor', domain_id=42, params={'warn_margin': 0.05}) as proc: ...
-    """
-
-    def __init__(self, name: str, *, domain_id: int, params: dict | None = None, params_file: str | None = None,
-                 args: list[str] | None = None) -> None:
-        self.cmd = [executable(name), *(args or []), '--ros-args']
-        if params_file:
-            self.cmd += ['--params-file', params_file]
-        for k, v in (params or {}).items():
-            self.cmd += ['-p', f'{k}:={_ros_value(v)}']
-        self.env = ros_env(domain_id)
-        self.proc = None
-        self.log = None
-
-    def __enter__(self) -> 'NodeProcess':
-        import subprocess
-        import tempfile
-        self.log = tempfile.TemporaryFile(mode='w+')
-        self.proc = subprocess.Popen(self.cmd, env=self.env, stdout=self.log, stderr=subprocess.STDOUT)
-        return self
-
-    def alive(self) -> bool:
-        return self.proc is not None and self.proc.poll() is None
-
-    def output(self) -> str:
-        self.log.flush()
-        self.log.seek(0)
-        return self.log.read()
-
-    def stop(self, timeout: float = 10.0) -> int:
-        return stop_process(self.proc, timeout)
-
-    def __exit__(self, *exc) -> None:
-        self.stop()
-        self.log.close()
-
-
-def _ros_value(v) -> str:
-    if isinstance(v, bool):
-        return 'true' if v else 'false'
-    if isinstance(v, (list, tuple)):
-        return '[' + ','.join(_ros_value(x) for x in v) + ']'
-    return repr(v) if isinstance(v, float) else str(v)
-
-
-class Collector:
-    """An in-process node on its own context that records messages of some topics (raw: CDR bytes).
-
-    >>> with Collector({'grasp_stability': GraspStability}) as c: c.wait(lambda: c.count('grasp_stability') > 0)
-    """
-
-    def __init__(self, topics: dict, *, domain_id: int | None = None, name: str = 'hand_grasp_test_collector',
-                 raw: bool = False) -> None:
-        import rclpy
-        from rclpy.executors import SingleThreadedExecutor
-        from rclpy.qos import QoSProfile, ReliabilityPolicy
-        self.ctx = rclpy.Context()
-        rclpy.init(context=self.ctx, domain_id=domain_id)
-        self.node = rclpy.create_node(name, context=self.ctx)
-        self.messages: dict[str, list] = {t: [] for t in topics}
-        qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
-        self.subscriptions = {
-            topic: self.node.create_subscription(mtype, topic, lambda m, t=topic: self.messages[t].append(m), qos,
-                                                 raw=raw)
-            for topic, mtype in topics.items()}
-        self.executor = SingleThreadedExecutor(context=self.ctx)
-        self.executor.add_node(self.node)
-
-    def publisher(self, mtype, topic: str):
-        from rclpy.qos import QoSProfile, ReliabilityPolicy
-        return self.node.create_publisher(mtype, topic, QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE))
-
-    def count(self, topic: str) -> int:
-        return len(self.messages[topic])
-
-    def spin(self, seconds: float) -> None:
-        import time
-        end = time.monotonic() + seconds
-        while time.monotonic() < end:
-            self.executor.spin_once(timeout_sec=min(0.05, max(0.0, end - time.monotonic())))
-
-    def _drain(self, limit: int = 1000) -> None:
-        """Take every message already waiting (one spin_once handles one callback)."""
-        for _ in range(limit):
-            before = sum(len(v) for v in self.messages.values())
-            self.executor.spin_once(timeout_sec=0)
-            if sum(len(v) for v in self.messages.values()) == before:
-                return
-
-    def wait(self, condition, timeout: float = 15.0) -> bool:
-        """Spin until ``condition()`` holds or ``timeout`` s pass; returns whether it held."""
-        import time
-        end = time.monotonic() + timeout
-        while time.monotonic() < end:
-            if condition():
-                return True
-            self.executor.spin_once(timeout_sec=0.05)
-            self._drain()
-        return bool(condition())
-
-    def wait_for_subscribers(self, pub, n: int = 1, timeout: float = 15.0) -> bool:
-        """Until ``pub`` is matched with n subscriptions (discovery can take a few seconds)."""
-        return self.wait(lambda: pub.get_subscription_count() >= n, timeout)
-
-    def wait_for_publishers(self, topic: str, n: int = 1, timeout: float = 15.0) -> bool:
-        """Until the collector's subscription of ``topic`` is matched with n publishers."""
-        sub = self.subscriptions[topic]
-        return self.wait(lambda: sub.get_publisher_count() >= n, timeout)
-
-    def call(self, srv_type, name: str, request, timeout: float = 10.0, ready_timeout: float = 15.0):
-        """Call service ``name`` and return its response; TimeoutError if it is not available within
-        ``ready_timeout`` s or does not answer within ``timeout`` s."""
-        cli = self.node.create_client(srv_type, name)
-        try:
-            if not self.wait(cli.service_is_ready, ready_timeout):
-                raise TimeoutError(f'{name} not available after {ready_timeout:g} s')
-            fut = cli.call_async(request)
-            if not self.wait(fut.done, timeout):
-                raise TimeoutError(f'{name} did not answer within {timeout:g} s')
-            return fut.result()
-        finally:
-            self.node.destroy_client(cli)
-
-    def close(self) -> None:
-        import rclpy
-        self.executor.shutdown()
-        self.node.destroy_node()
-        rclpy.try_shutdown(context=self.ctx)
-
-    def __enter__(self) -> 'Collector':
-        return self
-
-    def __exit__(self, *exc) -> None:
-        self.close()
-
