@@ -5,7 +5,8 @@ import numpy as np
 import pytest
 
 from hand_grasp.model import evaluate
-from hand_grasp.monitor.core import (ERROR, OK, STALE, WARN, S_EJECTION_RISK, S_NO_DATA, S_OK, S_SINGULAR, Monitor, MonitorConfig, parse_joint_state)
+from hand_grasp.monitor.core import (ERROR, OK, STALE, WARN, S_EJECTION_RISK, S_NO_DATA, S_OK, S_SINGULAR, Monitor,
+                                     MonitorConfig, parse_joint_state)
 
 from monitor_cases import cases, joint_state_arrays
 

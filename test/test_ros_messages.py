@@ -18,7 +18,6 @@ from ros_msg_samples import SAMPLES  # noqa: E402
 def test_custom_messages_cross_processes_intact():
     from rclpy.qos import QoSProfile, ReliabilityPolicy
     from hand_grasp.testing.ros import ros_env, stop_process, suite_domain
-    import os
 
     env = ros_env(suite_domain(0))
     proc = subprocess.Popen([sys.executable, str(HERE / 'ros_msg_publisher.py'), '30'], env=env)
@@ -55,7 +54,6 @@ def test_custom_messages_cross_processes_intact():
 def test_zombie_shared_memory_is_removed_and_live_segments_kept(tmp_path):
     """A killed participant's segment (its lock file free) goes; one whose lock is held stays."""
     import fcntl
-    import os
 
     from hand_grasp.testing.ros import remove_zombie_shm
     dead, live = 'fastrtps_00000000deadbeef', 'fastrtps_00000000abcdef01'

@@ -14,7 +14,7 @@ enumeration. At rest with K = 0 and four contacts closed, J^T f = Q: f = J^-T T^
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
