@@ -18,6 +18,7 @@ from ros_msg_samples import SAMPLES  # noqa: E402
 def test_custom_messages_cross_processes_intact():
     from rclpy.qos import QoSProfile, ReliabilityPolicy
     from hand_grasp.testing.ros import ros_env, stop_process, suite_domain
+    import os
 
     env = ros_env(suite_domain(0))
     proc = subprocess.Popen([sys.executable, str(HERE / 'ros_msg_publisher.py'), '30'], env=env)
