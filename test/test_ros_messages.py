@@ -1,6 +1,7 @@
 """Each custom message crosses between two processes over Fast DDS with every field intact."""
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 import time
@@ -18,7 +19,6 @@ from ros_msg_samples import SAMPLES  # noqa: E402
 def test_custom_messages_cross_processes_intact():
     from rclpy.qos import QoSProfile, ReliabilityPolicy
     from hand_grasp.testing.ros import ros_env, stop_process, suite_domain
-    import os
 
     env = ros_env(suite_domain(0))
     proc = subprocess.Popen([sys.executable, str(HERE / 'ros_msg_publisher.py'), '30'], env=env)
