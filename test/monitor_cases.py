@@ -1,12 +1,15 @@
 """Configurations for the monitor tests, chosen with the model (stable, unstable, singular)."""
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 
-from hand_grasp.model import Reason, default_params_path, evaluate, home, load_params
+from hand_grasp.model import Reason, evaluate, home, load_params
 from hand_grasp.model.limits import joint_limits, out_of_range
 
-STABLE_PARAMS = default_params_path().parent / 'hand_stable.yaml'
+# hand_stable.yaml with another Loop 3: see its header (a singular configuration inside the joint range)
+STABLE_PARAMS = Path(__file__).resolve().parent / 'data' / 'hand_monitor_cases.yaml'
 
 
 def cases():

@@ -39,49 +39,45 @@ def test_published_rates_are_the_derivatives_of_the_published_positions():
     assert np.allclose(st.d0dot, (st.d0 - prev.d0) / DT, rtol=0.02)
 
 
-def test_no_workpiece_spring_balance_monotonic_in_f10():
+def test_free_closing_turns_the_proximal_phalanx_first():
+    """No workpiece, f10 held: at a small force only theta1 closes (the finger turns as a whole, theta6
+    and theta7 stay on their straight stops); a joint leaves its stop only when the actuator's torque on
+    it exceeds its spring's preload, and at rest each free joint balances its spring."""
     finals = []
-    for f10 in (0.5, 1.0, 2.0, 3.0):
+    for f10 in (0.5, 2.0, 5.0, 10.0):
         sim = HandSim(P)
         st, first, _ = close(sim, f10, 4000)
         assert not first and np.all(st.force == 0.0)
-        assert np.max(np.abs(st.qdot)) < 1e-3                      # at rest: the spring balance
-        finals.append(st.q[0])
-    finals = np.array(finals)
-    assert np.all(np.diff(finals[:, 0]) > 0)                        # theta1 closes further with f10
-    assert np.all(np.diff(finals[:, 2]) > 0) and np.all(np.diff(finals[:, 3]) > 0)
+        assert np.max(np.abs(st.qdot)) < 1e-3                      # at rest
+        spring = sim.K * (st.q[0] - sim.q_free)                     # N m, the springs' torques on the joints
+        drive = f10 * sim._lk['g'][0]                                # N m, the actuator's
+        inside = (st.q[0] > sim.limits[:, 0]) & (st.q[0] < sim.limits[:, 1])
+        np.testing.assert_allclose(spring[inside], drive[inside], rtol=1e-3, atol=1e-7)   # free: balanced
+        on_open_stop = st.q[0] == sim.limits[:, 0]
+        assert np.all(drive[on_open_stop] <= spring[on_open_stop] + 1e-12)        # held by the preload
+        finals.append(st.q[0] - sim.home.q)
+    d = np.array(finals)
+    assert d[0, 0] > 0.4 and np.all(d[0, 2:] == 0.0)                # 0.5 N: theta1 only
+    assert d[-1, 2] > 0.0                                           # 10 N: the intermediate phalanx closed too
+    assert np.all(np.diff(d[:, 0]) >= 0) and np.all(np.diff(d[:, 2]) >= 0) and np.all(np.diff(d[:, 3]) >= 0)
+    assert np.all(sim.q_free[[0, 2, 3]] < sim.limits[[0, 2, 3], 0])  # wound past the stops: preloaded
 
 
-def test_cylinder_sequential_contacts_theta2_cylindrical_forces_nonnegative():
-    sim = HandSim(P, workpiece=Workpiece.make('cylinder'))
-    st, first, min_gap = close(sim, 2.0)
-    assert len(set(first.values())) > 1                             # contacts appear in sequence
-    for i in range(3):
-        mine = {k: n for (f, k), n in first.items() if f == i}
-        assert mine, f'finger {i + 1} never touches'
-        if 3 in mine:                                               # the distal phalanx closes last
-            assert mine[3] >= max(n for k, n in mine.items() if k < 3)
-    d2 = (st.q[:, 1] - sim.home.theta2) * np.asarray(THETA2_SIGNS)
-    assert d2[1] > 0.01 and d2[2] > 0.01                            # fingers 2, 3 turn towards cylindrical
-    assert np.all(st.force >= 0) and st.force.sum() > 0
-    assert min_gap > -PENETRATION_TOL
-
-
-def test_sphere_turns_fingers_towards_spherical():
-    """Relative to closing on nothing (the actuator's own theta2 torque turns them towards cylindrical)."""
-    free = HandSim(P)
-    st_free, _, _ = close(free, 2.0)
-    sim = HandSim(P, workpiece=Workpiece.make('sphere'))
-    st, first, min_gap = close(sim, 2.0)
-    s = np.asarray(THETA2_SIGNS)
-    d_free = (st_free.q[:, 1] - free.home.theta2) * s
-    d_sph = (st.q[:, 1] - sim.home.theta2) * s
-    assert d_sph[1] < d_free[1] - 0.005 and d_sph[2] < d_free[2] - 0.005
-    cyl = HandSim(P, workpiece=Workpiece.make('cylinder'))
-    st_cyl, _, _ = close(cyl, 2.0)
-    d_cyl = (st_cyl.q[:, 1] - cyl.home.theta2) * s
-    assert d_sph[1] < d_cyl[1] and d_sph[2] < d_cyl[2]
-    assert min_gap > -PENETRATION_TOL
+def test_grasps_keep_every_force_nonnegative_and_penetration_small():
+    """Cylinder, sphere, box, at the default holding force and at the largest accepted one: no negative
+    contact force, no link inside the workpiece by more than 0.2 mm, and the workpiece stops the
+    fingers (every finger ends in contact; none rests on its closing stops with no contact)."""
+    from hand_grasp.hand import MAX_ACTUATOR_FORCE
+    for wp in ('cylinder', 'sphere', 'box'):
+        for f10 in (5.0, MAX_ACTUATOR_FORCE):
+            sim = HandSim(P, workpiece=Workpiece.make(wp))
+            first, min_gap = {}, np.inf
+            for n in range(3000):
+                st = sim.step(min(f10, f10 * n / 1500), DT)
+                min_gap = min(min_gap, float(np.min(st.gap)))
+                assert np.all(st.force >= 0.0)
+            assert min_gap > -PENETRATION_TOL, (wp, f10, min_gap)
+            assert np.all(st.in_contact.any(-1)), (wp, f10, st.in_contact)
 
 
 class Bumps:

@@ -98,8 +98,16 @@ def note(p: FingerParams, rec: GraspRecord, finger: int) -> str:
     return '; '.join(parts)
 
 
-def table(p: FingerParams, label: str, profile: ForceProfile = ForceProfile()) -> str:
-    """Markdown rows for one design."""
+def designs() -> list[tuple[str, FingerParams]]:
+    """(label, parameters) of the designs of the table: the Table and config/hand_stable.yaml."""
+    cfg = default_params_path().parent
+    return [('The Table (config/hand.yaml)', load_params(cfg / 'hand.yaml')),
+            ('config/hand_stable.yaml', load_params(cfg / 'hand_stable.yaml'))]
+
+
+def table(p: FingerParams, label: str, profile: ForceProfile = ForceProfile(),
+          records: dict[str, GraspRecord] | None = None) -> str:
+    """Markdown rows for one design; ``records`` (scenario name -> record) reuses grasps already run."""
     h = home(p)
     lines = [f'**{label}**, f10 ramped to {profile.hold:g} N in {profile.ramp:g} s, held {profile.hold_time:g} s, '
              f'released {profile.release:g} s:', '',
@@ -111,7 +119,7 @@ def table(p: FingerParams, label: str, profile: ForceProfile = ForceProfile()) -
     back2: list[float] = []
     pressed: list[str] = []
     for sc in scenarios():
-        rec = run(p, sc, profile)
+        rec = records[sc.name] if records is not None else run(p, sc, profile)
         paper, sprung = monitor_verdicts(p, rec, False), monitor_verdicts(p, rec, True)
         st = rec.held
         free = ~rec.released.in_contact.any(-1)          # fingers the workpiece does not hold open
@@ -134,11 +142,10 @@ def table(p: FingerParams, label: str, profile: ForceProfile = ForceProfile()) -
     return '\n'.join(lines)
 
 
-def document() -> str:
-    """The whole generated section (both designs)."""
-    cfg = default_params_path().parent
-    return '\n\n'.join([table(load_params(cfg / 'hand.yaml'), 'The Table (config/hand.yaml)'),
-                        table(load_params(cfg / 'hand_stable.yaml'), 'config/hand_stable.yaml')])
+def document(records: dict[str, dict[str, GraspRecord]] | None = None) -> str:
+    """The whole generated section (both designs); ``records``: design label -> scenario name -> record."""
+    return '\n\n'.join(table(p, label, records=None if records is None else records[label])
+                       for label, p in designs())
 
 
 def replace_section(text: str, section: str) -> str:

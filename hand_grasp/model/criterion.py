@@ -147,24 +147,42 @@ def evaluate_at(p: FingerParams, q: np.ndarray, k: np.ndarray, f10: float | np.n
     return _evaluate(p, q, f10a, k)
 
 
-def held_joints(closed: np.ndarray) -> np.ndarray:
-    """bool (..., 4): the joints that the closed contacts (..., 4) hold, one per unknown force: theta1 by
-    S1 or S2, theta2 by both of them, theta6 by S3, theta7 by S4 (J is lower block-triangular, Eq. JJ)."""
+#: the joints each contact prefers to hold, in order (J is lower block-triangular, Eq. JJ)
+_PREFERRED = ((0, 1), (0, 1), (2, 0, 1), (3, 2, 0, 1))
+
+
+def held_joints(closed: np.ndarray, free: np.ndarray | None = None) -> np.ndarray:
+    """int (..., 4): for each contact, the joint it balances (-1: open, or no free joint left for it).
+
+    Contacts in the order S1..S4 take the first joint of their preference that is free (not on a stop)
+    and not taken yet: S1 theta1 then theta2, S2 the same, S3 theta6 then theta1, theta2, S4 theta7
+    then theta6, theta1, theta2. So S1 and S2 together hold theta1 and theta2; alone, one holds
+    theta1; S3 and S4 hold their own joints; a joint on its stop is held by the stop.
+    """
     closed = np.asarray(closed, bool)
-    prox = closed[..., 0] | closed[..., 1]
-    return np.stack([prox, closed[..., 0] & closed[..., 1], closed[..., 2], closed[..., 3]], -1)
+    free = np.ones(closed.shape, bool) if free is None else np.broadcast_to(np.asarray(free, bool), closed.shape)
+    out = np.full(closed.shape, -1, dtype=int)
+    taken = ~free.copy()
+    for c, pref in enumerate(_PREFERRED):
+        for j in pref:
+            pick = closed[..., c] & (out[..., c] < 0) & ~taken[..., j]
+            out[..., c] = np.where(pick, j, out[..., c])
+            taken[..., j] |= pick
+    return out
 
 
 def evaluate_closed(p: FingerParams, q: np.ndarray, closed: np.ndarray, f10: float | np.ndarray | None = None,
-                    k: np.ndarray | None = None, tau: np.ndarray | None = None) -> Criterion:
+                    k: np.ndarray | None = None, tau: np.ndarray | None = None,
+                    free: np.ndarray | None = None) -> Criterion:
     """The criterion on the closed contacts only: J_c^T f_c = f10 g + tau on the joints they hold.
 
     q (N, 4) rad; closed (N, 4) bool; k (N, 4) m contact locations (None: the parameters' k_i); tau
     (N, 4) N m: other joint torques to balance (the return springs, -K (q - q_free)), None for none
-    (the paper neglects the springs). A finger that rests on fewer than four contacts holds its other
-    joints by springs or stops: the closed contacts balance only the joints they hold
-    (:func:`held_joints`). f of an open contact is 0. With all four closed and tau None this is
-    :func:`evaluate`; with no contact closed, f = 0 (valid).
+    (the paper neglects the springs); free (N, 4) bool: the joints not on a stop (None: all). A finger
+    resting on fewer than four contacts holds its other joints by springs or stops: each closed contact
+    balances the joint :func:`held_joints` gives it. f of an open contact is 0. With all four closed,
+    every joint free and tau None this is :func:`evaluate`; with no contact closed, f = 0 (valid). A
+    closed contact left without a free joint (its load taken by stops) sets STOP_LOADED.
     """
     q = np.atleast_2d(np.asarray(q, dtype=float))
     closed = np.broadcast_to(np.asarray(closed, bool), q.shape)
@@ -172,15 +190,19 @@ def evaluate_closed(p: FingerParams, q: np.ndarray, closed: np.ndarray, f10: flo
     kk = np.broadcast_to(np.array([p.k1, p.k2, p.k3, p.k4]) if k is None else np.asarray(k, float), q.shape)
     c = _evaluate(p, q, f10a, np.ascontiguousarray(kk))
     rhs = f10a[:, None] * c.g + (0.0 if tau is None else np.broadcast_to(np.asarray(tau, float), q.shape))
+    held = held_joints(closed, free)
     f = np.zeros(q.shape)
     reason = c.reason & ~np.uint16(Reason.SINGULAR_J)           # J_c, not J, must be regular
     cond = np.ones(len(q))
-    for pattern in np.unique(closed, axis=0):
-        rows = np.all(closed == pattern, axis=-1)
-        ci = np.nonzero(pattern)[0]
+    for pattern in np.unique(np.where(closed, held, -2), axis=0):
+        rows = np.all(np.where(closed, held, -2) == pattern, axis=-1)
+        ci = np.nonzero(pattern > -2)[0]
         if not len(ci):
             continue
-        ji = np.nonzero(held_joints(pattern))[0]
+        if np.any(pattern[ci] < 0):                              # a contact with no free joint to hold
+            reason[rows] |= np.uint16(Reason.STOP_LOADED)
+            continue
+        ji = pattern[ci]
         A = np.swapaxes(c.J[rows][:, ci][:, :, ji], -1, -2)          # (n, joints, contacts) = J_c^T
         with np.errstate(all='ignore'):
             cond[rows] = np.linalg.cond(A, 1)

@@ -19,11 +19,12 @@ class Reason(enum.IntFlag):
     SINGULAR_T = 1 << 6          # T singular or cond(T) above COND_MAX
     NOT_FINITE = 1 << 7          # a non-finite input angle
     BAD_F10 = 1 << 8             # the actuator force f10 is not a finite number >= 0
+    STOP_LOADED = 1 << 9         # a closed contact whose load only a joint stop can take: f not determined
 
 
 # Order of precedence when one name is reported for a configuration (first set bit wins).
 _ORDER = (Reason.NOT_FINITE, Reason.BAD_F10, Reason.CLOSURE_SPHERICAL, Reason.ASSEMBLY_MODE, Reason.CLOSURE_LOOP2,
-          Reason.CLOSURE_LOOP3, Reason.DOMAIN, Reason.SINGULAR_J, Reason.SINGULAR_T)
+          Reason.CLOSURE_LOOP3, Reason.DOMAIN, Reason.SINGULAR_J, Reason.SINGULAR_T, Reason.STOP_LOADED)
 
 UNDEFINED_MASK = int(Reason.NOT_FINITE | Reason.BAD_F10 | Reason.CLOSURE_SPHERICAL | Reason.ASSEMBLY_MODE
                      | Reason.CLOSURE_LOOP2 | Reason.CLOSURE_LOOP3 | Reason.DOMAIN)

@@ -16,7 +16,7 @@ from hand_grasp.model import FingerParams, evaluate, evaluate_closed, home, kern
 from hand_grasp.model.geometry import block
 from hand_grasp.model.links import links_from_points, locate
 from hand_grasp.model.limits import JOINT_NAMES, joint_limits, out_of_range
-from hand_grasp.model.reasons import SINGULAR_MASK
+from hand_grasp.model.reasons import SINGULAR_MASK, Reason
 from hand_grasp.hand import N_FINGERS, THETA2_SIGNS, HandLayout
 
 _JOINTS = r'finger_(\d+)_(theta1|theta2|theta6|theta7|actuator)$'
@@ -121,6 +121,7 @@ class MonitorConfig:
     debounce: int = 1              # evaluations a new OK/WARN level must persist before it is reported
     stale_timeout: float = 1.0     # s without a joint state: STALE
     rest_speed: float = 0.01       # rad/s: a finger whose joints all move slower is at rest
+    stop_tolerance: float = 1e-4   # rad: a joint this close to a joint limit rests on its stop
     # the return springs (N m/rad, theta1, 2, 6, 7) and their free angles minus home (rad), when the
     # criterion is to include them (the paper neglects them: None)
     spring_stiffness: tuple[float, float, float, float] | None = None
@@ -215,18 +216,21 @@ class Monitor:
         criterion); positions: the measured contact points (3, 4, 3) m in the hand frame, or None (the
         nominal locations k1..k4). With contacts known, each finger is judged on the contacts it has
         closed (model.evaluate_closed: they balance the joints they hold, with the springs when
-        configured); a finger still moving with a contact open is CLOSING, one at rest with a force
-        commanded and no contact closed NO_CONTACT.
+        configured) once at rest: a finger still moving with a contact open is CLOSING, one at rest with a
+        force commanded and no contact closed NO_CONTACT.
         """
         before = [t.level for t in self._tracks] + [self._grasp_level]
         considered = np.ones((N_FINGERS, 4), bool) if contacts is None else np.asarray(contacts, bool)
         usable = [fi.q is not None for fi in state.fingers]
         q = np.stack([fi.q if fi.q is not None else self._home.q for fi in state.fingers])
         f10 = np.array([fi.f10 for fi in state.fingers])
+        free = np.ones((N_FINGERS, 4), bool)
         if contacts is not None:
             k = (self.contact_locations(q, np.asarray(positions, float), considered) if positions is not None
                  else self._k_nominal)
-            crit = evaluate_closed(self.params, q, considered, f10, k, self.spring_torque(q))
+            lim, tol = self._limits, self.config.stop_tolerance
+            free = (q > lim[:, 0] + tol) & (q < lim[:, 1] - tol)
+            crit = evaluate_closed(self.params, q, considered, f10, k, self.spring_torque(q), free)
         else:
             crit = evaluate(self.params, q, f10)           # one vectorized call for the three fingers
         oor = out_of_range(self.params, q)
@@ -246,6 +250,12 @@ class Monitor:
                          f'{self._limits[n, 1]:.4f}]' for n, j in enumerate(JOINT_NAMES) if oor[i, n]]
                 res = self._result(k, np.zeros(4), cons, S_UNDEFINED, ERROR,
                                    f'finger {k}: out-of-range angle: {"; ".join(names)}', q[i], fi.f10)
+            elif int(crit.reason[i]) == Reason.STOP_LOADED:
+                stops = [joint_name(k, j) for n, j in enumerate(JOINT_NAMES) if not free[i, n]]
+                res = self._result(k, np.zeros(4), cons, S_UNDEFINED, WARN,
+                                   f'finger {k}: the workpiece presses it onto its stop ({", ".join(stops)}): '
+                                   f'the stop takes the load of a closed contact, whose force is not determined; {loc}',
+                                   q[i], fi.f10)
             elif not crit.valid[i]:
                 code = int(crit.reason[i])
                 status = S_SINGULAR if code & SINGULAR_MASK and not code & ~SINGULAR_MASK else S_UNDEFINED
@@ -290,13 +300,16 @@ class Monitor:
         was_warn = self._tracks[i].level == WARN
         threshold = cfg.warn_margin + (cfg.hysteresis if was_warn else 0.0)
         low = [f'f{n + 1} = {f[n]:.4g} N' for n in range(4) if cons[n] and f[n] < threshold]
+        if known and moving and not cons.all():
+            # the criterion is a static balance: while the finger moves, the damping and the impacts of
+            # new contacts load it too, so it is judged once at rest
+            lows = f', {", ".join(low)} low' if low else ''
+            return self._result(k, f, cons, S_CLOSING, OK, f'finger {k}: closing on {closed}, margin {margin:.4g} N'
+                                f'{lows}; {note}', q, f10, stable=False, margin=margin)
         if low:
             what = 'ejection risk' if not stable else f'margin below {threshold:.4g} N'
             return self._result(k, f, cons, S_EJECTION_RISK, WARN, f'finger {k}: {what}: {", ".join(low)}; {note}',
                                 q, f10, stable=stable, margin=margin)
-        if known and moving and not cons.all():
-            return self._result(k, f, cons, S_CLOSING, OK, f'finger {k}: closing on {closed}, margin {margin:.4g} N; '
-                                f'{note}', q, f10, stable=False, margin=margin)
         return self._result(k, f, cons, S_OK, OK, f'finger {k}: stable on {closed}, margin {margin:.4g} N; {note}',
                             q, f10, stable=stable, margin=margin)
 
