@@ -7,7 +7,7 @@ import pytest
 from hand_grasp.model import FingerParams, evaluate
 from hand_grasp.hand import THETA2_SIGNS
 from hand_grasp.sim.quasistatic import ACTIVE_GAP, HandSim, SimConfig
-from hand_grasp.sim.workpiece import Workpiece, WorkpieceError
+from hand_grasp.sim.workpiece import Spheres, Workpiece, WorkpieceError
 
 from monitor_cases import cases
 
@@ -80,24 +80,11 @@ def test_grasps_keep_every_force_nonnegative_and_penetration_small():
             assert np.all(st.in_contact.any(-1)), (wp, f10, st.in_contact)
 
 
-class Bumps:
-    """A test workpiece: small spheres tangent to the link faces at given points (sdf = min over them)."""
-
-    def __init__(self, points: np.ndarray, normals: np.ndarray, radius: float = 0.004) -> None:
-        self.type = 'bumps'
-        self.c = (points + radius * normals).reshape(-1, 3)
-        self.r = radius
-
-    def sdf(self, pts: np.ndarray) -> np.ndarray:
-        d = np.linalg.norm(pts[..., None, :] - self.c, axis=-1) - self.r
-        return np.min(d, axis=-1)
-
-
 def _bumped(q, params):
     sim = HandSim(params, SimConfig(stiffness=(0.0, 0.0, 0.0, 0.0)))
     sim.set_configuration(q)
     st = sim.state                      # no contact: positions are the nominal contact points
-    sim.set_workpiece(Bumps(st.position, st.normal))
+    sim.set_workpiece(Spheres((st.position + 0.004 * st.normal).reshape(-1, 3), 0.004))   # tangent bumps
     return sim
 
 

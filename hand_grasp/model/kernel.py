@@ -115,6 +115,9 @@ class Block(NamedTuple):
     p9z: float
 
 
+# what finger() stores besides J and d0: nothing, the points of the four contact links, everything
+OUT_JT, OUT_LINKS, OUT_ALL = 0, 1, 2
+
 # reason bits (equal to reasons.Reason)
 CLOSURE_SPHERICAL, ASSEMBLY_MODE, CLOSURE_LOOP2, CLOSURE_LOOP3 = 1, 2, 4, 8
 SINGULAR_J, SINGULAR_T = 32, 64
@@ -294,11 +297,12 @@ def flex(v, P1, c, s):
 
 
 @njit(cache=CACHE)
-def finger(b, q, full, pts, ang, jt, reason):
+def finger(b, q, out, pts, ang, jt, reason):
     """Loop over configurations q (N, 4) = (theta1, theta2, theta6, theta7), b a :class:`Block`.
 
     Always: jt[i, k, 1:] = J[k, :] = n_k . dS_k/dq (m), ang[i, Ang.d0] with its gradient, reason[i].
-    With ``full``: pts[i, Pt.X] = point or direction X (value, then d/dq) and every angle of :class:`Ang`.
+    out >= OUT_LINKS: pts[i, Pt.X] (value, then d/dq) for the points and directions of the contact links
+    (O2..O7, S1..S4, n1..n4, d6, d7); out == OUT_ALL: every point of :class:`Pt` and angle of :class:`Ang`.
     """
     u2, u5, t25, w25 = ground_link(b)
     # P1, midpoint of the ground link O2O5, is fixed on B1 (|u2 + u5| = 2 cos(eta/2))
@@ -333,20 +337,21 @@ def finger(b, q, full, pts, ang, jt, reason):
         for k in range(4):
             for j in range(1, 5):
                 jt[i, k, j] = n[k][0][0] * S[k][0][j] + n[k][1][0] * S[k][1][j] + n[k][2][0] * S[k][2][j]
-        if full:
+        if out >= OUT_LINKS:
             O2, O3, O4, O5 = vscalef(u2, b.r), vscalef(u3, b.r), vscalef(u4, b.r), vscalef(u5, b.r)
             O6f = flex(O6, P1, c, s)
+            for k, v in ((Pt.O2, flex(O2, P1, c, s)), (Pt.O3, flex(O3, P1, c, s)), (Pt.O4, flex(O4, P1, c, s)),
+                         (Pt.O5, flex(O5, P1, c, s)), (Pt.O6, O6f), (Pt.O7, flex(O7, P1, c, s)), (Pt.S1, S[0]),
+                         (Pt.S2, S[1]), (Pt.S3, S[2]), (Pt.S4, S[3]), (Pt.n1, n[0]), (Pt.n2, n[1]), (Pt.n3, n[2]),
+                         (Pt.n4, n[3]), (Pt.d6, turn_y(d6, c, s)), (Pt.d7, turn_y(d7, c, s))):
+                _store_vec(pts, i, k, v)
+        if out == OUT_ALL:
             P1f = flex(P1, P1, c, s)
-            for k, v in ((Pt.O1, P1f), (Pt.O2, flex(O2, P1, c, s)), (Pt.O3, flex(O3, P1, c, s)),
-                         (Pt.O4, flex(O4, P1, c, s)), (Pt.O5, flex(O5, P1, c, s)), (Pt.O6, O6f),
-                         (Pt.O7, flex(O7, P1, c, s)), (Pt.P1, P1f), (Pt.P2, P1f),
+            for k, v in ((Pt.O1, P1f), (Pt.P1, P1f), (Pt.P2, P1f),
                          (Pt.P3, flex(vadd(P1, vscalef(lever, b.a1)), P1, c, s)),
                          (Pt.P4, flex(vadd(O6, vscalef(e5, b.c1)), P1, c, s)), (Pt.P5, O6f), (Pt.P6, O6f),
                          (Pt.P7, flex(vadd(O6, vscalef(e5, b.a2)), P1, c, s)), (Pt.P8, flex(P8, P1, c, s)),
-                         (Pt.P9, P9), (Pt.P11, P11f), (Pt.S1, S[0]), (Pt.S2, S[1]), (Pt.S3, S[2]),
-                         (Pt.S4, S[3]), (Pt.n1, n[0]), (Pt.n2, n[1]), (Pt.n3, n[2]), (Pt.n4, n[3]),
-                         (Pt.n_pi, turn_y(n_pi, c, s)), (Pt.y6, turn_y(y6, c, s)), (Pt.d6, turn_y(d6, c, s)),
-                         (Pt.d7, turn_y(d7, c, s))):
+                         (Pt.P9, P9), (Pt.P11, P11f), (Pt.n_pi, turn_y(n_pi, c, s)), (Pt.y6, turn_y(y6, c, s))):
                 _store_vec(pts, i, k, v)
             psi1, psi6 = loop1_turns(u2, u5, p1, n_pi, x6, y6)
             ca, ce = math.cos(b.alpha), math.cos(b.eta)
@@ -361,14 +366,16 @@ def finger(b, q, full, pts, ang, jt, reason):
                 _store(ang, i, k, a)
 
 
-def run(b: Block, q: np.ndarray, full: bool):
-    """(pts, ang, jt, reason) for q (N, 4); pts and the angles other than d0 only when ``full``."""
+def run(b: Block, q: np.ndarray, full: bool | int):
+    """(pts, ang, jt, reason) for q (N, 4); pts and the angles other than d0 only when ``full`` (True:
+    everything, OUT_ALL; or OUT_LINKS: the contact links' points)."""
     n = q.shape[0]
-    pts = np.zeros((n if full else 0, len(Pt), 3, 5))
+    out = OUT_ALL if full is True else int(full)
+    pts = np.zeros((n if out else 0, len(Pt), 3, 5))
     ang = np.zeros((n, len(Ang), 5))
     jt = np.zeros((n, 4, 5))
     reason = np.zeros(n, dtype=np.uint16)
-    finger(b, np.ascontiguousarray(q, dtype=float), full, pts, ang, jt, reason)
+    finger(b, np.ascontiguousarray(q, dtype=float), out, pts, ang, jt, reason)
     return pts, ang, jt, reason
 
 

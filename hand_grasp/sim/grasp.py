@@ -121,3 +121,35 @@ def close_on(sim: HandSim, profile: ForceProfile = ForceProfile(), dt: float = 1
                        force=np.stack([x.force for x in samples]), in_contact=np.stack([x.in_contact for x in samples]),
                        states=samples, events=events, held=held, released=prev, spring_torque_held=tau_held,
                        first_contact=first)
+
+
+@dataclass
+class RestState:
+    """A grasp stepped to rest in one compiled call (engine.grasp_to_rest)."""
+
+    t: float                          # s, when it came to rest (or the time bound)
+    q: np.ndarray                     # rad, (3, 4)
+    force: np.ndarray                 # N, (3, 4)
+    k: np.ndarray                     # m, (3, 4) contact locations along the links
+    gap: np.ndarray                   # m, (3, 4)
+    first_contact: np.ndarray         # s, (3, 4), nan: never
+
+    @property
+    def in_contact(self) -> np.ndarray:
+        """bool (3, 4): the closed contacts."""
+        return self.force > 0.0
+
+
+def grasp_to_rest(sim: HandSim, hold: float, ramp: float, max_hold: float = 2.0, dt: float = 1e-3,
+                  rest_speed: float | None = None) -> RestState:
+    """The grasp of ``sim`` (from its current state, at rest) with f10 ramped from 0 to ``hold`` N in
+    ``ramp`` s, then held until every joint moves slower than rest_speed (rad/s; default the
+    simulator's) or for ``max_hold`` s: the same steps as ``sim.step``, without Python in the loop."""
+    from .engine import grasp_to_rest as run
+    nf = sim.q.shape[0]
+    first, q, force, k, gap = (np.empty((nf, 4)) for _ in range(5))
+    t = run(sim._block, np.ascontiguousarray(sim.q), sim.G, sim.R, sim._L, sim.config.link_thickness / 2,
+            sim._k_nominal, sim._lay.actuator_sign, *sim._wp, sim.K, sim.q_free, sim.Cinv, sim.limits, dt, hold,
+            ramp, max_hold, sim.config.rest_speed if rest_speed is None else rest_speed, sim._buf, first, q, force,
+            k, gap)
+    return RestState(float(t), q, force, k, gap, first)

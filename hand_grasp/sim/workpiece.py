@@ -10,7 +10,7 @@ from typing import Sequence
 
 import numpy as np
 
-from hand_grasp.model.dualmath import njit
+from hand_grasp.model.dualmath import CACHE, njit
 
 TYPES = ('none', 'sphere', 'cylinder', 'box')
 SIZE_LEN = {'none': (0,), 'sphere': (1,), 'cylinder': (2,), 'box': (3,)}
@@ -73,24 +73,61 @@ class Workpiece:
     def rotation(self) -> np.ndarray:
         return rpy_matrix(*self.pose[3:])
 
+    def arrays(self) -> tuple[int, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """(kind, centre (3,), rotation (3, 3), size (3,), points (M, 3)) for the compiled :func:`sdf_points`."""
+        size = np.zeros(3)
+        size[:len(self.size)] = self.size
+        return (TYPES.index(self.type), np.asarray(self.pose[:3], float), np.ascontiguousarray(self.rotation), size,
+                np.zeros((0, 3)))
+
     def sdf(self, points: np.ndarray) -> np.ndarray:
         """m, signed distance of points (..., 3) in the hand frame to the surface (+inf for none)."""
         points = np.asarray(points, dtype=float)
-        if self.type == 'none':
-            return np.full(points.shape[:-1], np.inf)
         flat = np.ascontiguousarray(points.reshape(-1, 3))
         out = np.empty(len(flat))
-        size = np.zeros(3)
-        size[:len(self.size)] = self.size
-        _sdf(TYPES.index(self.type), np.asarray(self.pose[:3], float), np.ascontiguousarray(self.rotation), size,
-             flat, out)
+        sdf_points(*self.arrays(), flat, out)
         return out.reshape(points.shape[:-1])
 
 
-@njit(cache=True)
-def _sdf(kind, centre, rot, size, pts, out):
-    """Signed distances of pts (N, 3): kind 1 sphere [r], 2 cylinder [r, length] (local z axis), 3 box."""
+@dataclass(frozen=True)
+class Spheres:
+    """Small spheres of one radius at given centres (m, hand frame): a workpiece for tests and probes
+    (the union's signed distance)."""
+
+    centres: np.ndarray        # m, (M, 3)
+    radius: float              # m
+    type: str = 'spheres'
+
+    def arrays(self) -> tuple[int, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        return (SPHERES, np.zeros(3), np.eye(3), np.array([self.radius, 0.0, 0.0]),
+                np.ascontiguousarray(np.asarray(self.centres, float).reshape(-1, 3)))
+
+    def sdf(self, points: np.ndarray) -> np.ndarray:
+        points = np.asarray(points, dtype=float)
+        flat = np.ascontiguousarray(points.reshape(-1, 3))
+        out = np.empty(len(flat))
+        sdf_points(*self.arrays(), flat, out)
+        return out.reshape(points.shape[:-1])
+
+
+SPHERES = len(TYPES)          # the compiled kind of a Spheres workpiece
+
+
+@njit(cache=CACHE)
+def sdf_points(kind, centre, rot, size, balls, pts, out):
+    """Signed distances (m) of pts (N, 3): kind 0 none (+inf), 1 sphere [r], 2 cylinder [r, length]
+    (local z axis), 3 box [x, y, z], SPHERES the union of spheres of radius size[0] at balls (M, 3)."""
     for i in range(pts.shape[0]):
+        if kind == 0:
+            out[i] = math.inf
+            continue
+        if kind == SPHERES:
+            best = math.inf
+            for m in range(balls.shape[0]):
+                dx, dy, dz = pts[i, 0] - balls[m, 0], pts[i, 1] - balls[m, 1], pts[i, 2] - balls[m, 2]
+                best = min(best, math.sqrt(dx * dx + dy * dy + dz * dz) - size[0])
+            out[i] = best
+            continue
         # local = R^T (p - c)
         dx, dy, dz = pts[i, 0] - centre[0], pts[i, 1] - centre[1], pts[i, 2] - centre[2]
         lx = rot[0, 0] * dx + rot[1, 0] * dy + rot[2, 0] * dz
