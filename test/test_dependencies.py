@@ -34,3 +34,15 @@ def test_the_simulator_uses_the_same_hand_layout():
     import hand_grasp.hand as hand
     import hand_grasp.sim.quasistatic as qs
     assert qs.HandLayout is hand.HandLayout and qs.N_FINGERS == hand.N_FINGERS
+
+
+@pytest.mark.parametrize('module', ['hand_grasp.viz.markers', 'hand_grasp.viz.stability_markers'])
+def test_marker_content_needs_neither_ros_nor_the_simulator(module):
+    """The markers are built without rclpy (the nodes only convert them), and the monitor's without
+    the simulator, as the monitor itself."""
+    code = f'import sys, {module}\nprint("\\n".join(sys.modules))'
+    r = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    mods = set(r.stdout.split())
+    assert not {m for m in mods if m.split('.')[0] in ('rclpy', 'visualization_msgs', 'geometry_msgs')}, sorted(mods)
+    assert not {m for m in mods if m.startswith('hand_grasp.sim')}, sorted(mods)

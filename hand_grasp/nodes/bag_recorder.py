@@ -29,7 +29,8 @@ from hand_grasp.bag.format import BagError, BagWriter, repair
 from hand_grasp.bag.msgtypes import message_class
 from hand_grasp.bag.simclock import SimClock
 
-DEFAULT_TOPICS = ['actuator_force', 'joint_states', 'contact_forces', 'grasp_stability', '/diagnostics']
+DEFAULT_TOPICS = ['actuator_force', 'joint_states', 'contact_forces', 'grasp_stability', '/diagnostics', 'markers',
+                  'stability_markers']
 QUEUE_DEPTH = 5000          # per subscription: 0.5 s of joint_states at 10 kHz while a chunk is written
 DISCOVERY_PERIOD = 0.1      # s between graph scans for new topics
 WAIT_TIMEOUT_NS = 50_000_000

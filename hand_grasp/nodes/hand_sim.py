@@ -11,15 +11,18 @@ from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 from std_srvs.srv import Trigger
+from visualization_msgs.msg import MarkerArray
 
 from hand_grasp.hand import MAX_ACTUATOR_FORCE, N_FINGERS, HandLayout, actuator_force_problem
 from hand_grasp.sim.pacing import StepPacer
 from hand_grasp.sim.quasistatic import HandSim, HandState, SimConfig
 from hand_grasp.sim.workpiece import TYPES, Workpiece, WorkpieceError
+from hand_grasp.viz.markers import FORCE_SCALE, MARKER_RATE, delete_all, hand_markers
 from hand_grasp_msgs.msg import ContactForces, FingerContact
 
 from .common import (Param, StartupError, declare, finger_params, finger_params_spec, run, watch_parameters,
                      with_namespace)
+from .markers import marker_array
 
 SUMMARY = __doc__
 TOPICS = """topics:
@@ -29,10 +32,12 @@ TOPICS = """topics:
              (rad, rad/s, effort = contact torque J^T f in N m) and <joint_prefix>finger_<i>_actuator
              (position d0 in m, velocity in m/s, effort f10 in N); at most publish_rate
   publishes  contact_forces (hand_grasp_msgs/msg/ContactForces): all 12 contacts, finger_status; with joint_states
+  publishes  markers (visualization_msgs/msg/MarkerArray): palm, every link, the workpiece, an arrow per
+             closed contact (marker_force_scale m/N) in frame_id, stamped as joint_states; at most marker_rate
   publishes  /diagnostics (diagnostic_msgs/msg/DiagnosticArray): 'hand_grasp: hand_sim command'
              (under a namespace NS: 'NS/hand_grasp: hand_sim command'), hardware_id
 services:
-  ~/reset (std_srvs/srv/Trigger): open the hand and clear the state
+  ~/reset (std_srvs/srv/Trigger): open the hand and clear the state (markers: a DELETEALL)
 topics are relative: --ros-args -r __ns:=/left_hand puts them under /left_hand; /diagnostics stays global"""
 
 _DEF = SimConfig()
@@ -40,7 +45,10 @@ _HAND = HandLayout()
 SPECS = [
     Param('sim_rate', 1000.0, 'Hz, simulation steps per second of simulated time', 10.0, 20000.0, read_only=True),
     Param('publish_rate', 100.0, 'Hz, joint_states and contact_forces', 1.0, 1000.0, read_only=True),
-    Param('frame_id', 'hand', 'frame of the contact positions and normals (hand frame)', read_only=True),
+    Param('frame_id', 'hand', 'frame of the contact positions and normals and of the markers (hand frame)',
+          read_only=True),
+    Param('marker_rate', MARKER_RATE, 'Hz, most markers per second (0: no markers)', 0.0, 1000.0),
+    Param('marker_force_scale', FORCE_SCALE, 'm/N, length of a contact force arrow per newton', 0.0, 1.0),
     Param('hardware_id', 'hand_sim', "hardware_id of the diagnostic status (default 'hand_sim', under a "
           "namespace NS 'NS/hand_sim')"),
     Param('joint_prefix', '', 'prefix of the joint names on joint_states, e.g. left_ gives left_finger_1_theta1',
@@ -96,10 +104,13 @@ class HandSimNode(Node):
         self.pacer = StepPacer(self.dt)
         self.period = 1.0 / v['publish_rate']          # s, least time between two publications
         self.last_publish: float | None = None          # s, node clock
+        self.last_markers: float | None = None          # s, node clock
         self.diag_name = f'{with_namespace(self, "hand_grasp")}: hand_sim command'
         qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
         self.pub_js = self.create_publisher(JointState, 'joint_states', qos)
         self.pub_cf = self.create_publisher(ContactForces, 'contact_forces', qos)
+        self.pub_markers = self.create_publisher(MarkerArray, 'markers', QoSProfile(
+            depth=10, reliability=ReliabilityPolicy.RELIABLE))
         self.pub_diag = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
         self.create_subscription(Float64MultiArray, 'actuator_force', self.on_command, qos)
         self.create_service(Trigger, '~/reset', self.on_reset)
@@ -134,6 +145,9 @@ class HandSimNode(Node):
         self.sim.reset()
         self.command = np.zeros(N_FINGERS)
         self.pacer.reset()
+        if self.v['marker_rate'] > 0:           # a viewer drops every marker; the next state adds them again
+            self.pub_markers.publish(marker_array(delete_all(), self.v['frame_id'], self.get_clock().now().to_msg()))
+            self.last_markers = None
         response.success = True
         response.message = 'hand opened, state cleared, actuator force set to 0 N'
         self.publish_if_due()
@@ -212,6 +226,20 @@ class HandSimNode(Node):
                     normal_force=float(st.force[i, k]), position=Point(x=float(p[0]), y=float(p[1]), z=float(p[2])),
                     normal=Vector3(x=float(n[0]), y=float(n[1]), z=float(n[2]))))
         self.pub_cf.publish(cf)
+        self.publish_markers(st, stamp)
+
+    def publish_markers(self, st: HandState, stamp) -> None:
+        """The markers of ``st`` (hand_grasp.viz.markers), stamped as its joint_states, if a period of
+        marker_rate has passed since the last ones."""
+        rate = self.v['marker_rate']
+        if rate <= 0 or (self.last_markers is not None and self.last_publish - self.last_markers < 1.0 / rate):
+            return
+        self.last_markers = self.last_publish
+        wp = self.sim.workpiece
+        specs = hand_markers(self.sim.params, self.sim.hand, st.q, st.force, st.in_contact, st.position, st.normal,
+                             (wp.type, wp.size, wp.pose), link_thickness=self.sim.config.link_thickness,
+                             force_scale=self.v['marker_force_scale'])
+        self.pub_markers.publish(marker_array(specs, self.v['frame_id'], stamp))
 
     def publish_diagnostics(self) -> None:
         arr = DiagnosticArray()

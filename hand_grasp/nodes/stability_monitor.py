@@ -9,14 +9,18 @@ from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
+from visualization_msgs.msg import MarkerArray
 
 from hand_grasp.hand import MAX_ACTUATOR_FORCE, HandLayout, actuator_force_problem
 from hand_grasp.monitor.core import (ERROR, LEVEL_NAMES, N_FINGERS, STALE, WARN, GraspResult, Monitor,
                                      MonitorConfig, parse_joint_state)
+from hand_grasp.viz.markers import FORCE_SCALE, MARKER_RATE
+from hand_grasp.viz.stability_markers import stability_markers
 from hand_grasp_msgs.msg import ContactForces, FingerStability, GraspStability
 
 from .common import (Param, StartupError, declare, finger_params, finger_params_spec, run, watch_parameters,
                      with_namespace)
+from .markers import marker_array
 
 SUMMARY = __doc__
 TOPICS = """topics:
@@ -25,6 +29,10 @@ TOPICS = """topics:
   subscribes contact_forces (hand_grasp_msgs/msg/ContactForces): closed contacts and where (optional)
   subscribes actuator_force (std_msgs/msg/Float64MultiArray): f10 when joint states carry no effort
   publishes  grasp_stability (hand_grasp_msgs/msg/GraspStability), one per processed joint state
+  publishes  stability_markers (visualization_msgs/msg/MarkerArray): at each considered contact f_i as an arrow
+             (marker_force_scale m/N) coloured by the finger's verdict (green OK, red EJECTION_RISK, grey
+             singular/undefined), a text with each finger's status; in frame_id, stamped as the joint state
+             evaluated; at most marker_rate
   publishes  /diagnostics (diagnostic_msgs/msg/DiagnosticArray): one status per finger and one for the grasp,
              named 'hand_grasp: ...' (under a namespace NS: 'NS/hand_grasp: ...')
 topics are relative: --ros-args -r __ns:=/left_hand puts them under /left_hand; /diagnostics stays global
@@ -47,6 +55,9 @@ SPECS = [
           read_only=True),
     Param('max_actuator_force', MAX_ACTUATOR_FORCE, 'N, largest actuator_force accepted as f10 (above it a '
           'command is ignored, with a warning)', 0.0, 1000.0),
+    Param('frame_id', 'hand', 'frame of the stability markers (the hand frame of contact_forces)', read_only=True),
+    Param('marker_rate', MARKER_RATE, 'Hz, most stability_markers per second (0: none)', 0.0, 1000.0),
+    Param('marker_force_scale', FORCE_SCALE, 'm/N, length of an f_i arrow per newton', 0.0, 1.0),
     Param('hand.palm_radius', HandLayout().palm_radius, 'm, the hand layout that places the measured contacts',
           0.001, 1.0, read_only=True),
     Param('hand.finger_spacing', HandLayout().finger_spacing, 'm, distance between fingers 2 and 3', 0.001, 1.0,
@@ -70,6 +81,8 @@ class StabilityMonitorNode(Node):
         except ValueError as exc:
             raise StartupError(str(exc)) from None
         self.monitor = Monitor(self.params, cfg, mode_threshold=v['mode_threshold'], hand=hand)
+        self.hand = hand
+        self.last_markers: float | None = None                  # s, node clock
         self.name_prefix = with_namespace(self, 'hand_grasp')     # of the diagnostic status names
         self.command: list[float] | None = None                 # last valid actuator_force, N
         self.command_problem = ''                               # why the last actuator_force was ignored
@@ -81,6 +94,8 @@ class StabilityMonitorNode(Node):
         self.logged = [STALE] * (N_FINGERS + 1)                 # levels last logged: fingers, grasp
         qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
         self.pub_gs = self.create_publisher(GraspStability, 'grasp_stability', qos)
+        self.pub_markers = self.create_publisher(MarkerArray, 'stability_markers', QoSProfile(
+            depth=10, reliability=ReliabilityPolicy.RELIABLE))
         self.pub_diag = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
         self.create_subscription(JointState, 'joint_states', self.on_joint_state, qos)
         self.create_subscription(ContactForces, 'contact_forces', self.on_contacts, qos)
@@ -158,9 +173,22 @@ class StabilityMonitorNode(Node):
         if rate <= 0 or self.last_pub is None or now - self.last_pub >= 1.0 / rate or res.changed:
             self.pub_gs.publish(grasp_stability_msg(res, msg.header))
             self.last_pub = now
+            self.publish_markers(res, positions, msg.header.stamp, now)     # each with its grasp_stability
         if res.changed:
             self.log_changes(res)
             self.publish_diagnostics()
+
+    def publish_markers(self, res: GraspResult, positions: np.ndarray | None, stamp, now: float,
+                        force: bool = False) -> None:
+        """stability_markers of ``res`` (hand_grasp.viz.stability_markers) at the contact points it
+        used (``positions``, else nominal), stamped ``stamp``; at most marker_rate unless ``force``."""
+        rate = self.v['marker_rate']
+        if rate <= 0 or not (force or self.last_markers is None or now - self.last_markers >= 1.0 / rate):
+            return
+        self.last_markers = now
+        specs = stability_markers(self.params, self.hand, res.fingers, positions,
+                                  force_scale=self.v['marker_force_scale'])
+        self.pub_markers.publish(marker_array(specs, self.v['frame_id'], stamp))
 
     def stale_for(self, now: float) -> float | None:
         """s since the last joint state (None: none received yet)."""
@@ -174,6 +202,7 @@ class StabilityMonitorNode(Node):
             if res.changed:
                 self.log_changes(res)
                 self.publish_diagnostics()
+                self.publish_markers(res, None, self.get_clock().now().to_msg(), now, force=True)
 
     def log_changes(self, res: GraspResult) -> None:
         """Each reported level change once, in the node's log at its level (OK: info)."""

@@ -1,0 +1,1 @@
+"""Seeing the grasp: marker content (no ROS), grasp recordings and figures."""
