@@ -14,6 +14,7 @@ CONSOLE_SCRIPTS = [
     'hand_sim = hand_grasp.nodes.hand_sim:main',
     'bag_recorder = hand_grasp.nodes.bag_recorder:main',
     'bag_player = hand_grasp.nodes.bag_player:main',
+    'grasp_figure = hand_grasp.cli.grasp_figure:main',
 ]
 
 setup(

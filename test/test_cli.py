@@ -4,6 +4,7 @@ from __future__ import annotations
 import csv
 
 import numpy as np
+import pytest
 import yaml
 
 from hand_grasp.cli import design_sweep, stability_map
@@ -86,30 +87,112 @@ def test_design_sweep_unknown_parameter():
         design_sweep.main(['--sweep', 'zz', '0', '1', '2'])
 
 
-def test_demo_writes_its_files_and_records_the_ros_session_to_a_bag(tmp_path):
-    """The README's main job end to end: maps, sweep, core simulation, then the nodes over DDS into a bag."""
+@pytest.fixture(scope='module')
+def demo_run(tmp_path_factory):
+    """``demo --out DIR`` once for the tests below: (DIR, the finished process)."""
     import subprocess
     import sys
+    out = tmp_path_factory.mktemp('demo')
+    r = subprocess.run([sys.executable, '-m', 'hand_grasp.cli.demo', '--out', str(out)], capture_output=True,
+                       text=True, timeout=600)
+    assert r.returncode == 0, r.stderr[-3000:]
+    return out, r
+
+
+def test_demo_writes_its_files_and_records_the_ros_session_to_a_bag(demo_run):
+    """The README's main job end to end: maps, the shipped scenarios in the core with their figures, the
+    sweep, then the cylinder scenario over DDS into a bag (markers included) and its figures."""
+    import re
+    from pathlib import Path
 
     from rclpy.serialization import deserialize_message
 
     from hand_grasp.bag.format import open_bag
+    from hand_grasp.scenario import shipped_scenarios
     from hand_grasp_msgs.msg import GraspStability
-    r = subprocess.run([sys.executable, '-m', 'hand_grasp.cli.demo', '--out', str(tmp_path)], capture_output=True,
-                       text=True, timeout=300)
-    assert r.returncode == 0, r.stderr[-3000:]
+    tmp_path, r = demo_run
     for name in ('map_hand', 'map_hand_stable', 'design_sweep'):
         assert (tmp_path / f'{name}.csv').stat().st_size > 0 and (tmp_path / f'{name}.png').stat().st_size > 0
     assert 'lost 0' in r.stdout and 'lost 1' not in r.stdout
     bag = open_bag(tmp_path / 'demo_bag')
     assert set(bag.topics) == {'/actuator_force', '/joint_states', '/contact_forces', '/grasp_stability',
-                               '/diagnostics'}
+                               '/diagnostics', '/markers', '/stability_markers'}
     verdicts = [deserialize_message(m.data, GraspStability) for m in bag.messages(['/grasp_stability'])]
-    assert len(verdicts) > 100 and all(len(v.fingers) == 3 for v in verdicts)
+    # one verdict per joint state (how many depends on the machine: on a loaded one hand_sim cannot
+    # simulate 1 kHz in real time and publishes less often)
+    n_states = len(bag.messages(['/joint_states']))
+    assert len(verdicts) >= 5 and abs(len(verdicts) - n_states) <= 3 and all(len(v.fingers) == 3 for v in verdicts)
     assert f'{len(verdicts)} grasp_stability verdicts recorded' in r.stdout
     # how it went: open and stable before the command, then contacts closing on the cylinder
-    assert 'actuator_force f10 = 2 N from' in r.stdout
+    assert 'actuator_force: scenario cylinder, f10 up to 2 N, from' in r.stdout
     runs = [ln for ln in r.stdout.splitlines() if ln.startswith('  from ')]
     assert runs and ('per finger [0, 0, 0]' in runs[0] or 'per finger [4, 4, 4]' in runs[0]), runs
     assert any('[0, 0, 0]' not in ln and '[4, 4, 4]' not in ln for ln in runs), runs
     assert sum(int(ln.split(' x')[1].split()[0]) for ln in runs) == len(verdicts) or '... ' in r.stdout
+    # progress of every scenario while it runs, a few lines each, not one per sample
+    for name in [f.stem for f in shipped_scenarios()]:
+        lines = [ln for ln in r.stdout.splitlines() if ln.startswith(f'  [{name}] t ')]
+        assert 4 <= len(lines) <= 60, (name, len(lines))
+        assert {'ramp', 'hold', 'release'} <= {ln.split()[4] for ln in lines}, lines
+    # the summary lists every file written, the grasp figures included, and each is there
+    listed = [Path(m.group(1)) for m in re.finditer(r'^  (/\S+): ', r.stdout.split('== summary')[1], re.M)]
+    assert all(p.exists() for p in listed), [p for p in listed if not p.exists()]
+    for sub in [f'scenario_{f.stem}' for f in shipped_scenarios()] + ['demo_bag_figures']:
+        for name in ('grasp1_hand.png', 'time_plots.png', 'grasp1_stability_map.png'):
+            assert tmp_path / sub / name in listed, (sub, name)
+
+
+def test_demo_bag_markers_read_back_with_rosbags_and_mcap(demo_run):
+    """The demo's bag with markers and stability_markers, as rosbags (AnyReader) and mcap-ros2-support read it:
+    the hand's links, palm and workpiece on markers; the monitor's texts on stability_markers."""
+    from pathlib import Path
+
+    from mcap_ros2.reader import read_ros2_messages
+    from rosbags.highlevel import AnyReader
+    from rosbags.typesys import Stores, get_types_from_msg, get_typestore
+    out, _ = demo_run
+    bag = out / 'demo_bag'
+    ts = get_typestore(Stores.ROS2_JAZZY)
+    for f in sorted((Path(__file__).resolve().parents[1] / 'msg_defs' / 'msg').glob('*.msg')):
+        ts.register(get_types_from_msg(f.read_text(), f'hand_grasp_msgs/msg/{f.stem}'))
+    namespaces: dict[str, set] = {'/markers': set(), '/stability_markers': set()}
+    with AnyReader([bag], default_typestore=ts) as rd:
+        conns = [c for c in rd.connections if c.topic in namespaces]
+        assert {c.msgtype for c in conns} == {'visualization_msgs/msg/MarkerArray'} and len(conns) == 2
+        for c, _, raw in rd.messages(connections=conns):
+            for m in rd.deserialize(raw, c.msgtype).markers:
+                namespaces[c.topic].add(m.ns)
+    assert {'palm', 'workpiece', 'finger_1', 'finger_2', 'finger_3', 'contact_forces'} <= namespaces['/markers']
+    assert {'stability_forces', 'stability_text'} <= namespaces['/stability_markers']
+    texts = []
+    n = {'/markers': 0, '/stability_markers': 0}
+    for f in sorted(bag.glob('*.mcap')):
+        for m in read_ros2_messages(str(f), topics=list(n)):
+            n[m.channel.topic] += 1
+            texts += [x.text for x in m.ros_msg.markers if x.ns == 'stability_text']
+            if m.channel.topic == '/markers':
+                wp = [x for x in m.ros_msg.markers if x.ns == 'workpiece']
+                assert wp and wp[0].type == 3 and abs(wp[0].scale.z - 0.12) < 1e-12     # CYLINDER, 120 mm long
+    assert n['/markers'] > 5 and n['/stability_markers'] > 5
+    assert any(t.startswith('finger 1: ') for t in texts)
+
+
+def test_demo_runs_the_scenario_it_is_given(tmp_path):
+    """demo --scenario FILE --no-ros: that scenario instead of the shipped ones, its progress and figures."""
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    import yaml
+    root = Path(__file__).resolve().parents[1]
+    scn = tmp_path / 'quick_box.yaml'
+    scn.write_text(yaml.safe_dump({'params': str(root / 'config' / 'hand.yaml'), 'workpiece': {'type': 'box'},
+                                   'force': {'f10': 2.5, 'ramp': 0.1, 'hold': 0.3, 'release': 0.1}}))
+    out = tmp_path / 'out'
+    r = subprocess.run([sys.executable, '-m', 'hand_grasp.cli.demo', '--out', str(out), '--no-ros', '--scenario',
+                        str(scn)], capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr[-3000:]
+    assert '== scenario quick_box' in r.stdout and '== scenario cylinder' not in r.stdout
+    assert any(ln.startswith('  [quick_box] t ') and 'f10  2.50 N' in ln for ln in r.stdout.splitlines())
+    assert (out / 'scenario_quick_box' / 'grasp1_hand.png').stat().st_size > 10_000
+    assert not (out / 'demo_bag').exists() and not (out / 'scenario_cylinder').exists()

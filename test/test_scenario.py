@@ -1,6 +1,9 @@
-"""Scenario files (hand_grasp.scenario): the shipped ones load; a broken one is refused naming the field."""
+"""Scenario files (hand_grasp.scenario): the shipped ones load; a broken one is refused naming the field,
+by the loader and by demo / grasp_figure before anything starts."""
 from __future__ import annotations
 
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -105,6 +108,27 @@ def test_not_yaml_or_not_a_mapping_refused(tmp_path):
         load_scenario(write(tmp_path, '- 1\n- 2\n'))
     with pytest.raises(ScenarioError, match='cannot read'):
         load_scenario(tmp_path / 'absent.yaml')
+
+
+def test_demo_refuses_a_broken_scenario_before_anything_starts(tmp_path):
+    """demo --scenario: a bad field stops it at once (exit 2, the field named), nothing written or started."""
+    good = write(tmp_path, GOOD, 'good.yaml')
+    bad = write(tmp_path, changed('force.release', -1.0), 'bad.yaml')
+    out = tmp_path / 'out'
+    r = subprocess.run([sys.executable, '-m', 'hand_grasp.cli.demo', '--out', str(out), '--scenario', str(good),
+                        '--scenario', str(bad)], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 2, r.stdout + r.stderr
+    assert "field 'force.release'" in r.stderr and 'bad.yaml' in r.stderr and 'Traceback' not in r.stderr
+    assert r.stdout == '' and not out.exists()      # no map, no simulation, no node: nothing printed or written
+
+
+def test_grasp_figure_refuses_a_broken_scenario(tmp_path):
+    bad = write(tmp_path, changed('workpiece.type', 'cone'))
+    out = tmp_path / 'figs'
+    r = subprocess.run([sys.executable, '-m', 'hand_grasp.cli.grasp_figure', str(bad), '--out', str(out)],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode != 0 and "field 'workpiece.type'" in r.stderr and 'Traceback' not in r.stderr
+    assert not out.exists()
 
 
 @pytest.mark.parametrize('phase', PHASES)

@@ -149,7 +149,8 @@ def test_workpiece_marker_size_and_pose(type_):
     np.testing.assert_allclose(rotation(m.orientation), wp.rotation, atol=1e-12)
     assert m.position == wp.pose[:3]
     s = wp.size
-    want = {'sphere': lambda: (2 * s[0],) * 3, 'cylinder': lambda: (2 * s[0], 2 * s[0], s[1]), 'box': lambda: s}[type_]()
+    want = {'sphere': lambda: (2 * s[0],) * 3, 'cylinder': lambda: (2 * s[0], 2 * s[0], s[1]),
+            'box': lambda: s}[type_]()
     np.testing.assert_allclose(m.scale, want)
 
 

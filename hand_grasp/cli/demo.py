@@ -2,10 +2,15 @@
 
 Writes under --out (default ./out): stability maps (CSV + PNG) of config/hand.yaml (the paper's
 Table, at home theta1, theta7) and of config/hand_stable.yaml (distal closed by 0.8 rad, where its
-stable region crosses the map), a design sweep around the Table, and the simulated hand closing on
-a cylinder and on a sphere judged by the monitor's logic; then (unless --no-ros) the same over
-ROS 2: the hand_sim and stability_monitor nodes on an isolated domain, recorded by bag_recorder to
-out/demo_bag (play it again with `bag_player out/demo_bag`); prints the figures.
+stable region crosses the map); the scenarios of config/scenarios/*.yaml (or --scenario FILE ...)
+run in the simulation core and judged by the monitor's logic, with progress lines and their grasp
+figures in out/scenario_<name>/ (grasp_figure); a design sweep around the Table; then (unless
+--no-ros) the cylinder scenario (or the first --scenario) over ROS 2: the hand_sim and
+stability_monitor nodes on an isolated domain, the force profile published as it runs, everything
+recorded by bag_recorder to out/demo_bag (markers included: it opens in Foxglove; play it again
+with `bag_player out/demo_bag`) and drawn from the bag into out/demo_bag_figures/. Every scenario
+file is checked before anything starts (exit 2 naming the field). Prints the figures, and at the
+end every file written.
 """
 from __future__ import annotations
 
@@ -14,38 +19,95 @@ import sys
 from pathlib import Path
 
 from hand_grasp.model import default_params_path, home, load_params
+from hand_grasp.scenario import ScenarioError, load_scenario, scenarios_dir, shipped_scenarios
 
 from . import design_sweep, stability_map
 
+#: the shipped scenario that the demo runs over ROS 2 (without --scenario)
+ROS_SCENARIO = 'cylinder'
+PUBLISH_RATE = 100.0            # Hz, hand_sim's publish_rate in the demo
+MAX_HOLD_EXTENSION = 30.0       # s
 
-def simulate(params, wp_type: str, f10: float = 2.0, seconds: float = 2.5, dt: float = 1e-3) -> None:
-    """Quasi-static closing (hand_grasp.sim) judged by the monitor's logic (hand_grasp.monitor), no ROS."""
+
+class Progress:
+    """Progress lines of a running scenario: one at the start of each phase and every ``every`` s
+    (time, phase, f10, the closed contacts' forces, each finger's verdict), and one when a finger's
+    verdict changes (a warning, or its end), at most one per finger per ``quiet`` s."""
+
+    def __init__(self, name: str, every: float = 0.5, quiet: float = 0.1) -> None:
+        self.name, self.every, self.quiet = name, every, quiet
+        self.phase = ''
+        self.next = 0.0
+        self.status: list[int | None] = [None] * 3
+        self.changed_at = [-1e9] * 3
+        self.lines = 0
+
+    def __call__(self, t: float, phase: str, f10, force, statuses, messages) -> None:
+        """t s, phase, f10 (3,) N, force (3, 4) N (None: not known yet), statuses (3,) FingerStability
+        status or None, messages (3,) the monitor's text per finger."""
+        from hand_grasp.viz.stability_markers import STATUS_NAMES
+        for i, (st, msg) in enumerate(zip(statuses, messages)):
+            if st is None or st == self.status[i] or t - self.changed_at[i] < self.quiet:
+                continue
+            if self.status[i] is not None or st != 0:
+                what = f'WARNING {msg.split(";")[0]}' if st != 0 else f'finger {i + 1}: OK again'
+                self._print(t, phase, what)
+            self.status[i], self.changed_at[i] = st, t
+        if phase != self.phase or t >= self.next:
+            self.phase, self.next = phase, t + self.every
+            if force is None:
+                forces = 'no contact_forces yet'
+            else:
+                forces = ' | '.join(f'{i + 1}: ' + (' '.join(f'S{k + 1} {force[i][k]:.3f}' for k in range(4)
+                                                              if force[i][k] > 0) or '-') for i in range(3))
+            verdicts = ' '.join(STATUS_NAMES.get(s, '?') if s is not None else '-' for s in statuses)
+            self._print(t, phase, f'f10 {max(f10):5.2f} N  contact forces (N) {forces}  verdicts {verdicts}')
+
+    def note(self, t: float, text: str) -> None:
+        """A line of its own (e.g. why the run departs from the profile)."""
+        self._print(t, self.phase, text)
+
+    def _print(self, t: float, phase: str, text: str) -> None:
+        self.lines += 1
+        print(f'  [{self.name}] t {t:5.2f} s {phase:<7} {text}', flush=True)
+
+
+def run_scenario(scn, out: Path) -> list[tuple[Path, str]]:
+    """Scenario ``scn`` in the simulation core (hand_grasp.sim), judged by the monitor's logic
+    (hand_grasp.monitor), no ROS: progress lines, what happened, and its figures in ``out``."""
     import numpy as np
 
-    from hand_grasp.monitor.core import Monitor, MonitorConfig, parse_joint_state
     from hand_grasp.hand import THETA2_SIGNS
-    from hand_grasp.sim.quasistatic import HandSim
-    from hand_grasp.sim.workpiece import Workpiece
+    from hand_grasp.model import home as home_of
+    from hand_grasp.viz.recording import from_scenario
 
-    sim = HandSim(params, workpiece=Workpiece.make(wp_type))
+    from .grasp_figure import write_figures
+
+    progress = Progress(scn.name)
     first: dict[tuple[int, int], float] = {}
-    for _ in range(int(seconds / dt)):
-        st = sim.step(f10, dt)
+
+    def step(t, phase, st, res) -> None:
         for i, k in zip(*np.nonzero(st.in_contact)):
-            first.setdefault((int(i) + 1, int(k) + 1), st.t)
+            first.setdefault((int(i) + 1, int(k) + 1), t)
+        progress(t, phase, st.f10, st.force, [r.status for r in res.fingers], [r.message for r in res.fingers])
+    rec = from_scenario(scn, progress=step)
     order = ', '.join(f'finger {i} S{k} at {t * 1e3:.0f} ms' for (i, k), t in sorted(first.items(), key=lambda x: x[1]))
     print(f'contacts: {order or "none"}')
-    d2 = (st.q[:, 1] - sim.home.theta2) * np.asarray(THETA2_SIGNS)
-    print(f'theta2 turned towards the cylindrical arrangement (rad): {np.round(d2, 4).tolist()}')
-    print(f'contact forces (N): {np.round(st.force, 4).tolist()}')
-    names = [f'finger_{i}_{j}' for i in (1, 2, 3) for j in ('theta1', 'theta2', 'theta6', 'theta7')]
-    state = parse_joint_state(names, st.q.ravel().tolist(), [], [], actuator_force=[f10], nominal_f10=f10)
-    res = Monitor(params, MonitorConfig()).evaluate(state, st.in_contact)
-    print(f'monitor: grasp {"stable" if res.stable else "NOT stable"}, mode {res.grasp_mode}; {res.message}')
+    for g, e in enumerate(rec.grasp_ends()):
+        d2 = (rec.q[e, :, 1] - home_of(scn.params).theta2) * np.asarray(THETA2_SIGNS)
+        print(f'end of grasp {g + 1} (t = {rec.t[e]:.2f} s): theta2 turned towards the cylindrical arrangement '
+              f'(rad): {np.round(d2, 4).tolist()}')
+        print(f'  contact forces (N): {np.round(rec.force[e], 4).tolist()}')
+        from hand_grasp.viz.stability_markers import STATUS_NAMES
+        print('  monitor: ' + ', '.join(f'finger {i + 1} {STATUS_NAMES[int(rec.status[e, i])]} (margin '
+                                        f'{rec.margin[e, i]:+.4f} N)' for i in range(3)))
+    figures = write_figures(rec, out)
+    return figures.files
 
 
-def ros_session(params_file: Path, bag: Path, f10: float = 2.0, seconds: float = 2.5) -> None:
-    """hand_sim + stability_monitor as ROS 2 processes, an actuator_force command, all recorded to a bag."""
+def ros_session(scn, bag: Path) -> None:
+    """hand_sim + stability_monitor as ROS 2 processes, scenario ``scn``'s force profile published on
+    actuator_force (progress lines as it runs), everything recorded to a bag by bag_recorder."""
     import shutil
     import signal
     import subprocess
@@ -56,30 +118,61 @@ def ros_session(params_file: Path, bag: Path, f10: float = 2.0, seconds: float =
     from std_msgs.msg import Float64MultiArray
 
     from hand_grasp.bag.format import open_bag
-    from hand_grasp_msgs.msg import FingerStability, GraspStability
+    from hand_grasp_msgs.msg import ContactForces, FingerStability, GraspStability
     from hand_grasp.testing.ros import Collector, NodeProcess, executable, isolated_domain_id, ros_env
 
     shutil.rmtree(bag, ignore_errors=True)
     domain = isolated_domain_id(77)
-    params = {'workpiece.type': 'cylinder'}
-    with NodeProcess('hand_sim', domain_id=domain, params_file=str(params_file), params=params), \
-            NodeProcess('stability_monitor', domain_id=domain, params_file=str(params_file)):
+    params_file = str(scn.params_file)
+    with NodeProcess('hand_sim', domain_id=domain, params_file=params_file,
+                     params={**scn.hand_sim_parameters(), 'publish_rate': PUBLISH_RATE}), \
+            NodeProcess('stability_monitor', domain_id=domain, params_file=params_file):
         rec = subprocess.Popen([executable('bag_recorder'), '-o', str(bag)], env=ros_env(domain),
                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
         try:
-            with Collector({'/grasp_stability': GraspStability}, domain_id=domain, name='demo_commander',
-                           raw=True) as c:
+            with Collector({'/grasp_stability': GraspStability, '/contact_forces': ContactForces}, domain_id=domain,
+                           name='demo_commander') as c:
                 pub = c.publisher(Float64MultiArray, 'actuator_force')
                 if not (c.wait_for_subscribers(pub, 2, timeout=20) and c.wait_for_publishers('/grasp_stability')):
                     raise RuntimeError('hand_sim, stability_monitor or bag_recorder did not come up')
                 c.spin(1.0)                      # the recorder subscribes to what it discovered
-                # command for `seconds`, and on a loaded machine until as many verdicts came as at
-                # full speed (hand_sim publishes at 100 Hz), at most 30 s
-                start, wanted = time.monotonic(), c.count('/grasp_stability') + int(seconds * 100)
-                while time.monotonic() - start < seconds or \
-                        (c.count('/grasp_stability') < wanted and time.monotonic() - start < 30.0):
-                    pub.publish(Float64MultiArray(data=[f10]))
-                    c.spin(0.1)
+                progress = Progress(scn.name)
+                # the profile runs on the wall clock; on a machine too loaded for hand_sim to simulate
+                # in real time (it then publishes less often), the hold is extended until as many
+                # verdicts came as at 80 % of full speed, at most MAX_HOLD_EXTENSION s more
+                n0, expected = c.count('/grasp_stability'), int(0.8 * scn.hold_end * PUBLISH_RATE)
+                start, offset, held_from = time.monotonic(), 0.0, None
+                while True:
+                    now = time.monotonic()
+                    t = now - start - offset               # s, profile time
+                    got = c.count('/grasp_stability') - n0
+                    if held_from is None and offset == 0.0 and t > scn.hold_end and got < expected:
+                        held_from = now
+                        progress.note(t, f'hold extended: {got} verdicts of the {expected} expected by now '
+                                         '(hand_sim behind the clock: a loaded machine), until they came or '
+                                         f'{MAX_HOLD_EXTENSION:g} s more')
+                    if held_from is not None:
+                        if got >= expected or now - held_from >= MAX_HOLD_EXTENSION:
+                            progress.note(scn.hold_end, f'hold extended by {now - held_from:.1f} s: {got} verdicts')
+                            offset, held_from = now - start - scn.hold_end, None     # the profile resumes
+                            t = scn.hold_end
+                        else:
+                            t = scn.hold_end - 1e-9
+                    if t >= scn.duration:
+                        break
+                    f10 = scn.f10_at(t)
+                    pub.publish(Float64MultiArray(data=list(f10)))
+                    c.spin(0.05)
+                    cf = c.messages['/contact_forces'][-1] if c.count('/contact_forces') else None
+                    force = None
+                    if cf is not None:
+                        force = [[0.0] * 4 for _ in range(3)]
+                        for x in cf.contacts:
+                            force[x.finger - 1][x.contact - 1] = x.normal_force
+                    gs = c.messages['/grasp_stability'][-1].fingers if c.count('/grasp_stability') else []
+                    progress(t, scn.phase_at(t), f10, force, [x.status for x in gs] or [None] * 3,
+                             [x.message for x in gs] or [''] * 3)
+                pub.publish(Float64MultiArray(data=[0.0]))
                 c.spin(0.5)
         finally:
             rec.send_signal(signal.SIGINT)
@@ -106,7 +199,8 @@ def ros_session(params_file: Path, bag: Path, f10: float = 2.0, seconds: float =
                 runs.append([key, (Time.from_msg(v.header.stamp).nanoseconds - t0) * 1e-9, 1])
         cmds = b.messages(['/actuator_force'])
         if cmds:
-            print(f'  actuator_force f10 = {f10:g} N from {(cmds[0].log_time - t0) * 1e-9:.2f} s on')
+            print(f'  actuator_force: scenario {scn.name}, f10 up to {max(scn.f10):g} N, from '
+                  f'{(cmds[0].log_time - t0) * 1e-9:.2f} s on (a profile of {scn.duration:g} s)')
         for (stable, considered), t, n in runs[:12]:
             print(f'  from {t:6.2f} s: {"stable    " if stable else "NOT stable"} x{n:<4d} contacts considered '
                   f'per finger {list(considered)}')
@@ -115,11 +209,26 @@ def ros_session(params_file: Path, bag: Path, f10: float = 2.0, seconds: float =
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog='demo', description=__doc__)
+    ap = argparse.ArgumentParser(prog='demo', description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument('--out', type=Path, default=Path('out'), help='output folder (created)')
     ap.add_argument('--no-ros', action='store_true', help='skip the ROS 2 part (nodes, bag)')
+    ap.add_argument('--scenario', type=Path, action='append', metavar='FILE',
+                    help='a scenario file (repeatable) instead of config/scenarios/*.yaml; the first one runs '
+                         f'over ROS 2 (default: {ROS_SCENARIO}.yaml)')
     a = ap.parse_args(argv)
+    # every scenario is checked before anything starts
+    files = a.scenario or shipped_scenarios()
+    try:
+        scenarios = [load_scenario(f) for f in files]
+    except ScenarioError as exc:
+        print(f'demo: error: {exc}', file=sys.stderr)
+        return 2
+    if not scenarios:
+        print(f'demo: error: no scenario file in {scenarios_dir()}', file=sys.stderr)
+        return 2
     a.out.mkdir(parents=True, exist_ok=True)
+    written: list[tuple[Path, str]] = []
     cfg = default_params_path().parent
     stable_theta7 = home(load_params(cfg / 'hand_stable.yaml')).theta7 + 0.8   # distal 0.8 rad closed
     for name, out, extra in (('hand', 'map_hand', []),
@@ -128,17 +237,35 @@ def main(argv: list[str] | None = None) -> int:
         print(f'== stability map, {name}.yaml {" ".join(extra)} ==')
         stability_map.main(['--params', str(cfg / f'{name}.yaml'), '--csv', str(a.out / f'{out}.csv'),
                             '--png', str(a.out / f'{out}.png'), *extra])
-    for wp_type in ('cylinder', 'sphere'):
-        print(f'== hand closing on the default {wp_type} (config/hand_stable.yaml, f10 = 2 N, 2.5 s) ==')
-        simulate(load_params(cfg / 'hand_stable.yaml'), wp_type)
+        written += [(a.out / f'{out}.csv', f'stability map of {name}.yaml {" ".join(extra)}'.strip()),
+                    (a.out / f'{out}.png', 'its figure')]
+    for scn in scenarios:
+        print(f'== scenario {scn.name} ({scn.path}): {scn.description or scn.workpiece.type}; '
+              f'{scn.params_file.name}, f10 {max(scn.f10):g} N, ramp {scn.durations["ramp"]:g} s, hold '
+              f'{scn.durations["hold"]:g} s, release {scn.durations["release"]:g} s; simulation core, no ROS ==')
+        written += run_scenario(scn, a.out / f'scenario_{scn.name}')
     print('== design sweep around the Table (delta7 x c2) ==')
     design_sweep.main(['--params', str(cfg / 'hand.yaml'), '--sweep', 'delta7', '0.5', '2.0', '7',
                        '--sweep', 'c2', '0.008', '0.024', '5', '--csv', str(a.out / 'design_sweep.csv'),
                        '--png', str(a.out / 'design_sweep.png'), '--quiet'])
+    written += [(a.out / 'design_sweep.csv', 'design sweep (delta7 x c2)'), (a.out / 'design_sweep.png', 'its figure')]
     if not a.no_ros:
-        print(f'== ROS 2: hand_sim + stability_monitor closing on the cylinder (hand_stable.yaml, f10 = 2 N), '
-              f'recorded to {a.out / "demo_bag"} ==')
-        ros_session(cfg / 'hand_stable.yaml', a.out / 'demo_bag')
+        # the first --scenario, else the shipped cylinder
+        scn = scenarios[0] if a.scenario else next((x for x in scenarios if x.name == ROS_SCENARIO), scenarios[0])
+        bag = a.out / 'demo_bag'
+        print(f'== ROS 2: hand_sim + stability_monitor, scenario {scn.name} ({scn.params_file.name}), '
+              f'recorded to {bag} ==')
+        ros_session(scn, bag)
+        written.append((bag, 'the bag (MCAP; markers and stability_markers open in Foxglove); replay: '
+                             f'bag_player {bag}'))
+        from hand_grasp.viz.recording import from_bag
+
+        from .grasp_figure import write_figures
+        print(f'== grasp figures from {bag} ==')
+        written += write_figures(from_bag(bag, scn.params, scn.hand), a.out / 'demo_bag_figures').files
+    print(f'== summary: {len(written)} files written ==')
+    for path, what in written:
+        print(f'  {path}: {what}')
     return 0
 
 
