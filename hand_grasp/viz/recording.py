@@ -84,7 +84,9 @@ def from_scenario(scn, rate: float = 100.0, sim_rate: float = 1000.0,
                   progress: Callable[[float, str, object, object], None] | None = None) -> Recording:
     """Run scenario ``scn`` (hand_grasp.scenario.Scenario) in the simulation core, sampled at ``rate``
     Hz (hand_sim's publish_rate) with steps of 1/``sim_rate`` s; each sample judged by the monitor
-    core. ``progress(t, phase, state, result)`` is called at every sample."""
+    core with its default parameters (warn_margin 0 N, ...), given the closed contacts and their points
+    as stability_monitor is by contact_forces. ``progress(t, phase, state, result)`` is called at every
+    sample."""
     from hand_grasp.monitor.core import Monitor, MonitorConfig, joint_name, parse_joint_state
     from hand_grasp.sim.quasistatic import HandSim, SimConfig
 
