@@ -50,7 +50,8 @@ def array_stamp(arr: MarkerArray) -> tuple[int, int]:
 @pytest.fixture(scope='module')
 def session():
     """The open hand, then hand_sim closing on the cylinder with 2 N, then the monitor's warn_margin raised to
-    100 N (every considered contact an ejection risk), then ~/reset; every message of the five topics."""
+    100 N (every considered contact an ejection risk), then f10 = 0 and ~/reset; every message of the five
+    topics."""
     domain = int(os.environ['ROS_DOMAIN_ID']) + 60
     common = {'marker_rate': MARKER_RATE, 'marker_force_scale': SCALE}
     with NodeProcess('hand_sim', domain_id=domain, params_file=str(STABLE_PARAMS),
@@ -81,10 +82,25 @@ def session():
         assert res.results[0].successful, res.results[0].reason
         n = c.count('stability_markers')
         assert command_until(lambda: c.count('stability_markers') > n + 5, 30), mon.output()
+        # f10 = 0 first, so that no queued 2 N command acts after the reset
+        def released() -> bool:
+            pub.publish(Float64MultiArray(data=[0.0]))
+            return c.count('contact_forces') > 0 and list(deserialize_message(
+                c.messages['contact_forces'][-1], ContactForces).actuator_force) == [0.0] * 3
+        assert c.wait(released, 20), sim.output()
         before = c.count('markers')
         r = c.call(Trigger, '/hand_sim/reset', Trigger.Request())
         assert r.success
-        assert c.wait(lambda: c.count('markers') > before + 3, 20), sim.output()
+
+        deleted_at: list[int] = []
+
+        def shown_after_reset() -> bool:     # the DELETEALL, and three markers after it
+            data = c.messages['markers']
+            if not deleted_at:
+                deleted_at.extend(i for i in range(before, len(data)) if any(
+                    m.action == m.DELETEALL for m in deserialize_message(data[i], MarkerArray).markers))
+            return bool(deleted_at) and len(data) - deleted_at[0] > 3
+        assert c.wait(shown_after_reset, 20), sim.output()
         msgs = {t: [deserialize_message(d, TOPICS[t]) for d in c.messages[t]] for t in TOPICS}
         yield msgs, before, load_params(STABLE_PARAMS)
         assert sim.alive() and mon.alive(), sim.output() + mon.output()
@@ -100,6 +116,8 @@ def test_hand_sim_markers_every_link_and_arrows_at_the_closed_contacts(session):
         for i in (1, 2, 3):
             assert [specs[(f'finger_{i}', j)].kind for j in range(len(LINK_NAMES))] == ['cylinder'] * 6
         assert specs[('palm', 0)].kind == 'cylinder' and specs[('workpiece', 0)].kind == 'cylinder'
+        if not min(cf) <= array_stamp(arr) <= max(cf):     # outside the window where both were received
+            continue
         contacts = cf.get(array_stamp(arr))
         assert contacts is not None, 'markers without the contact_forces of their stamp'
         for x in contacts.contacts:
@@ -147,13 +165,20 @@ def test_reset_deletes_all_markers_then_shows_the_open_hand(session):
 def test_stability_markers_colour_each_considered_contact_by_its_verdict(session):
     msgs, _, _ = session
     gs = {stamp(m.header): m for m in msgs['grasp_stability']}
+    first, last = min(gs), max(gs)      # the window where both topics were received
     checked = arrows = 0
     seen = set()                 # (what, status): the colours of texts and of arrows met
     for arr in msgs['stability_markers']:
+        if not first <= array_stamp(arr) <= last:
+            continue
         verdict = gs.get(array_stamp(arr))
-        assert verdict is not None, 'stability_markers without the grasp_stability of their stamp'
         specs = {(s.ns, s.id): s for s in marker_specs(arr)}
         assert len(specs) == 12 + 3
+        if verdict is None:      # only when the monitor went STALE (no joint state for stale_timeout)
+            assert all(specs[('stability_text', i)].text.endswith(('NO_DATA, margin +0.000 N',)) for i in range(3)) \
+                and all(specs[('stability_forces', k)].kind == 'delete' for k in range(12)), \
+                'stability_markers without the grasp_stability of their stamp'
+            continue
         for x in verdict.fingers:
             colour = status_colour(x.status)
             text = specs[('stability_text', x.finger - 1)]
