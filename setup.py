@@ -15,6 +15,7 @@ CONSOLE_SCRIPTS = [
     'bag_recorder = hand_grasp.nodes.bag_recorder:main',
     'bag_player = hand_grasp.nodes.bag_player:main',
     'scenario_table = hand_grasp.cli.scenario_table:main',
+    'grasp_figure = hand_grasp.cli.grasp_figure:main',
 ]
 
 setup(
@@ -25,6 +26,7 @@ setup(
         ('share/ament_index/resource_index/packages', [f'resource/{PACKAGE}']),
         (f'share/{PACKAGE}', ['package.xml']),
         (f'share/{PACKAGE}/config', glob('config/*.yaml')),
+        (f'share/{PACKAGE}/config/scenarios', glob('config/scenarios/*.yaml')),
     ],
     install_requires=['setuptools'],
     zip_safe=False,
