@@ -10,6 +10,7 @@ PACKAGE = 'hand_grasp'
 CONSOLE_SCRIPTS = [
     'stability_map = hand_grasp.cli.stability_map:main',
     'design_sweep = hand_grasp.cli.design_sweep:main',
+    'design_study = hand_grasp.cli.design_study:main',
     'stability_monitor = hand_grasp.nodes.stability_monitor:main',
     'hand_sim = hand_grasp.nodes.hand_sim:main',
     'bag_recorder = hand_grasp.nodes.bag_recorder:main',
@@ -24,6 +25,7 @@ setup(
         ('share/ament_index/resource_index/packages', [f'resource/{PACKAGE}']),
         (f'share/{PACKAGE}', ['package.xml']),
         (f'share/{PACKAGE}/config', glob('config/*.yaml')),
+        (f'share/{PACKAGE}/config/parts', glob('config/parts/*.yaml')),
     ],
     install_requires=['setuptools'],
     zip_safe=False,
