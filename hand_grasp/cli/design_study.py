@@ -48,7 +48,7 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     ap.add_argument('--budget', type=int, default=24, help='designs to score (grid: at most; default 24)')
     ap.add_argument('--seed', type=int, default=0, help='seed of the Latin hypercube and the optimiser (default 0)')
     ap.add_argument('--scheduler', default='local', help='serial | local (default) | tcp://HOST:PORT of a Dask scheduler')
-    ap.add_argument('--workers', type=int, default=None, help='worker processes of --scheduler local (default: cores)')
+    ap.add_argument('--workers', type=int, default=None, help='worker processes of --scheduler local (default: one per core; a remote scheduler has its own)')
     ap.add_argument('--resume', action='store_true', help='continue the study in --out: skip the designs already there')
     ap.add_argument('--overwrite', action='store_true', help='start again when --out exists')
     ap.add_argument('--save-best', type=Path, help='write the best design as a ROS parameter file (hand_sim, '

@@ -3,6 +3,9 @@
 The paper's stated future work ("optimize the design parameters"). Each design is validated (an
 invalid combination is reported, not skipped silently); the window is theta1 at home, theta2 within
 +-0.4 rad of home, theta6 and theta7 from home to 1.2 rad closed (hand_grasp.model.maps.default_window).
+
+This scores the finger alone, without simulation or parts; to score designs on a family of parts
+(each closed on each part to rest, then judged), use design_study.
 """
 from __future__ import annotations
 

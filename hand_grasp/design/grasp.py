@@ -69,6 +69,7 @@ class PartResult:
     force: np.ndarray = field(repr=False)        # N, (3, 4) contact forces of the simulator
     f: np.ndarray = field(repr=False)            # N, (3, 4) the criterion's f (NaN where not valid)
     position: np.ndarray = field(repr=False)     # m, (3, 4, 3) contact points, hand frame
+    k: np.ndarray = field(repr=False)            # m, (3, 4) contact locations along the links
     error: str = ''             # why the criterion is undefined for a finger in contact ('' when defined)
 
     @property
@@ -134,4 +135,4 @@ def grasp_part(params: FingerParams, part: Part, *, f10: float, sim_config: SimC
                       contacts=tuple(int(c) for c in st.in_contact.sum(axis=1)),
                       mode=grasp_mode(st.q[:, 1], home(params).theta2), at_rest=at_rest, time=float(st.t),
                       q=st.q.copy(), in_contact=st.in_contact.copy(), force=st.force.copy(), f=f,
-                      position=st.position.copy(), error=error)
+                      position=st.position.copy(), k=st.k.copy(), error=error)

@@ -3,6 +3,7 @@ grasps (top and side views of the three fingers on each part, closed contacts ma
 from __future__ import annotations
 
 import math
+import textwrap
 from pathlib import Path
 from typing import Sequence
 
@@ -108,9 +109,10 @@ def write_png(path: Path, results: Sequence[DesignResult], names: Sequence[str],
     ax2 = fig.add_subplot(gs[0, 2:])
     ax2.axis('off')
     if best is not None:
+        grasped = textwrap.wrap(', '.join(best.grasped) or 'none', 60)
         text = [f'best design {best.design_id}: score {best.score:.3f}, margin {best.margin:.4g} N',
                 *(f'  {k} = {v:.6g}' for k, v in best.values.items()),
-                f'grasped ({best.parts_grasped}): {", ".join(best.grasped) or "none"}']
+                f'grasped ({best.parts_grasped}):', *(f'  {ln}' for ln in grasped)]
         ax2.text(0.0, 1.0, '\n'.join(text), va='top', family='monospace', fontsize=8)
     if best_params is not None:
         for j, (res, part) in enumerate(zip(grasps, parts)):

@@ -1,0 +1,251 @@
+"""hand_grasp.design without Dask: parts and spec files (errors naming the field), the grasp verdict on
+the closed contacts, the grasp mode, the score, design ids, invalid designs, the sweeps."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from hand_grasp.design.grasp import Closing, grasp_mode, grasp_part, judge
+from hand_grasp.design.parts import Part, PartsError, family_from_document, load_parts
+from hand_grasp.design.runner import de_population
+from hand_grasp.design.sampling import grid_designs, lhs_designs
+from hand_grasp.design.score import StudyContext, design_id, evaluate_design, objective, score_table
+from hand_grasp.design.spec import SpecError, load_spec, spec_from_document
+from hand_grasp.hand import THETA2_SIGNS
+from hand_grasp.model import FingerParams, evaluate, evaluate_at, home
+from hand_grasp.sim.workpiece import Workpiece
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+P = FingerParams()
+
+
+# -- files -------------------------------------------------------------------------------------------
+def test_shipped_family_and_spec_load():
+    fam = load_parts(ROOT / 'config' / 'parts' / 'machined.yaml')
+    types = {p.workpiece.type for p in fam.parts}
+    assert types == {'cylinder', 'sphere', 'box'} and len(fam) >= 10
+    radii = [p.workpiece.size[0] for p in fam.parts if p.workpiece.type != 'box']
+    assert min(radii) <= 0.02 + 1e-12 and max(radii) >= 0.045 - 1e-12
+    off = [p for p in fam.parts if np.hypot(*p.workpiece.pose[:2]) >= 0.005]
+    assert len(off) >= 2                                     # some parts off the palm's centre
+    spec = load_spec(ROOT / 'config' / 'study.yaml')
+    assert {'delta7', 'c2', 'a2'} <= set(spec.names)
+    for b in spec.bounds:                                    # the Table's design lies inside the bounds
+        assert b.lo <= getattr(FingerParams(), b.name) <= b.hi
+
+
+def test_default_pose_is_the_workpiece_default():
+    fam = family_from_document({'parts': [{'type': 'sphere', 'size': [0.03]}]})
+    assert fam.parts[0].workpiece == Workpiece.make('sphere', [0.03])
+    assert fam.parts[0].name == 'sphere_0' and fam.parts[0].weight == 1.0
+
+
+@pytest.mark.parametrize('entry,words', [
+    ({'type': 'cone', 'size': [0.03]}, "parts[0].type: unknown workpiece type 'cone'"),
+    ({'type': 'sphere', 'size': [-0.03]}, 'parts[0].size: sizes must be > 0'),
+    ({'type': 'sphere', 'size': [0.0]}, 'parts[0].size: sizes must be > 0'),
+    ({'type': 'cylinder', 'size': [0.03]}, 'parts[0].size: a cylinder takes [radius, length]'),
+    ({'type': 'box', 'size': [0.03, 0.03, 0.03], 'pose': [0, 0, 0.03]}, 'parts[0].pose: [x, y, z, roll, pitch, yaw]'),
+    ({'type': 'sphere', 'size': [0.03], 'weight': 0}, 'parts[0].weight: must be a finite number > 0'),
+    ({'type': 'sphere', 'size': [0.03], 'weight': -1.0}, 'parts[0].weight'),
+    ({'type': 'sphere', 'size': [0.03], 'weight': 'heavy'}, 'parts[0].weight'),
+    ({'type': 'sphere', 'size': [0.03], 'colour': 'red'}, 'parts[0].colour: unknown field'),
+    ({'type': 'sphere'}, 'parts[0].size: missing'),
+    ({'type': 'sphere', 'size': [float('nan')]}, 'parts[0].size: must be finite'),
+])
+def test_parts_errors_name_the_field(entry, words):
+    with pytest.raises(PartsError) as e:
+        family_from_document({'parts': [entry]})
+    assert words in str(e.value)
+
+
+def test_parts_file_errors_name_the_file(tmp_path):
+    f = tmp_path / 'p.yaml'
+    f.write_text('parts:\n  - {type: sphere, size: [0.03]}\n  - {type: sphere, size: [0.03], name: sphere_0}\n')
+    with pytest.raises(PartsError, match=r'p\.yaml: parts\[1\]\.name: .sphere_0. is used twice'):
+        load_parts(f)
+    f.write_text('part: []\n')
+    with pytest.raises(PartsError, match=r'p\.yaml: part: unknown field'):
+        load_parts(f)
+    with pytest.raises(PartsError, match='cannot read'):
+        load_parts(tmp_path / 'missing.yaml')
+
+
+@pytest.mark.parametrize('doc,words', [
+    ({'parameters': {'zz': {'min': 0, 'max': 1}}}, 'parameters.zz: unknown finger parameter'),
+    ({'parameters': {'c2': {'min': 0.02, 'max': 0.01}}}, 'parameters.c2: min must be less than max'),
+    ({'parameters': {'c2': {'min': 0.01, 'max': float('inf')}}}, 'parameters.c2.max: must be a finite number'),
+    ({'parameters': {'c2': {'min': float('nan'), 'max': 0.02}}}, 'parameters.c2.min: must be a finite number'),
+    ({'parameters': {'c2': {'min': 0.01}}}, 'parameters.c2.max: missing'),
+    ({'parameters': {'c2': {'min': 0.01, 'max': 0.02, 'step': 1}}}, 'parameters.c2.step: unknown field'),
+    ({'parameters': {'c2': {'min': 0.01, 'max': 0.02, 'n': 1}}}, 'parameters.c2.n: grid points'),
+    ({'parameters': {}}, 'parameters: must be a non-empty mapping'),
+    ({'parameters': {'c2': {'min': 0.01, 'max': 0.02}}, 'f10': -1}, 'f10: holding force'),
+    ({'parameters': {'c2': {'min': 0.01, 'max': 0.02}}, 'closing': {'dt': 0}}, 'closing.dt: must be'),
+    ({'parameters': {'c2': {'min': 0.01, 'max': 0.02}}, 'closing': {'ramp_time': 5.0}}, 'closing.ramp_time'),
+    ({'parameters': {'c2': {'min': 0.01, 'max': 0.02}}, 'sim': {'stiffness': [1, 2]}}, 'sim.stiffness: 4 numbers'),
+    ({'parameters': {'c2': {'min': 0.01, 'max': 0.02}}, 'hand': {'palm_radius': -1}}, 'hand.palm_radius'),
+    ({'parameters': {'c2': {'min': 0.01, 'max': 0.02}}, 'budget': 3}, 'budget: unknown field'),
+    ({'c2': {'min': 0.01, 'max': 0.02}}, 'c2: unknown field'),
+])
+def test_spec_errors_name_the_field(doc, words):
+    with pytest.raises(SpecError) as e:
+        spec_from_document(doc)
+    assert words in str(e.value)
+
+
+def test_spec_base_file_relative_to_the_spec(tmp_path):
+    (tmp_path / 'base.yaml').write_text('/**:\n  ros__parameters:\n    finger:\n      c1: 0.018\n')
+    (tmp_path / 's.yaml').write_text('base: base.yaml\nparameters:\n  c2: {min: 0.01, max: 0.02}\n')
+    assert load_spec(tmp_path / 's.yaml').base.c1 == 0.018
+    (tmp_path / 's.yaml').write_text('base: nothere.yaml\nparameters:\n  c2: {min: 0.01, max: 0.02}\n')
+    with pytest.raises(SpecError, match=r's\.yaml: base: .*nothere\.yaml'):
+        load_spec(tmp_path / 's.yaml')
+
+
+# -- the verdict on the closed contacts ----------------------------------------------------------------
+def test_judge_takes_only_the_closed_contacts_and_needs_two_fingers():
+    """At home the Table's f = (0.33, 0.33, -0.27, 0.23) N per N of f10: a grasp on S4 (and S1) holds, one
+    with S3 closed does not, one finger alone does not, and the margin is the least closed f."""
+    h = home(P)
+    q = np.tile(h.q, (3, 1))
+    k = np.tile([P.k1, P.k2, P.k3, P.k4], (3, 1))
+    f = evaluate(P, h.q, 2.0).f
+    assert f[2] < 0 < f[3] and f[0] > 0
+    c = np.zeros((3, 4), bool)
+    c[:, 3] = True
+    c[0, 0] = True
+    ok, margin, fa, err = judge(P, q, k, c, 2.0)
+    assert ok and err == '' and margin == pytest.approx(min(f[3], f[0]), rel=1e-12)
+    np.testing.assert_allclose(fa, np.tile(f, (3, 1)), rtol=1e-12)
+    c2 = c.copy()
+    c2[1, 2] = True                                # finger 2's S3 closed: f3 < 0, ejection
+    ok, margin, _, _ = judge(P, q, k, c2, 2.0)
+    assert not ok and margin == pytest.approx(f[2], rel=1e-12)
+    one = np.zeros((3, 4), bool)
+    one[0, 3] = True                               # stable contacts but one finger only
+    ok, margin, _, _ = judge(P, q, k, one, 2.0)
+    assert not ok and margin == pytest.approx(f[3], rel=1e-12)
+    ok, margin, _, _ = judge(P, q, k, np.zeros((3, 4), bool), 2.0)
+    assert not ok and math.isnan(margin)
+
+
+def test_judge_uses_the_measured_contact_locations():
+    h = home(P)
+    q = np.tile(h.q, (3, 1))
+    k = np.tile([P.k1, P.k2, P.k3, 0.5 * P.k4], (3, 1))            # S4 closer to O7 than nominal
+    c = np.zeros((3, 4), bool)
+    c[:, 3] = True
+    _, margin, f, _ = judge(P, q, k, c, 1.0)
+    want = evaluate_at(P, q, k, 1.0).f
+    np.testing.assert_allclose(f[:, 3], want[:, 3], rtol=1e-12)
+    assert abs(want[0, 3] - evaluate(P, h.q, 1.0).f[3]) > 1e-3    # the location matters
+    assert margin == pytest.approx(want[0, 3], rel=1e-12)
+
+
+def test_grasp_mode_from_theta2_of_fingers_2_and_3():
+    th = home(P).theta2
+    s = np.asarray(THETA2_SIGNS)
+    assert grasp_mode(np.full(3, th), th) == 'neutral'
+    assert grasp_mode(th + 0.1 * s, th) == 'cylindrical'
+    assert grasp_mode(th - 0.1 * s, th) == 'spherical'
+    assert grasp_mode(th + np.array([0.0, 0.1, -0.1]) * s, th) == 'unknown'
+    assert grasp_mode(th + np.array([5.0, 0.04, 0.0]) * s, th) == 'neutral'        # finger 1 does not count
+
+
+def test_grasp_part_verdict_is_the_criterion_at_rest():
+    part = Part('shaft', Workpiece.make('cylinder', [0.035, 0.12]))
+    r = grasp_part(P, part, f10=2.0)
+    assert r.at_rest and r.time < Closing().max_time
+    assert r.contacts == tuple(int(x) for x in r.in_contact.sum(axis=1))
+    ok, margin, f, _ = judge(P, r.q, r.k, r.in_contact, 2.0)
+    assert (ok, margin) == (r.grasped, r.margin)
+    np.testing.assert_array_equal(f, r.f)
+    closed = r.f[r.in_contact]
+    assert closed.size and r.margin == pytest.approx(float(closed.min()), rel=1e-12)
+    assert r.grasped == (r.fingers_holding >= 2 and bool(np.all(closed >= 0)))
+    assert r.grasped                                       # the Table holds this shaft (docs/design: figures)
+    assert np.all(r.force[r.in_contact] > 0) and np.all(r.force[~r.in_contact] == 0)
+    assert r.mode == grasp_mode(r.q[:, 1], home(P).theta2)
+
+
+def test_grasp_part_5ms_steps_equal_1khz_stepping():
+    """The default step (5 ms) reaches the rest state of hand_sim's 1 kHz stepping."""
+    part = Part('ball', Workpiece.make('sphere', [0.035]))
+    a = grasp_part(P, part, f10=2.0)
+    b = grasp_part(P, part, f10=2.0, closing=Closing(dt=1e-3))
+    assert a.at_rest and b.at_rest
+    assert a.grasped == b.grasped and a.contacts == b.contacts
+    np.testing.assert_array_equal(a.in_contact, b.in_contact)
+    assert abs(a.margin - b.margin) < 2e-3                  # N
+    np.testing.assert_allclose(a.q, b.q, atol=5e-3)         # rad
+
+
+# -- scores --------------------------------------------------------------------------------------------
+def test_score_table_is_the_weighted_fraction_and_the_least_grasped_margin():
+    rng = np.random.default_rng(3)
+    g = rng.random((50, 7)) < 0.5
+    m = rng.normal(0.0, 0.1, (50, 7))
+    w = rng.uniform(0.5, 3.0, 7)
+    score, margin = score_table(g, m, w)
+    for d in range(50):
+        assert score[d] == pytest.approx(sum(w[p] for p in range(7) if g[d, p]) / w.sum(), rel=1e-12)
+        sel = [m[d, p] for p in range(7) if g[d, p]]
+        assert (math.isnan(margin[d]) if not sel else margin[d] == min(sel))
+
+
+def test_objective_ranks_score_first_then_margin():
+    w = [1.0, 2.0, 1.0]
+    assert objective(0.5, -10.0, w) < objective(0.25, 10.0, w)            # one more part beats any margin
+    assert objective(0.5, 0.2, w) < objective(0.5, 0.1, w) < objective(0.5, math.nan, w)
+
+
+def test_invalid_design_scores_zero_with_its_error():
+    ctx = StudyContext(P, (Part('ball', Workpiece.make('sphere', [0.03])),), 2.0)
+    r = evaluate_design({'k4': 0.05}, ctx)                 # k4 > l3: not on the distal phalanx
+    assert r.score == 0.0 and r.parts_grasped == 0 and math.isnan(r.margin)
+    assert "parameter 'k4'" in r.error
+
+
+def test_design_id_names_the_full_design_in_its_study():
+    ctx = StudyContext(P, (Part('ball', Workpiece.make('sphere', [0.03])),), 2.0)
+    a = design_id({'c2': 0.014}, ctx)
+    assert a == design_id({'c2': 0.014}, ctx)
+    assert a == design_id({'c2': 0.014, 'a2': P.a2}, ctx)                 # the same design
+    assert a != design_id({'c2': 0.0140000001}, ctx)
+    other = StudyContext(P, ctx.parts, 3.0)
+    assert design_id({'c2': 0.014}, other)[:6] != a[:6]                    # another study (f10)
+
+
+def test_grid_and_lhs_designs_are_deterministic_and_within_bounds():
+    spec = spec_from_document({'parameters': {'delta7': {'min': 0.6, 'max': 1.6},
+                                              'c2': {'min': 0.01, 'max': 0.02, 'n': 3}}})
+    g = grid_designs(spec.bounds, 20)
+    assert len(g) == 6 * 3 and {d['c2'] for d in g} == {0.01, 0.015, 0.02}
+    a, b, c = lhs_designs(spec.bounds, 8, 1), lhs_designs(spec.bounds, 8, 1), lhs_designs(spec.bounds, 8, 2)
+    assert a == b and a != c
+    for bd in spec.bounds:
+        x = np.array([d[bd.name] for d in a])
+        assert np.all((x >= bd.lo) & (x <= bd.hi))
+        counts = np.histogram(x, bins=8, range=(bd.lo, bd.hi))[0]
+        assert np.all(counts == 1)                            # one design per stratum (Latin hypercube)
+    assert de_population(4, 30) == (15, 1) and de_population(2, 10) == (10, 0)
+
+
+def test_design_imports_sim_and_model_only_and_dask_lazily():
+    """design/layout.md: design/ calls sim/ and model/; cli/ and bench/ do not import testing/; the
+    serial path does not import Dask."""
+    import subprocess
+    import sys
+    code = ('import sys, hand_grasp.design.runner, hand_grasp.design.plot, hand_grasp.cli.design_study\n'
+            'print("\\n".join(m for m in sys.modules if m.startswith(("hand_grasp", "distributed"))))')
+    r = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    mods = set(r.stdout.split())
+    assert {'hand_grasp.sim.quasistatic', 'hand_grasp.model', 'hand_grasp.design.grasp'} <= mods
+    assert not {m for m in mods if m.split('.')[1:2] in (['monitor'], ['nodes'], ['testing'])}, sorted(mods)
+    assert not {m for m in mods if m.startswith('distributed')}, sorted(mods)
+    assert 'hand_grasp.testing' not in (ROOT / 'bench' / 'bench_study.py').read_text()
