@@ -28,6 +28,11 @@ def peak_kib() -> int:
     return int(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
 
 
+def cpu_s() -> float:
+    """s of CPU this process has used."""
+    return time.process_time()
+
+
 def warm(ctx) -> int:
     """One grasp in a worker, so that imports and the kernels' compilation cache are loaded."""
     from hand_grasp.design.score import evaluate_design
@@ -67,9 +72,11 @@ def main() -> None:
         ev = DaskEvaluator(ctx, 'local', workers)
         try:
             pids = ev.client.run(warm, ctx)                      # every worker loaded
+            c0 = ev.client.run(cpu_s)
             t0 = time.perf_counter()
             got = {r.design_id: r for r in ev.run(designs)}
             wall = time.perf_counter() - t0
+            cpu = sum(v - c0[k] for k, v in ev.client.run(cpu_s).items())
             mem = ev.client.run(peak_kib)
         finally:
             ev.close()
@@ -79,10 +86,11 @@ def main() -> None:
                    and got[k].grasped == serial[k].grasped for k in serial) and len(got) == len(serial)
         rates[workers] = n / wall
         print(f'LocalCluster, {workers} worker(s): {n / wall:.2f} grasp evaluations/s '
-              f'({n / wall / workers:.2f} per worker); peak memory per worker '
+              f'({n / wall / workers:.2f} per worker, {n / cpu:.2f} per worker CPU second); peak memory per worker '
               f'{", ".join(f"{v / 1024:.0f} MiB" for v in mem.values())}; same results as serial: '
               f'{"yes" if same else "NO"} ({len(pids)} workers)')
-    print(f'2 workers / 1 worker: {rates[2] / rates[1]:.2f}x (target >= 1.8x)')
+    print(f'2 workers / 1 worker: {rates[2] / rates[1]:.2f}x (target >= 1.8x; load average now '
+          f'{os.getloadavg()[0]:.1f} on {os.cpu_count()} cores)')
     print(f'per worker: {rates[1]:.2f} grasp evaluations/s (target >= 100/s: the stepping path is far from it; '
           'the fast path to rest replaces hand_grasp.design.grasp.grasp_part)')
 

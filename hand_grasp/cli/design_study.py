@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import argparse
 import shlex
+import signal
 import sys
 from pathlib import Path
 
@@ -35,7 +36,7 @@ from hand_grasp.design.score import DesignResult, StudyContext, design_params, e
 from hand_grasp.design.spec import SpecError, StudySpec, load_spec
 
 PROG = 'design_study'
-INTERRUPTED = 130
+INTERRUPTED = 130          # 128 + SIGINT (SIGTERM: 143)
 
 
 def parse_args(argv: list[str] | None) -> argparse.Namespace:
@@ -84,10 +85,31 @@ def param_file_text(p, spec: StudySpec, best: DesignResult, command: str, parts_
     return header + yaml.safe_dump({'/**': {'ros__parameters': ros}}, sort_keys=False)
 
 
+class Interrupted(KeyboardInterrupt):
+    """SIGINT or SIGTERM during a study."""
+
+
 def main(argv: list[str] | None = None) -> int:
+    """SIGINT and SIGTERM stop the study cleanly (the rows written stay; exit status 128 + the signal),
+    also when the shell started it with SIGINT ignored (a background job)."""
     a = parse_args(argv)
     command = f'{PROG} ' + shlex.join(sys.argv[1:] if argv is None else argv)
+    received: list[int] = []
 
+    def on_signal(signum, frame) -> None:
+        received.append(signum)
+        raise Interrupted()
+
+    old = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        rc = _study(a, command)
+    finally:
+        for s, h in old.items():
+            signal.signal(s, h)
+    return 128 + received[0] if rc == INTERRUPTED and received else rc
+
+
+def _study(a: argparse.Namespace, command: str) -> int:
     def fail(msg: str, code: int = 2) -> int:
         print(f'{PROG}: error: {msg}', file=sys.stderr, flush=True)
         return code
