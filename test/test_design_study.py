@@ -196,6 +196,10 @@ def test_an_existing_results_file_needs_resume_or_overwrite_and_another_study_is
     assert design_study.main(args) == 2
     assert 'of another study' in capsys.readouterr().err
     assert out.read_text() == reference                         # untouched
+    broken = tmp_path / 'broken.csv'
+    broken.write_text(reference.replace(',0.0,nan,', ',zero,nan,', 1))
+    assert design_study.main(study_args(tiny, broken, '--scheduler', 'serial', '--resume')) == 2
+    assert 'not a results row' in capsys.readouterr().err
     # everything already there: nothing computed
     assert design_study.main(study_args(tiny, out, '--scheduler', 'serial', '--resume')) == 0
     assert 'computed 0, 5 taken from' in capsys.readouterr().out

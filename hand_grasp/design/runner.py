@@ -138,7 +138,10 @@ class ResultsFile:
             if not row[0].startswith(self.prefix):
                 raise ResultsError(f'{self.path}: line {n}: design {row[0]} is of another study (parts, base '
                                    'design, f10, simulator or evaluator differ); write to another --out')
-            r = self.parse(row)
+            try:
+                r = self.parse(row)
+            except ValueError as exc:
+                raise ResultsError(f'{self.path}: line {n}: not a results row ({exc})') from None
             if r.design_id not in self.known:
                 self.order.append(r.design_id)
             self.known[r.design_id] = r
