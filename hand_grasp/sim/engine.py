@@ -252,10 +252,11 @@ def hand_step(q, f10, K, q_free, Cinv, lim, dt, g, J, gap, q_new, qdot, force):
 
 @njit(cache=CACHE)
 def grasp_to_rest(b, q0, G, R, L, half, k_nominal, actuator_sign, wk, wc, wr, ws, wpts, K, q_free, Cinv, lim,
-                  dt, hold, ramp, max_hold, rest_speed, buf, first, q_out, force_out, k_out, gap_out):
+                  dt, hold, ramp, max_hold, rest_speed, buf, first, q_out, force_out, k_out, gap_out, position_out):
     """f10 ramped from 0 to ``hold`` N in ``ramp`` s, then held until every finger is at rest (all joint
     rates below rest_speed) or for ``max_hold`` s, from q0 (3, 4) at rest. Returns the time (s);
-    writes first (3, 4): each contact's first closing (s, nan: never), and the final q, force, k, gap."""
+    writes first (3, 4): each contact's first closing (s, nan: never), and the final q, force, k, gap and
+    position (3, 4, 3) m, hand frame: the contact point where closed, the link's nominal point where open."""
     nf = q0.shape[0]
     q = q0.copy()
     q_new = np.empty_like(q)
@@ -303,4 +304,9 @@ def grasp_to_rest(b, q0, G, R, L, half, k_nominal, actuator_sign, wk, wc, wr, ws
     force_out[:] = force
     k_out[:] = k
     gap_out[:] = gap
+    for i in range(nf):
+        for c in range(4):
+            src = point if force[i, c] > 0.0 else nominal
+            for a in range(3):
+                position_out[i, c, a] = src[i, c, a]
     return t

@@ -133,6 +133,8 @@ class RestState:
     k: np.ndarray                     # m, (3, 4) contact locations along the links
     gap: np.ndarray                   # m, (3, 4)
     first_contact: np.ndarray         # s, (3, 4), nan: never
+    position: np.ndarray              # m, (3, 4, 3) hand frame: contact points (the link's nominal point when open)
+    at_rest: bool                     # every joint slower than rest_speed at t (else the time bound ended it)
 
     @property
     def in_contact(self) -> np.ndarray:
@@ -148,8 +150,10 @@ def grasp_to_rest(sim: HandSim, hold: float, ramp: float, max_hold: float = 2.0,
     from .engine import grasp_to_rest as run
     nf = sim.q.shape[0]
     first, q, force, k, gap = (np.empty((nf, 4)) for _ in range(5))
+    position = np.empty((nf, 4, 3))
     t = run(sim._block, np.ascontiguousarray(sim.q), sim.G, sim.R, sim._L, sim.config.link_thickness / 2,
             sim._k_nominal, sim._lay.actuator_sign, *sim._wp, sim.K, sim.q_free, sim.Cinv, sim.limits, dt, hold,
             ramp, max_hold, sim.config.rest_speed if rest_speed is None else rest_speed, sim._buf, first, q, force,
-            k, gap)
-    return RestState(float(t), q, force, k, gap, first)
+            k, gap, position)
+    n_ramp, n_hold = int(round(ramp / dt)), int(round(max_hold / dt))
+    return RestState(float(t), q, force, k, gap, first, position, bool(t < (n_ramp + n_hold - 0.5) * dt))
