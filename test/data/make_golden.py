@@ -28,19 +28,19 @@ from hand_grasp.testing.replay import replay  # noqa: E402
 from hand_grasp.testing.ros import Collector, NodeProcess, executable, isolated_domain_id, ros_env  # noqa: E402
 
 SCENARIOS = {
-    'golden_cylinder_stable': {'params_file': 'config/hand_stable.yaml', 'workpiece': 'cylinder', 'f10': 2.0},
-    'golden_sphere_table': {'params_file': 'config/hand.yaml', 'workpiece': 'sphere', 'f10': 2.0},
+    'golden_cylinder_stable': {'params_file': 'config/hand_stable.yaml', 'workpiece': 'cylinder', 'f10': 4.0},
+    'golden_sphere_table': {'params_file': 'config/hand.yaml', 'workpiece': 'sphere', 'f10': 4.0},
 }
 INPUTS = ['/actuator_force', '/contact_forces', '/joint_states']
 OUTPUTS = ['/grasp_stability', '/diagnostics']
-SECONDS = 1.6
+SECONDS = 2.5
 
 
 def record_inputs(name: str, sc: dict, out: Path) -> None:
     from std_msgs.msg import Float64MultiArray
     domain = isolated_domain_id(hash(name) % 50 + 20)
     with NodeProcess('hand_sim', domain_id=domain, params_file=str(ROOT / sc['params_file']),
-                     params={'workpiece.type': sc['workpiece'], 'publish_rate': 40.0}):
+                     params={'workpiece.type': sc['workpiece'], 'publish_rate': 40.0, 'sim_rate': 250.0}):
         rec = subprocess.Popen([executable('bag_recorder'), '-o', str(out), '--topics', *INPUTS,
                                 '--compression', 'zstd'], env=ros_env(domain))
         with Collector({}, domain_id=domain) as c:
