@@ -17,7 +17,6 @@
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>
-  <!-- not imported yet: hand_sim's MarkerArray publication (issue 13) -->
   <exec_depend>visualization_msgs</exec_depend>
   <exec_depend>hand_grasp_msgs</exec_depend>
   <exec_depend>ament_index_python</exec_depend>
@@ -25,6 +24,11 @@
   <exec_depend>python3-numba</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
+  <!-- design studies (design_study): Dask's distributed scheduler, scipy's samplers and optimiser,
+       tqdm's progress bar (Ubuntu noble packages python3-distributed, python3-scipy, python3-tqdm) -->
+  <exec_depend>python3-distributed</exec_depend>
+  <exec_depend>python3-scipy</exec_depend>
+  <exec_depend>python3-tqdm</exec_depend>
   <!-- rosdep pip rules (no apt package; see requirements-pip.txt): rosbags, and mcap-ros2-support,
        which brings the mcap package (mcap has no rosdep key of its own) -->
   <exec_depend>python3-rosbags-pip</exec_depend>
@@ -33,6 +37,7 @@
   <test_depend>python3-pytest</test_depend>
   <test_depend>builtin_interfaces</test_depend>
   <test_depend>python3-catkin-pkg</test_depend>
+  <test_depend>python3-hypothesis</test_depend>
 
   <export>
     <build_type>ament_python</build_type>

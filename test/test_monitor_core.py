@@ -128,14 +128,24 @@ def test_stale_message_says_how_long():
 
 
 def test_contacts_considered_and_f10_sources():
+    """With the closed contacts known the finger is judged on them (model.evaluate_closed); with all
+    four closed and no joint on a stop that is the paper's criterion, with the f10 of each source."""
+    from hand_grasp.model import evaluate_closed
     mon = Monitor(P, MonitorConfig())
-    names, pos, vel, eff = joint_state_arrays([Q_BAD] * 3)
-    f = evaluate(P, Q_BAD).f
-    cons = np.tile(f >= 0, (3, 1))                            # only the contacts that push
+    names, pos, vel, eff = joint_state_arrays([Q_OK] * 3)
     st = parse_joint_state(names, pos, vel, [], actuator_force=[2.0, 3.0, 4.0], nominal_f10=1.0)
-    r = mon.evaluate(st, cons)
+    r = mon.evaluate(st, np.ones((3, 4), bool))
     assert r.level == OK and [x.f10 for x in r.fingers] == [2.0, 3.0, 4.0]
+    for i, f10 in enumerate([2.0, 3.0, 4.0]):
+        np.testing.assert_allclose(r.fingers[i].f, np.reshape(evaluate(P, Q_OK, f10).f, 4), rtol=1e-12)
     assert 'actuator_force' in r.fingers[0].message
+    cons = np.tile([False, True, True, True], (3, 1))          # S1 open: the others balance the joints they hold
+    r = mon.evaluate(st, cons)
+    free = (np.tile(Q_OK, (3, 1)) > mon._limits[:, 0] + mon.config.stop_tolerance) & \
+           (np.tile(Q_OK, (3, 1)) < mon._limits[:, 1] - mon.config.stop_tolerance)
+    want = evaluate_closed(P, np.tile(Q_OK, (3, 1)), cons, np.array([2.0, 3.0, 4.0]), free=free).f
+    np.testing.assert_allclose([x.f for x in r.fingers], want, rtol=1e-12)
+    assert all(x.f[0] == 0.0 for x in r.fingers) and all(np.array_equal(x.considered, cons[0]) for x in r.fingers)
     st = parse_joint_state(names, pos, vel, [], actuator_force=None, nominal_f10=1.5)
     assert 'nominal' in mon.evaluate(st).fingers[0].message
 
@@ -156,8 +166,8 @@ def test_grasp_mode_from_theta2():
 
 def test_measured_contact_locations_enter_J():
     """With contact positions (hand_sim's), J uses the measured locations: the monitor finds the
-    simulator's own k along each link, and f = evaluate_at(q, k)."""
-    from hand_grasp.model import evaluate_at
+    simulator's own k along each link, and f = evaluate_closed(q, closed, k)."""
+    from hand_grasp.model import evaluate_closed
     from hand_grasp.sim.quasistatic import HandSim
     from hand_grasp.sim.workpiece import Workpiece
     sim = HandSim(P, workpiece=Workpiece.make('cylinder'))
@@ -170,7 +180,9 @@ def test_measured_contact_locations_enter_J():
     names, pos, vel, eff = joint_state_arrays(st.q, 2.0)
     parsed = parse_joint_state(names, pos, vel, eff, actuator_force=None, nominal_f10=1.0)
     r = mon.evaluate(parsed, st.in_contact, st.position)
-    np.testing.assert_allclose([f.f for f in r.fingers], evaluate_at(P, st.q, k, 2.0).f, rtol=1e-12)
+    free = (st.q > mon._limits[:, 0] + mon.config.stop_tolerance) & (st.q < mon._limits[:, 1] - mon.config.stop_tolerance)
+    want = evaluate_closed(P, st.q, st.in_contact, 2.0, k, None, free).f
+    np.testing.assert_allclose([f.f for f in r.fingers], want, rtol=1e-12, atol=1e-15)
     assert 'contact locations from contact_forces' in r.fingers[0].message
     nominal = mon.evaluate(parsed, st.in_contact)
     assert np.max(np.abs(np.array([f.f for f in r.fingers]) - np.array([f.f for f in nominal.fingers]))) > 1e-4
