@@ -92,7 +92,7 @@ ros_env() {
 }
 
 step_colcon() {
-  local h; h="$(content_hash msg_defs package.xml setup.py setup.cfg resource config requirements.txt)"
+  local h; h="$(content_hash msg_defs package.xml setup.py setup.cfg resource config launch requirements.txt)"
   if stamp_ok colcon "$h" && [ -f "$ROOT/install/setup.bash" ]; then return 0; fi
   log "colcon build (hand_grasp_msgs, hand_grasp)"
   mkdir -p "$ROOT/log"
