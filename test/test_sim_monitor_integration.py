@@ -50,7 +50,9 @@ def test_with_stability_monitor_the_monitor_follows_the_model():
                       c.count('contact_forces') > 5, 20), mon_proc.output()
         for v in c.messages.values():
             v.clear()
-        command(c, pub, [2.0], lambda: c.count('grasp_stability') > 150, 30)
+        # 150 replies take 3 s at publish_rate 50 Hz; far longer when the machine is loaded and the
+        # simulation cannot keep up with its clock (it then publishes once per catch-up)
+        command(c, pub, [2.0], lambda: c.count('grasp_stability') > 150, 120)
         msgs = {t: [deserialize_message(d, TOPICS.get(t, GraspStability)) for d in c.messages[t]]
                 for t in ('joint_states', 'contact_forces', 'grasp_stability')}
         by_stamp = {(m.header.stamp.sec, m.header.stamp.nanosec): m for m in msgs['joint_states']}
