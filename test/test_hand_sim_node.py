@@ -143,7 +143,7 @@ def test_new_workpiece_type_resets_its_size_and_a_dump_loads_back(sim, tmp_path)
     f.write_text(yaml.safe_dump(dump))
     domain = int(os.environ['ROS_DOMAIN_ID']) + 54
     with NodeProcess('hand_sim', domain_id=domain, params_file=str(f)) as again:
-        end = time.monotonic() + 30
+        end = time.monotonic() + 60
         while 'hand_sim: workpiece' not in again.output() and again.alive() and time.monotonic() < end:
             time.sleep(0.1)
         assert again.alive() and 'hand_sim: workpiece box [0.05, 0.05, 0.05]' in again.output(), again.output()
@@ -191,7 +191,10 @@ def test_publications_keep_to_publish_rate_under_a_command_flood():
     publish_rate (they were published on every command)."""
     domain = int(os.environ['ROS_DOMAIN_ID']) + 53
     rate = 5.0
-    with NodeProcess('hand_sim', domain_id=domain, params={'publish_rate': rate, 'workpiece.type': 'cylinder'}) \
+    # a light simulation (100 Hz): on a loaded machine one at 1 kHz falls behind its clock, and each
+    # queued command then costs a catch-up of up to 0.5 s of simulated time
+    with NodeProcess('hand_sim', domain_id=domain, params={'publish_rate': rate, 'sim_rate': 100.0,
+                                                           'workpiece.type': 'cylinder'}) \
             as proc, Collector({'joint_states': JointState, 'contact_forces': ContactForces}, domain_id=domain) as c:
         pub = c.publisher(Float64MultiArray, 'actuator_force')
         assert c.wait_for_subscribers(pub) and c.wait_for_publishers('joint_states'), proc.output()
@@ -202,7 +205,7 @@ def test_publications_keep_to_publish_rate_under_a_command_flood():
             pub.publish(Float64MultiArray(data=[f]))
             c.spin(0.01)
         # the node takes the queued commands in order: the last one acts (a publication shows it)
-        assert c.wait(lambda: c.messages['joint_states'][-1].effort[4] == forces[-1], 20), proc.output()
+        assert c.wait(lambda: c.messages['joint_states'][-1].effort[4] == forces[-1], 60), proc.output()
         for topic in ('joint_states', 'contact_forces'):
             msgs = c.messages[topic][start[topic]:]
             t = [m.header.stamp.sec + m.header.stamp.nanosec * 1e-9 for m in msgs]

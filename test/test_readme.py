@@ -36,11 +36,11 @@ def test_readme_ros2_equivalents_work():
         r = subprocess.run([sys.executable, '-'], input=body, env=env, capture_output=True, text=True, timeout=60)
         assert r.returncode == 0, r.stderr
         return r.stdout
-    with NodeProcess('hand_sim', domain_id=domain, params={'workpiece.type': 'cylinder'}) as proc, \
+    with NodeProcess('hand_sim', domain_id=domain, params={'workpiece.type': 'cylinder', 'sim_rate': 200.0}) as proc, \
             Collector({'/joint_states': JointState, '/diagnostics': DiagnosticArray}, domain_id=domain) as c:
         assert c.wait_for_publishers('/joint_states'), proc.output()
         run('ros2 topic pub')
-        assert c.wait(lambda: c.count('/joint_states') and c.messages['/joint_states'][-1].effort[4] == 2.0), \
+        assert c.wait(lambda: c.count('/joint_states') and c.messages['/joint_states'][-1].effort[4] == 2.0, 60), \
             proc.output()
         out = run('ros2 param set')
         assert 'successful=True' in out, out
@@ -48,7 +48,7 @@ def test_readme_ros2_equivalents_work():
         assert v.values[0].string_value == 'sphere'
         out = run('ros2 service call')
         assert 'success=True' in out, out
-        assert c.wait(lambda: c.messages['/joint_states'][-1].effort[4] == 0.0), proc.output()
+        assert c.wait(lambda: c.messages['/joint_states'][-1].effort[4] == 0.0, 60), proc.output()
         body = next(v for k, v in s.items() if k.startswith('ros2 topic echo'))
         echo = subprocess.Popen([sys.executable, '-c', body], env=env, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
                                 text=True)

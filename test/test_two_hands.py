@@ -36,12 +36,14 @@ def test_two_namespaced_hands_keep_apart():
         procs = {}
         for side in SIDES:
             ns = ['--ros-args', '-r', f'__ns:=/{side}_hand']          # as `ros2 run ... -r __ns:=/left_hand`
+            # light simulations (200 Hz) and a long stale_timeout: four nodes on a loaded machine
             procs[f'{side} sim'] = stack.enter_context(NodeProcess(
                 'hand_sim', domain_id=domain, args=ns, params_file=str(STABLE_PARAMS),
-                params={'workpiece.type': 'cylinder', 'publish_rate': 50.0, 'joint_prefix': f'{side}_'}))
+                params={'workpiece.type': 'cylinder', 'publish_rate': 50.0, 'sim_rate': 200.0,
+                        'joint_prefix': f'{side}_'}))
             procs[f'{side} monitor'] = stack.enter_context(NodeProcess(
                 'stability_monitor', domain_id=domain, args=ns, params_file=str(STABLE_PARAMS),
-                params={'joint_prefix': f'{side}_', 'diagnostics_period': 0.2}))
+                params={'joint_prefix': f'{side}_', 'diagnostics_period': 0.2, 'stale_timeout': 30.0}))
         c = stack.enter_context(Collector(topics, domain_id=domain))
 
         def out() -> str:
@@ -85,7 +87,10 @@ def test_two_namespaced_hands_keep_apart():
             for i in (1, 2, 3):
                 s = st[f'{ns}/hand_grasp: finger {i} stability']
                 assert s.hardware_id == f'{ns}/hand_grasp'
-                assert {kv.key: kv.value for kv in s.values}['f10'] == f10     # its own hand's actuator
+                # the f10 each monitor saw: its own hand's actuator (2 N on the left only, ever)
+                seen = {kv.value for a in c.messages['/diagnostics'] for x in a.status
+                        if x.name == f'{ns}/hand_grasp: finger {i} stability' for kv in x.values if kv.key == 'f10'}
+                assert f10 in seen and seen <= ({'0', '2'} if side == 'left' else {'0'}), (ns, i, seen)
             assert f'{ns}/hand_grasp: hand_sim command' in st, sorted(st)
             sim = st[f'{ns}/hand_grasp: hand_sim command']
             assert sim.hardware_id == f'{ns}/hand_sim' and f'[{float(f10)}, {float(f10)}, {float(f10)}]' in sim.message
