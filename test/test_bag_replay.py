@@ -34,7 +34,12 @@ def levels(diag_msgs: list[DiagnosticArray]) -> list[tuple[str, bytes]]:
 
 def run(golden: Path, offset: int):
     sc = yaml.safe_load((golden.parent / f'{golden.name}.yaml').read_text())
-    res = replay(golden, nodes=[('stability_monitor', {'params_file': str(ROOT / sc['params_file'])})],
+    # contact_timeout and stale_timeout count wall-clock time at reception: on a loaded machine the
+    # lock-step replay can leave more than 0.5 s between a contact_forces and the next joint state,
+    # and the monitor then ignores it (not so when the bag was recorded at full speed)
+    timeless = {'contact_timeout': 3600.0, 'stale_timeout': 3600.0}
+    res = replay(golden, nodes=[('stability_monitor', {'params_file': str(ROOT / sc['params_file']),
+                                                       'params': timeless})],
                  inputs=sc['inputs'], outputs=OUT, step_topic='/joint_states', reply_topic='/grasp_stability',
                  domain_id=int(os.environ['ROS_DOMAIN_ID']) + offset)
     assert res.timeouts == 0
