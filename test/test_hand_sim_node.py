@@ -145,7 +145,7 @@ def test_new_workpiece_type_resets_its_size_and_a_dump_loads_back(sim, tmp_path)
     with NodeProcess('hand_sim', domain_id=domain, params_file=str(f)) as again:
         end = time.monotonic() + 60
         while 'hand_sim: workpiece' not in again.output() and again.alive() and time.monotonic() < end:
-            time.sleep(0.1)
+            c.spin(0.1)         # not sleep: the fixture's collector must keep taking the sim's messages
         assert again.alive() and 'hand_sim: workpiece box [0.05, 0.05, 0.05]' in again.output(), again.output()
     # a size given with the type in the same call is kept; a size for 'none' is refused, saying why
     assert all(r.successful for r in _set(c, workpiece__type='sphere', workpiece__size=[0.025]))

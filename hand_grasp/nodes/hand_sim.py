@@ -136,7 +136,8 @@ class HandSimNode(Node):
         self.pacer.reset()
         response.success = True
         response.message = 'hand opened, state cleared, actuator force set to 0 N'
-        self.publish_if_due()
+        self.publish(self.sim.state)          # the open hand at once, before the reply (rare: not rate-limited)
+        self.publish_timer.reset()
         return response
 
     def follow_type(self, changes: dict) -> dict:
