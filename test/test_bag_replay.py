@@ -35,7 +35,12 @@ def levels(diag_msgs: list[DiagnosticArray]) -> list[tuple[str, bytes]]:
 def run(golden: Path, k: int, env: dict | None = None):
     """Replay on the session's k-th domain."""
     sc = yaml.safe_load((golden.parent / f'{golden.name}.yaml').read_text())
-    res = replay(golden, nodes=[('stability_monitor', {'params_file': str(ROOT / sc['params_file']), 'env': env})],
+    # contact_timeout and stale_timeout count wall-clock time at reception: on a loaded machine the
+    # lock-step replay can leave more than 0.5 s between a contact_forces and the next joint state,
+    # and the monitor then ignores it (not so when the bag was recorded at full speed)
+    timeless = {'contact_timeout': 3600.0, 'stale_timeout': 3600.0}
+    res = replay(golden, nodes=[('stability_monitor', {'params_file': str(ROOT / sc['params_file']),
+                                                       'params': timeless, 'env': env})],
                  inputs=sc['inputs'], outputs=OUT, step_topic='/joint_states', reply_topic='/grasp_stability',
                  domain_id=suite_domain(k), startup_timeout=600.0,
                  reply_timeout=60.0)         # bounds the wait only: every joint state is answered
