@@ -98,9 +98,9 @@ def test_replay_reproduces_recorded_outputs_exactly_and_twice(golden):
     assert first[0] == second[0]
     verdicts = {f.stable for g in want_gs for f in g.fingers if any(f.contact_considered)}
     assert verdicts, 'no contact considered in the golden bag'
-    # the monitor's f equals the model at the recorded joint state, with the contacts (closed, and
-    # where) of the contact_forces replayed just before it
-    from hand_grasp.model import evaluate_at, load_params
+    # the monitor's f equals the model at the recorded joint state, on the contacts (closed, and where)
+    # of the contact_forces replayed just before it (model.evaluate_closed)
+    from hand_grasp.model import evaluate_closed, load_params
     from hand_grasp.monitor.core import Monitor, MonitorConfig
     from hand_grasp_msgs.msg import ContactForces
     from sensor_msgs.msg import JointState
@@ -115,8 +115,10 @@ def test_replay_reproduces_recorded_outputs_exactly_and_twice(golden):
     f10 = np.array(j.effort).reshape(3, 5)[:, 4]
     closed = np.array([x.in_contact for x in cf.contacts]).reshape(3, 4)
     pts = np.array([(x.position.x, x.position.y, x.position.z) for x in cf.contacts]).reshape(3, 4, 3)
-    k = Monitor(p, MonitorConfig()).contact_locations(q, pts, closed)
-    np.testing.assert_allclose([f.f for f in want_gs[-1].fingers], evaluate_at(p, q, k, f10).f, rtol=1e-12)
+    mon = Monitor(p, MonitorConfig())
+    k = mon.contact_locations(q, pts, closed)
+    want = evaluate_closed(p, q, closed, f10, k, mon.spring_torque(q), mon.free_joints(q)).f
+    np.testing.assert_allclose([f.f for f in want_gs[-1].fingers], want, rtol=1e-12, atol=1e-15)
     assert [list(f.contact_considered) for f in want_gs[-1].fingers] == closed.tolist()
 
 

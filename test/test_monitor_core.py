@@ -141,9 +141,8 @@ def test_contacts_considered_and_f10_sources():
     assert 'actuator_force' in r.fingers[0].message
     cons = np.tile([False, True, True, True], (3, 1))          # S1 open: the others balance the joints they hold
     r = mon.evaluate(st, cons)
-    free = (np.tile(Q_OK, (3, 1)) > mon._limits[:, 0] + mon.config.stop_tolerance) & \
-           (np.tile(Q_OK, (3, 1)) < mon._limits[:, 1] - mon.config.stop_tolerance)
-    want = evaluate_closed(P, np.tile(Q_OK, (3, 1)), cons, np.array([2.0, 3.0, 4.0]), free=free).f
+    q = np.tile(Q_OK, (3, 1))
+    want = evaluate_closed(P, q, cons, np.array([2.0, 3.0, 4.0]), free=mon.free_joints(q)).f
     np.testing.assert_allclose([x.f for x in r.fingers], want, rtol=1e-12)
     assert all(x.f[0] == 0.0 for x in r.fingers) and all(np.array_equal(x.considered, cons[0]) for x in r.fingers)
     st = parse_joint_state(names, pos, vel, [], actuator_force=None, nominal_f10=1.5)
@@ -180,8 +179,7 @@ def test_measured_contact_locations_enter_J():
     names, pos, vel, eff = joint_state_arrays(st.q, 2.0)
     parsed = parse_joint_state(names, pos, vel, eff, actuator_force=None, nominal_f10=1.0)
     r = mon.evaluate(parsed, st.in_contact, st.position)
-    free = (st.q > mon._limits[:, 0] + mon.config.stop_tolerance) & (st.q < mon._limits[:, 1] - mon.config.stop_tolerance)
-    want = evaluate_closed(P, st.q, st.in_contact, 2.0, k, None, free).f
+    want = evaluate_closed(P, st.q, st.in_contact, 2.0, k, None, mon.free_joints(st.q)).f
     np.testing.assert_allclose([f.f for f in r.fingers], want, rtol=1e-12, atol=1e-15)
     assert 'contact locations from contact_forces' in r.fingers[0].message
     nominal = mon.evaluate(parsed, st.in_contact)

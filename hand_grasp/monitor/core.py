@@ -208,6 +208,11 @@ class Monitor:
             return None
         return -np.asarray(K, float) * (q - (self._home.q + np.asarray(self.config.spring_rest_offset, float)))
 
+    def free_joints(self, q: np.ndarray) -> np.ndarray:
+        """bool (3, 4): the joints of q (3, 4) rad farther than stop_tolerance from both their stops."""
+        lim, tol = self._limits, self.config.stop_tolerance
+        return (q > lim[:, 0] + tol) & (q < lim[:, 1] - tol)
+
     def evaluate(self, state: ParsedState, contacts: np.ndarray | None = None,
                  positions: np.ndarray | None = None) -> GraspResult:
         """Criterion for every finger of ``state``.
@@ -228,8 +233,7 @@ class Monitor:
         if contacts is not None:
             k = (self.contact_locations(q, np.asarray(positions, float), considered) if positions is not None
                  else self._k_nominal)
-            lim, tol = self._limits, self.config.stop_tolerance
-            free = (q > lim[:, 0] + tol) & (q < lim[:, 1] - tol)
+            free = self.free_joints(q)
             crit = evaluate_closed(self.params, q, considered, f10, k, self.spring_torque(q), free)
         else:
             crit = evaluate(self.params, q, f10)           # one vectorized call for the three fingers

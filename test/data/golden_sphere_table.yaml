@@ -1,4 +1,4 @@
-f10: 2.0
+f10: 4.0
 inputs:
 - /actuator_force
 - /contact_forces
