@@ -118,10 +118,17 @@ def test_demo_writes_its_files_and_records_the_ros_session_to_a_bag(demo_run):
     assert set(bag.topics) == {'/actuator_force', '/joint_states', '/contact_forces', '/grasp_stability',
                                '/diagnostics', '/markers', '/stability_markers'}
     verdicts = [deserialize_message(m.data, GraspStability) for m in bag.messages(['/grasp_stability'])]
-    # one verdict per joint state (how many depends on the machine: on a loaded one hand_sim cannot
-    # simulate 1 kHz in real time and publishes less often)
-    n_states = len(bag.messages(['/joint_states']))
-    assert len(verdicts) >= 5 and abs(len(verdicts) - n_states) <= 3 and all(len(v.fingers) == 3 for v in verdicts)
+    # one verdict per joint state, stamped as it (how many depends on the machine: on a loaded one
+    # hand_sim cannot simulate 1 kHz in real time and publishes less often). The recorder's
+    # subscriptions start and end a little apart, so only the verdicts within the recorded joint
+    # states' span must all have theirs
+    from sensor_msgs.msg import JointState
+    st = sorted((m.header.stamp.sec, m.header.stamp.nanosec)
+                for m in (deserialize_message(x.data, JointState) for x in bag.messages(['/joint_states'])))
+    vs = [(v.header.stamp.sec, v.header.stamp.nanosec) for v in verdicts]
+    inside = [s for s in vs if st[0] <= s <= st[-1]]
+    assert len(verdicts) >= 5 and all(len(v.fingers) == 3 for v in verdicts)
+    assert set(inside) <= set(st) and len(inside) >= 0.9 * len(st), (len(inside), len(st))
     assert f'{len(verdicts)} grasp_stability verdicts recorded' in r.stdout
     # how it went: open and stable before the command, then contacts closing on the cylinder
     assert 'actuator_force: scenario cylinder, f10 up to 2 N, from' in r.stdout

@@ -12,7 +12,7 @@ from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
-from hand_grasp.model import evaluate, evaluate_at, load_params
+from hand_grasp.model import evaluate, evaluate_closed, load_params
 from hand_grasp.monitor.core import Monitor, MonitorConfig
 from hand_grasp.testing.ros import Collector, NodeProcess, suite_domain
 from hand_grasp_msgs.msg import ContactForces, FingerStability, GraspStability
@@ -80,21 +80,25 @@ def test_with_stability_monitor_the_monitor_follows_the_model():
                 for cf in reversed(cfs[lo:hi]):          # the newest first: usually the one
                     closed = np.array([x.in_contact for x in cf.contacts]).reshape(3, 4)
                     pts = np.array([(x.position.x, x.position.y, x.position.z) for x in cf.contacts]).reshape(3, 4, 3)
-                    crit = evaluate_at(p, q, mon.contact_locations(q, pts, closed), f10)
+                    crit = evaluate_closed(p, q, closed, f10, mon.contact_locations(q, pts, closed), None,
+                                           mon.free_joints(q))
                     if matches(closed, crit):
                         break
                 else:
                     raise AssertionError((stamp, got, cons_got, hi - lo, cf_t[max(hi - 4, 0):hi]))
             for i, fs in enumerate(g.fingers):
                 cons = np.array(fs.contact_considered)
-                if cons.any():
+                kinds.add(fs.status)
+                # a finger still moving with a contact open is CLOSING, judged once at rest; one loading
+                # a stop is UNDEFINED (f not determined)
+                if cons.any() and fs.status not in (FingerStability.CLOSING, FingerStability.UNDEFINED):
                     model_stable = bool(np.all(crit.f[i][cons] >= 0))
                     assert fs.stable == model_stable
                     if not model_stable:           # WARN in the reply to the very same joint state
                         assert fs.status == FingerStability.EJECTION_RISK
-                    kinds.add(model_stable)
             checked += 1
         assert checked > 100, (checked, len(msgs['grasp_stability']), len(msgs['joint_states']),
                                c.node.count_publishers('/joint_states'), sim_proc.output()[-400:])
-        assert kinds == {True, False}, kinds          # both verdicts occur during the closing
-        print(f'checked {checked} replies; model verdicts seen: {sorted(kinds)}')
+        # the closing is seen, then the grasp judged at rest
+        assert FingerStability.CLOSING in kinds and kinds & {FingerStability.OK, FingerStability.EJECTION_RISK}, kinds
+        print(f'checked {checked} replies; statuses seen: {sorted(kinds)}')

@@ -210,6 +210,29 @@ def test_stability_markers_colour_by_verdict_only_considered_contacts():
     assert status_colour(S_UNDEFINED) == UNDEFINED_COLOUR
 
 
+def test_closing_and_no_contact_have_their_own_colours_and_names():
+    """CLOSING draws the closed contacts' forces in blue; NO_CONTACT (nothing closed) only an amber text."""
+    from hand_grasp.monitor.core import S_CLOSING, S_NO_CONTACT
+    from hand_grasp.viz.stability_markers import CLOSING_COLOUR, NO_CONTACT_COLOUR
+    q = home(P).q + np.array([0.3, 0.0, 0.4, 0.4])
+    cons = np.array([False, True, True, False])
+    f = np.array([0.0, 0.3, -0.1, 0.0])
+    vs = [Verdict(1, f, cons, -0.1, S_CLOSING, q), Verdict(2, np.zeros(4), np.zeros(4, bool), 0.0, S_NO_CONTACT, q),
+          Verdict(3, f, cons, -0.1, S_CLOSING, q)]
+    m = by_key(stability_markers(P, HAND, vs))
+    for i in (1, 3):
+        for k in range(4):
+            a = m[('stability_forces', contact_id(i, k + 1))]
+            assert a.kind == ('arrow' if cons[k] else 'delete')
+            if cons[k]:
+                assert a.color == CLOSING_COLOUR
+        assert 'CLOSING' in m[('stability_text', i - 1)].text and m[('stability_text', i - 1)].color == CLOSING_COLOUR
+    assert all(m[('stability_forces', contact_id(2, k))].kind == 'delete' for k in range(1, 5))
+    t = m[('stability_text', 1)]
+    assert 'NO_CONTACT' in t.text and t.color == NO_CONTACT_COLOUR
+    assert len({OK_COLOUR, RISK_COLOUR, UNDEFINED_COLOUR, CLOSING_COLOUR, NO_CONTACT_COLOUR}) == 5
+
+
 def test_stability_markers_of_the_monitor_at_the_measured_contacts(cylinder):
     """The monitor's own verdicts on a closing grasp: arrows at the sim's contact points, its f, its colours."""
     sim, st = cylinder

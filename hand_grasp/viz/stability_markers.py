@@ -5,10 +5,12 @@ Namespaces and ids:
 * ``stability_forces``: 4 (i - 1) + (k - 1) for contact S_k of finger i, at each contact the monitor
   considers: the model's f_k as an arrow from the contact point along the force direction n_k, f_k
   ``force_scale`` m per N long (f_k < 0, a pull, points back out of the workpiece), coloured by the
-  finger's verdict: green OK, red EJECTION_RISK (a considered f_k below warn_margin), grey when the
+  finger's verdict: green OK, red EJECTION_RISK (a considered f_k below warn_margin), blue CLOSING (still
+  moving with a contact open: the forces of its closed contacts, judged once at rest), grey when the
   configuration is SINGULAR or UNDEFINED (no f: a grey sphere of 6 mm at the contact instead); deleted
   when the contact is not considered or the finger has no usable joint state;
-* ``stability_text``: i - 1, the finger's status and margin, above the finger, in its verdict's colour.
+* ``stability_text``: i - 1, the finger's status and margin, above the finger, in its verdict's colour
+  (amber NO_CONTACT: at rest with a force commanded and no contact closed).
 
 The contact point is where the monitor took J: the measured point from contact_forces when it used
 them, else the model's nominal S_k.
@@ -21,16 +23,19 @@ import numpy as np
 
 from hand_grasp.hand import N_FINGERS, HandLayout
 from hand_grasp.model import FingerParams
-from hand_grasp.monitor.core import S_EJECTION_RISK, S_NO_DATA, S_OK, S_SINGULAR, S_UNDEFINED
+from hand_grasp.monitor.core import (S_CLOSING, S_EJECTION_RISK, S_NO_CONTACT, S_NO_DATA, S_OK, S_SINGULAR,
+                                     S_UNDEFINED)
 
 from .links import nominal_contacts
 from .markers import FORCE_SCALE, RGBA, MarkerSpec, arrow, contact_id
 
 STATUS_NAMES = {S_OK: 'OK', S_EJECTION_RISK: 'EJECTION_RISK', S_SINGULAR: 'SINGULAR', S_UNDEFINED: 'UNDEFINED',
-                S_NO_DATA: 'NO_DATA'}
+                S_NO_DATA: 'NO_DATA', S_CLOSING: 'CLOSING', S_NO_CONTACT: 'NO_CONTACT'}
 OK_COLOUR: RGBA = (0.10, 0.75, 0.20, 1.0)
 RISK_COLOUR: RGBA = (0.90, 0.10, 0.10, 1.0)
 UNDEFINED_COLOUR: RGBA = (0.50, 0.50, 0.50, 1.0)
+CLOSING_COLOUR: RGBA = (0.15, 0.45, 0.95, 1.0)
+NO_CONTACT_COLOUR: RGBA = (0.95, 0.65, 0.10, 1.0)
 UNDEFINED_SPHERE = 0.006        # m, diameter of the mark at a contact without f
 TEXT_HEIGHT = 0.008             # m
 
@@ -47,8 +52,10 @@ class FingerVerdict(Protocol):
 
 
 def status_colour(status: int) -> RGBA:
-    """Green OK, red EJECTION_RISK, grey otherwise (singular, undefined, no data)."""
-    return OK_COLOUR if status == S_OK else RISK_COLOUR if status == S_EJECTION_RISK else UNDEFINED_COLOUR
+    """Green OK, red EJECTION_RISK, blue CLOSING, amber NO_CONTACT, grey otherwise (singular, undefined,
+    no data)."""
+    return {S_OK: OK_COLOUR, S_EJECTION_RISK: RISK_COLOUR, S_CLOSING: CLOSING_COLOUR,
+            S_NO_CONTACT: NO_CONTACT_COLOUR}.get(status, UNDEFINED_COLOUR)
 
 
 def stability_markers(p: FingerParams, hand: HandLayout, fingers: Sequence[FingerVerdict],
@@ -68,7 +75,7 @@ def stability_markers(p: FingerParams, hand: HandLayout, fingers: Sequence[Finge
             cid = contact_id(r.finger, k + 1)
             if not (usable[i] and r.considered[k]):
                 out.append(MarkerSpec('stability_forces', cid, 'delete'))
-            elif r.status in (S_OK, S_EJECTION_RISK):
+            elif r.status in (S_OK, S_EJECTION_RISK, S_CLOSING):
                 out.append(arrow('stability_forces', cid, points[i, k], force_scale * float(r.f[k]) * n[i, k], colour))
             else:
                 x, y, z = (float(c) for c in points[i, k])
