@@ -137,3 +137,67 @@ def test_the_scenario_table_in_docs_is_what_the_command_writes(records):
     install/hand_grasp/lib/hand_grasp/scenario_table --write docs/sim.md)."""
     text = DOCS.read_text()
     assert scenario_table.replace_section(text, scenario_table.document(records)) == text
+
+
+def _levels(monitor: Monitor, st) -> tuple[list, list]:
+    """The monitor's (levels, statuses) of the three fingers at a simulated state."""
+    fingers = _judge(monitor, st)
+    return [r.level for r in fingers], [r.status for r in fingers]
+
+
+@pytest.mark.parametrize('design', [TABLE, STABLE])
+def test_a_reset_during_a_grasp_and_an_open_hand_on_a_part_are_not_faults(design):
+    """Issue 14 item 3: ~/reset in the middle of a grasp (the hand jumps open, contacts open) and the
+    open hand resting on a part with a single light contact are never an ERROR (singular_j was)."""
+    from hand_grasp.monitor.core import ERROR
+    from hand_grasp.sim.workpiece import Workpiece
+    p = PARAMS[design]
+    sim = HandSim(p, workpiece=Workpiece.make('cylinder'))
+    mon = Monitor(p, MonitorConfig())
+    for n in range(1500):
+        st = sim.step(2.0 * min(1.0, n / 500), 1e-3)
+        if n % 10 == 0:
+            assert ERROR not in _levels(mon, st)[0], (n, [r.message for r in _judge(mon, st)])
+    assert st.in_contact.any()
+    sim.reset()
+    for n in range(300):
+        st = sim.step(0.0, 1e-3)
+        levels, statuses = _levels(mon, st)
+        assert ERROR not in levels, (n, [r.message for r in _judge(mon, st)])
+    # spheres (at their default pose, 5 mm above the palm) just large enough that the open hand rests
+    # on them, two light contacts on finger 1: its stops take the load (UNDEFINED, a warning)
+    for r in (0.0535, 0.056):
+        sim = HandSim(p, workpiece=Workpiece.make('sphere', [r]))
+        mon = Monitor(p, MonitorConfig())
+        for n in range(1000):
+            st = sim.step(0.0, 1e-3)
+        levels, statuses = _levels(mon, st)
+        assert st.in_contact.any() and st.force.max() < 1.0, (r, st.force)
+        assert ERROR not in levels, (r, st.in_contact, [x.message for x in _judge(mon, st)])
+
+
+@pytest.mark.parametrize('wp', ['cylinder', 'sphere', 'box'])
+def test_a_force_with_no_contact_closed_is_never_ok(wp):
+    """Issue 14 item 1, the monitor's side: a finger at rest with f10 > 0 and none of its contacts
+    closed (here: the part moved away, the fingers closed onto their stops) is NO_CONTACT, a warning,
+    never OK and never stable; with f10 = 0 the open hand is OK."""
+    from hand_grasp.monitor.core import S_NO_CONTACT, WARN
+    from hand_grasp.sim.workpiece import Workpiece
+    p = PARAMS[TABLE]
+    part = Workpiece.make(wp)
+    far = list(part.pose)
+    far[2] += 1.0                                  # 1 m above the palm: nothing to grasp
+    sim = HandSim(p, workpiece=Workpiece.make(wp, None, far))
+    mon = Monitor(p, MonitorConfig())
+    for n in range(3000):
+        st = sim.step(3.0 * min(1.0, n / 500), 1e-3)
+        fingers = _judge(mon, st)
+        for i, r in enumerate(fingers):
+            if st.f10[i] > 0 and not st.in_contact[i].any():
+                assert not (r.status == S_OK or r.stable), (n, r.message)
+    assert not st.in_contact.any() and np.max(np.abs(st.qdot)) < 1e-3
+    assert all(r.status == S_NO_CONTACT and r.level == WARN and not r.stable for r in fingers), \
+        [r.message for r in fingers]
+    sim.reset()
+    st = sim.step(0.0, 1e-3)
+    assert all(r.status == S_OK and r.stable for r in _judge(Monitor(p, MonitorConfig()), st))
