@@ -6,7 +6,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
-from diagnostic_msgs.msg import DiagnosticArray
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rclpy.serialization import deserialize_message
 
 from hand_grasp.bag.format import open_bag
@@ -21,11 +21,18 @@ OUT = {'/grasp_stability': GraspStability, '/diagnostics': DiagnosticArray}
 
 
 def levels(diag_msgs: list[DiagnosticArray]) -> list[tuple[str, bytes]]:
-    """The sequence of (status name, level) changes."""
+    """The sequence of (status name, level) changes, from each status's first level other than STALE.
+
+    A STALE before any joint state is the monitor waiting for its input: in the replay its 1 Hz
+    diagnostics can fire between the first replayed actuator_force or contact_forces and the first
+    joint state (on a loaded machine), which the recording, made with the inputs already flowing, has not.
+    """
     last: dict[str, bytes] = {}
     out = []
     for a in diag_msgs:
         for s in a.status:
+            if s.name not in last and s.level == DiagnosticStatus.STALE:
+                continue
             if last.get(s.name) != s.level:
                 last[s.name] = s.level
                 out.append((s.name, s.level))
