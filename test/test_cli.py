@@ -131,7 +131,7 @@ def test_demo_writes_its_files_and_records_the_ros_session_to_a_bag(demo_run):
     assert set(inside) <= set(st) and len(inside) >= 0.9 * len(st), (len(inside), len(st))
     assert f'{len(verdicts)} grasp_stability verdicts recorded' in r.stdout
     # how it went: open and stable before the command, then contacts closing on the cylinder
-    assert 'actuator_force: scenario cylinder, f10 up to 2 N, from' in r.stdout
+    assert 'actuator_force: scenario cylinder, f10 up to 4 N, from' in r.stdout
     runs = [ln for ln in r.stdout.splitlines() if ln.startswith('  from ')]
     assert runs and ('per finger [0, 0, 0]' in runs[0] or 'per finger [4, 4, 4]' in runs[0]), runs
     assert any('[0, 0, 0]' not in ln and '[4, 4, 4]' not in ln for ln in runs), runs

@@ -17,6 +17,7 @@ from hand_grasp.scenario import load_scenario
 from hand_grasp.sim.quasistatic import HandSim, SimConfig
 from hand_grasp.sim.workpiece import Workpiece
 from hand_grasp.viz.figures import MM, hand_figure, time_figure
+from hand_grasp.viz.figures import ARROW_LENGTH
 from hand_grasp.viz.markers import FORCE_SCALE
 from hand_grasp.viz.recording import from_bag, from_scenario
 
@@ -171,7 +172,13 @@ def test_figures_from_a_scenario_draw_the_simulators_forces(tmp_path, capsys):
     assert st.t == pytest.approx(pic.time)
     got = {(a.finger, a.contact): a for a in pic.arrows}
     assert set(got) == {(int(i) + 1, int(k) + 1) for i, k in zip(*np.nonzero(st.in_contact))}
+    # by default the largest force of the recording is drawn ARROW_LENGTH long, in every picture
+    scale = ARROW_LENGTH / float(np.max(rec.force))
     for (f, k), a in got.items():
         assert a.force == st.force[f - 1, k - 1]
         np.testing.assert_array_equal(a.start, st.position[f - 1, k - 1])
-        np.testing.assert_allclose(a.vector, FORCE_SCALE * st.force[f - 1, k - 1] * st.normal[f - 1, k - 1])
+        np.testing.assert_allclose(a.vector, scale * st.force[f - 1, k - 1] * st.normal[f - 1, k - 1])
+    assert max(np.linalg.norm(a.vector) for a in pic.arrows) <= ARROW_LENGTH * (1 + 1e-12)
+    given = grasp_figure.write_figures(rec, tmp_path / 'scaled', force_scale=FORCE_SCALE).pictures[0]
+    for a in given.arrows:
+        np.testing.assert_allclose(a.vector, FORCE_SCALE * a.force * st.normal[a.finger - 1, a.contact - 1])

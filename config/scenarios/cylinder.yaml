@@ -4,7 +4,7 @@ params: ../hand_stable.yaml
 workpiece:
   type: cylinder            # size and pose: the type's defaults (docs/sim.md)
 force:
-  f10: 2.0                  # N, every finger
+  f10: 4.0                  # N, every finger (at 2 N the intermediate phalanx stays short of the part)
   ramp: 0.3                 # s
   hold: 2.0                 # s: the grasp ends here
   release: 0.5              # s

@@ -28,7 +28,7 @@ from hand_grasp.hand import N_FINGERS, HandLayout
 from hand_grasp.model import home
 from hand_grasp.model.limits import JOINT_NAMES
 from hand_grasp.model.maps import stability_map
-from hand_grasp.viz.figures import Arrow, hand_figure, time_figure
+from hand_grasp.viz.figures import ARROW_LENGTH, Arrow, auto_force_scale, hand_figure, time_figure
 from hand_grasp.viz.markers import FORCE_SCALE
 from hand_grasp.viz.recording import Recording
 
@@ -96,9 +96,12 @@ def map_figure(rec: Recording, end: int, axes: tuple[str, str] = ('theta2', 'the
     return fig, paths
 
 
-def write_figures(rec: Recording, out: Path, times: list[float] = (), force_scale: float = FORCE_SCALE,
+def write_figures(rec: Recording, out: Path, times: list[float] = (), force_scale: float | None = None,
                   map_axes: tuple[str, str] = ('theta2', 'theta6')) -> Figures:
-    """Every figure of the module docstring into ``out`` (created)."""
+    """Every figure of the module docstring into ``out`` (created). force_scale m/N of the arrows, None
+    for auto_force_scale (the largest force of the recording ARROW_LENGTH long)."""
+    if force_scale is None:
+        force_scale = auto_force_scale(rec)
     import matplotlib
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt
@@ -161,7 +164,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument('--out', type=Path, required=True, help='output folder (created)')
     ap.add_argument('--times', type=float, nargs='+', default=[], metavar='T',
                     help='s from the start: also draw the hand at these times')
-    ap.add_argument('--force-scale', type=float, default=FORCE_SCALE, help=f'm/N of the arrows (default {FORCE_SCALE})')
+    ap.add_argument('--force-scale', type=float, default=None,
+                    help=f'm/N of the arrows (default: the largest force of the recording {ARROW_LENGTH * 1e3:g} mm '
+                         f'long; the markers use {FORCE_SCALE})')
     ap.add_argument('--map-axes', nargs=2, default=['theta2', 'theta6'], choices=JOINT_NAMES, metavar=('A', 'B'),
                     help='the two joints of the stability maps (default theta2 theta6)')
     g = ap.add_argument_group('bags only (a scenario names its own)')
@@ -177,7 +182,7 @@ def main(argv: list[str] | None = None) -> int:
         ap.error(f'{a.source}: no such bag directory or scenario file')
     if a.map_axes[0] == a.map_axes[1]:
         ap.error('--map-axes needs two different joints')
-    if not (np.isfinite(a.force_scale) and a.force_scale > 0):
+    if a.force_scale is not None and not (np.isfinite(a.force_scale) and a.force_scale > 0):
         ap.error(f'--force-scale must be > 0 m/N (got {a.force_scale})')
     rec = load_recording(a.source, a, ap.prog)
     try:

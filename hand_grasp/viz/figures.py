@@ -39,6 +39,18 @@ class Arrow:
     force: float
 
 
+#: m, the longest contact-force arrow of a figure when no scale is given (auto_force_scale)
+ARROW_LENGTH = 0.03
+
+
+def auto_force_scale(rec: Recording) -> float:
+    """m/N: the scale that draws the largest contact force of the whole recording ARROW_LENGTH long, so
+    that every picture of one recording shares it and the hand stays readable; FORCE_SCALE when no
+    contact is ever loaded."""
+    fmax = float(np.max(rec.force)) if rec.force.size else 0.0
+    return ARROW_LENGTH / fmax if fmax > 0.0 else FORCE_SCALE
+
+
 def contact_arrows(rec: Recording, i: int, force_scale: float = FORCE_SCALE) -> list[Arrow]:
     """The closed contacts of sample i as arrows (none where the contacts are unknown)."""
     out = []
@@ -140,7 +152,7 @@ def hand_figure(rec: Recording, i: int, force_scale: float = FORCE_SCALE, title:
     forces = '; '.join(f'f{a.finger} S{a.contact} {a.force:.3f} N' for a in arrows) or 'no contact closed'
     wp = rec.workpiece.type if rec.workpiece is not None else 'workpiece unknown'
     fig.suptitle(f'{title or rec.name}: t = {rec.t[i]:.3f} s, f10 = {np.round(rec.f10[i], 3).tolist()} N, {wp}\n'
-                 f'contact forces (arrows, {force_scale * MM:g} mm/N): {forces}', fontsize=9)
+                 f'contact forces (arrows, {force_scale * MM:.3g} mm/N): {forces}', fontsize=9)
     fig.tight_layout()
     return fig, arrows
 
