@@ -119,16 +119,17 @@ def test_demo_writes_its_files_and_records_the_ros_session_to_a_bag(demo_run):
                                '/diagnostics', '/markers', '/stability_markers'}
     verdicts = [deserialize_message(m.data, GraspStability) for m in bag.messages(['/grasp_stability'])]
     # one verdict per joint state, stamped as it (how many depends on the machine: on a loaded one
-    # hand_sim cannot simulate 1 kHz in real time and publishes less often). The recorder's
-    # subscriptions start and end a little apart, so only the verdicts within the recorded joint
-    # states' span must all have theirs
+    # hand_sim cannot simulate 1 kHz in real time and publishes less often). The recorder and the
+    # monitor start listening at slightly different times, so only the span both saw is compared
     from sensor_msgs.msg import JointState
     st = sorted((m.header.stamp.sec, m.header.stamp.nanosec)
                 for m in (deserialize_message(x.data, JointState) for x in bag.messages(['/joint_states'])))
-    vs = [(v.header.stamp.sec, v.header.stamp.nanosec) for v in verdicts]
-    inside = [s for s in vs if st[0] <= s <= st[-1]]
+    vs = sorted((v.header.stamp.sec, v.header.stamp.nanosec) for v in verdicts)
     assert len(verdicts) >= 5 and all(len(v.fingers) == 3 for v in verdicts)
-    assert set(inside) <= set(st) and len(inside) >= 0.9 * len(st), (len(inside), len(st))
+    both = [s for s in st if vs[0] <= s <= vs[-1]]
+    answered = set(vs) & set(both)
+    assert set(v for v in vs if st[0] <= v <= st[-1]) <= set(st)        # no verdict on an unknown state
+    assert len(answered) >= 0.9 * len(both), (len(answered), len(both))
     assert f'{len(verdicts)} grasp_stability verdicts recorded' in r.stdout
     # how it went: open and stable before the command, then contacts closing on the cylinder
     assert 'actuator_force: scenario cylinder, f10 up to 4 N, from' in r.stdout
