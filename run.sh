@@ -6,6 +6,8 @@
 #   ./run.sh test [ARGS]      setup, then pytest (ARGS go to pytest)
 #   ./run.sh demo [ARGS]      setup, then the demo (hand_grasp.cli.demo)
 #   ./run.sh bench [NAME]     setup, then the benchmarks under bench/ (all, or bench/NAME.py)
+#   ./run.sh mutate [ARGS]    setup, requirements-dev.txt (cosmic-ray), then mutation testing of the core
+#                             packages (mutation/mutate.py; ARGS: packages or paths, --sample N, --timeout T)
 #   ./run.sh exec CMD [ARGS]  setup, then CMD in the built environment (e.g. an installed executable)
 #   ./run.sh shell            setup, then an interactive shell in the built environment
 #
@@ -112,6 +114,16 @@ install_env() {
   set -u
 }
 
+# Developer tools (cosmic-ray): only `mutate` needs them, so neither setup nor CI installs them.
+step_dev_requirements() {
+  local h; h="$(content_hash requirements-dev.txt)"
+  if stamp_ok dev_requirements "$h"; then return 0; fi
+  log "installing pinned developer tools (requirements-dev.txt)"
+  "$VENV/bin/python" -m pip install --disable-pip-version-check -q -r "$ROOT/requirements-dev.txt" \
+    || fail dev_requirements "pip install -r requirements-dev.txt"
+  stamp_set dev_requirements "$h"
+}
+
 setup() {
   step_venv
   step_requirements
@@ -140,7 +152,12 @@ case "$cmd" in
     rc=0
     for b in bench/bench_*.py; do log "$b"; python "$b" || rc=1; done
     exit $rc ;;
+  mutate)
+    setup
+    step_dev_requirements
+    cd "$ROOT"
+    exec python mutation/mutate.py "$@" ;;
   exec) setup; exec "$@" ;;
   shell) setup; exec bash -i ;;
-  *) echo "usage: ./run.sh {setup|test|demo|bench|exec|shell} [ARGS]" >&2; exit 2 ;;
+  *) echo "usage: ./run.sh {setup|test|demo|bench|mutate|exec|shell} [ARGS]" >&2; exit 2 ;;
 esac
