@@ -1,0 +1,57 @@
+"""Model tests that kill mutants the other model tests let live (./run.sh mutate model): each checks
+a behaviour against an independent oracle (numpy's condition numbers, the documented joint ranges)."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from hand_grasp.model import COND_MAX, FingerParams, Reason, evaluate, home
+from hand_grasp.model.limits import joint_limits, out_of_range
+
+from monitor_cases import cases
+
+P, Q_OK, Q_BAD, Q_SING = cases()
+
+
+def _near_singular_theta1(p, n=41):
+    """Configurations whose theta1 approaches the singular one (T's row g0 -> 0) from both sides."""
+    t = Q_SING[0] + np.concatenate([-np.logspace(-1, -9, n // 2), [0.0], np.logspace(-9, -1, n // 2)])
+    q = np.tile(Q_SING, (len(t), 1))
+    q[:, 0] = t
+    return q
+
+
+def test_singular_t_flag_is_numpys_condition_number_of_t_above_cond_max():
+    """SINGULAR_T is set exactly where cond_1(T) (numpy, from the T the criterion reports) reaches COND_MAX."""
+    q = np.concatenate([_near_singular_theta1(P), np.stack([Q_OK, Q_BAD])])
+    c = evaluate(P, q)
+    cond_t = np.linalg.cond(c.T, 1)
+    flagged = (c.reason & Reason.SINGULAR_T) != 0
+    clear = np.abs(np.log(cond_t / COND_MAX)) > 1e-6          # away from the threshold itself
+    assert flagged[clear].tolist() == (cond_t >= COND_MAX)[clear].tolist()
+    assert flagged.any() and not flagged.all()
+    assert np.all(np.isnan(c.f[flagged])) and not np.any(c.valid[flagged])
+
+
+def test_cond_j_is_numpys_one_norm_condition_number_of_j():
+    q = np.stack([Q_OK, Q_BAD, home(P).q])
+    c = evaluate(P, q)
+    np.testing.assert_allclose(c.cond_J, np.linalg.cond(c.J, 1), rtol=1e-9)
+
+
+@pytest.mark.parametrize('params', [P, FingerParams()], ids=['monitor_cases', 'table'])
+def test_out_of_range_is_exactly_the_documented_ranges(params):
+    """limits.py's doc: offsets from home theta1 [-0.4, 1.2], theta2 [-0.6, 0.6], theta6/7 [0, 1.6] rad;
+    out_of_range is a bool mask, True just outside either end, False on and inside the range."""
+    h = home(params).q
+    doc = np.array([[-0.4, 1.2], [-0.6, 0.6], [0.0, 1.6], [0.0, 1.6]])
+    np.testing.assert_allclose(joint_limits(params), h[:, None] + doc, rtol=0, atol=1e-15)
+    for j in range(4):
+        for off, want in ((doc[j, 0] - 1e-9, True), (doc[j, 0], False), (doc[j].mean(), False),
+                          (doc[j, 1], False), (doc[j, 1] + 1e-9, True)):
+            q = h.copy()
+            q[j] = h[j] + off
+            got = out_of_range(params, q)
+            assert got.dtype == bool and got.tolist() == [want if n == j else False for n in range(4)], (j, off)
+    both = np.stack([h + doc[:, 0] - 0.1, h + doc[:, 1] + 0.1])
+    assert out_of_range(params, both).all()
