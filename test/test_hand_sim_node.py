@@ -65,6 +65,39 @@ def test_closing_on_cylinder_publishes_joint_states_and_contacts(sim):
     assert any(s in (ContactForces.STATUS_CONTACT, ContactForces.STATUS_STALLED) for s in cf.finger_status)
 
 
+
+def test_each_contact_position_is_on_its_own_link(sim):
+    """contact_forces' contact k of finger i lies on link k (O2O3, O5O4, intermediate, distal) of
+    finger i at the joint_states of the same stamp: along the link within [0, L_k] and on its face,
+    half of sim.link_thickness (4 mm) in front of the link line (docs/sim.md), for the open and
+    closed contacts alike. Catches positions published under another contact's number."""
+    from hand_grasp.model import kernel
+    from hand_grasp.model.links import links_from_points
+    from hand_grasp.monitor.core import Monitor, MonitorConfig
+    proc, c, pub = sim
+    pub.publish(Float64MultiArray(data=[2.0]))
+    assert c.wait(lambda: c.count('contact_forces') > 0 and any(x.in_contact for x in
+                                                                 c.messages['contact_forces'][-1].contacts), 20), \
+        proc.output()
+    stamp = lambda m: (m.header.stamp.sec, m.header.stamp.nanosec)      # noqa: E731
+    for cf in reversed(c.messages['contact_forces']):
+        js = [m for m in c.messages['joint_states'] if stamp(m) == stamp(cf)]
+        if js:
+            break
+    assert js, 'no joint_states with the stamp of a contact_forces message'
+    js = js[-1]
+    q = np.array(js.position).reshape(3, 5)[:, :4]
+    p = FingerParams()
+    mon = Monitor(p, MonitorConfig())
+    links = links_from_points(p, kernel.run(mon._block, q, full=True)[0])
+    pos = np.array([[x.position.x, x.position.y, x.position.z] for x in cf.contacts]).reshape(3, 4, 3)
+    local = np.einsum('fji,fkj->fki', mon.R, pos - mon.G[:, None])          # finger frames
+    rel = local - links.base[..., 0]
+    along = np.einsum('fki,fki->fk', rel, links.dir[..., 0])
+    off = np.linalg.norm(rel - along[..., None] * links.dir[..., 0], axis=-1)
+    assert np.all(along >= -1e-9) and np.all(along <= links.length + 1e-9), along
+    np.testing.assert_allclose(off, 0.004, atol=1e-6)
+
 @pytest.mark.parametrize('bad,words', [([float('nan')], 'non-finite'), ([-1.0], '>= 0 N'), ([1.0, 2.0], '1 or 3 values'),
                                        ([float('inf'), 1.0, 1.0], 'non-finite'), ([1e9], 'max_actuator_force'),
                                        ([1.0, MAX_ACTUATOR_FORCE + 0.5, 1.0], 'max_actuator_force')])

@@ -55,3 +55,24 @@ def test_out_of_range_is_exactly_the_documented_ranges(params):
             assert got.dtype == bool and got.tolist() == [want if n == j else False for n in range(4)], (j, off)
     both = np.stack([h + doc[:, 0] - 0.1, h + doc[:, 1] + 0.1])
     assert out_of_range(params, both).all()
+
+
+def test_parameter_error_names_the_value_only_when_given():
+    from hand_grasp.model import ParameterError
+    e = ParameterError('l1', 'must be > 0', -0.5)
+    assert str(e) == "parameter 'l1': must be > 0 (got -0.5)" and (e.name, e.constraint, e.value) == ('l1', 'must be > 0', -0.5)
+    assert str(ParameterError('finger', 'must be a mapping')) == "parameter 'finger': must be a mapping"
+    assert isinstance(e, ValueError)
+
+
+def test_default_params_path_is_the_installed_share_file_when_installed():
+    from pathlib import Path
+    from hand_grasp.model import default_params_path
+    ament = pytest.importorskip('ament_index_python.packages')
+    try:
+        share = Path(ament.get_package_share_directory('hand_grasp'))
+    except Exception:  # noqa: BLE001 - not installed here
+        pytest.skip('hand_grasp not in the ament index')
+    if not (share / 'config' / 'hand.yaml').exists():
+        pytest.skip('installed without config/hand.yaml')
+    assert default_params_path() == share / 'config' / 'hand.yaml'

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from hand_grasp.monitor.core import OK, S_CLOSING, S_EJECTION_RISK, S_OK, Monitor, MonitorConfig, parse_joint_state
+from hand_grasp.monitor.core import OK, WARN, S_CLOSING, S_EJECTION_RISK, S_OK, Monitor, MonitorConfig, parse_joint_state
 
 from monitor_cases import cases, joint_state_arrays
 
@@ -30,3 +30,61 @@ def test_closing_only_while_moving_with_a_contact_open():
     assert all(f.status == S_OK for f in all4.fingers)
     slow = Monitor(P, MonitorConfig(rest_speed=1.0)).evaluate(_state([Q_OK] * 3, speed=0.5), some)
     assert all(f.status != S_CLOSING for f in slow.fingers)           # below rest_speed: at rest
+
+
+def test_a_long_joint_state_with_other_joints_is_parsed():
+    """A robot's joint_states with 300 joints, the hand's 15 among them (other joints ignored):
+    lengths that agree are no error, whatever their size."""
+    names, pos, vel, eff = joint_state_arrays([Q_OK] * 3, 1.0)
+    extra = [f'arm_joint_{n}' for n in range(285)]
+    st = parse_joint_state(extra + names, [0.0] * 285 + pos, [0.0] * 285 + vel, [0.0] * 285 + eff,
+                           actuator_force=None, nominal_f10=P.f10, ignore_unknown=True)
+    assert st.error == '' and all(fi.error == '' and fi.q is not None for fi in st.fingers)
+    np.testing.assert_array_equal(st.fingers[2].q, Q_OK)
+    bad = parse_joint_state(extra + names, [0.0] * 284 + pos, [], [], actuator_force=None, nominal_f10=P.f10,
+                            ignore_unknown=True)
+    assert bad.error == 'position has 299 values for 300 names'
+
+
+def test_monitor_options_are_keyword_only():
+    import pytest
+    cfg = MonitorConfig()
+    assert Monitor(params=P, config=cfg, mode_threshold=0.1).mode_threshold == 0.1
+    with pytest.raises(TypeError):
+        Monitor(P, cfg, 0.1)
+
+
+def test_debounce_lowered_at_run_time_applies_to_a_change_already_waiting():
+    """stability_monitor changes debounce at run time: a WARN already seen 3 times is reported at
+    the next evaluation once debounce drops to 2 (it has persisted long enough)."""
+    mon = Monitor(P, MonitorConfig(debounce=5))
+    ok = _state([Q_OK, Q_OK, Q_OK])
+    warn = _state([Q_OK, Q_BAD, Q_OK])
+    assert mon.evaluate(ok).fingers[1].level == OK
+    assert [mon.evaluate(warn).fingers[1].level for _ in range(3)] == [OK, OK, OK]
+    mon.config.debounce = 2
+    assert mon.evaluate(warn).fingers[1].level == WARN
+
+
+def test_spring_torque_is_minus_k_times_the_angle_from_the_springs_free_angle():
+    from hand_grasp.model import home
+    h = home(P).q
+    K = (0.01, 0.02, 0.03, 0.04)
+    assert Monitor(P, MonitorConfig()).spring_torque(np.tile(h, (3, 1))) is None         # not configured
+    mon = Monitor(P, MonitorConfig(spring_stiffness=K))
+    np.testing.assert_array_equal(mon.spring_torque(np.tile(h, (3, 1))), np.zeros((3, 4)))   # free at home
+    q = np.tile(h + np.array([0.1, -0.2, 0.3, 0.4]), (3, 1))
+    np.testing.assert_allclose(mon.spring_torque(q), np.tile([-0.001, 0.004, -0.009, -0.016], (3, 1)), rtol=1e-9)
+    off = Monitor(P, MonitorConfig(spring_stiffness=K, spring_rest_offset=(0.1, -0.2, 0.3, 0.4)))
+    np.testing.assert_allclose(off.spring_torque(q), np.zeros((3, 4)), atol=1e-15)
+
+
+def test_free_joints_are_those_away_from_both_stops():
+    from hand_grasp.model.limits import joint_limits
+    lim = joint_limits(P)
+    mon = Monitor(P, MonitorConfig(stop_tolerance=1e-4))
+    q = np.stack([lim[:, 0], lim[:, 1], lim.mean(axis=1)])                   # on the lower stops, the upper, between
+    free = mon.free_joints(q)
+    assert free.dtype == bool and free.tolist() == [[False] * 4, [False] * 4, [True] * 4]
+    near = np.stack([lim[:, 0] + 5e-5, lim[:, 1] - 5e-5, lim[:, 1] - 2e-4])   # within the tolerance, outside it
+    assert mon.free_joints(near).tolist() == [[False] * 4, [False] * 4, [True] * 4]
