@@ -88,3 +88,29 @@ def test_free_joints_are_those_away_from_both_stops():
     assert free.dtype == bool and free.tolist() == [[False] * 4, [False] * 4, [True] * 4]
     near = np.stack([lim[:, 0] + 5e-5, lim[:, 1] - 5e-5, lim[:, 1] - 2e-4])   # within the tolerance, outside it
     assert mon.free_joints(near).tolist() == [[False] * 4, [False] * 4, [True] * 4]
+
+
+def test_hysteresis_only_after_a_warn_not_after_stale_or_error():
+    """The hysteresis band holds a WARN; a finger coming from STALE (no data yet) or ERROR with a
+    margin above warn_margin, inside the band, is OK at once."""
+    from hand_grasp.model import evaluate
+    m = float(np.min(evaluate(P, Q_OK).f))
+    cfg = MonitorConfig(warn_margin=m * 0.9, hysteresis=m * 0.5)
+    fresh = Monitor(P, cfg)                                            # every finger STALE
+    assert [f.level for f in fresh.evaluate(_state([Q_OK] * 3)).fingers] == [OK] * 3
+    mon = Monitor(P, cfg)
+    mon.evaluate(_state([Q_SING, Q_OK, Q_OK]))                         # finger 1 ERROR
+    assert mon.evaluate(_state([Q_OK] * 3)).fingers[0].level == OK
+    held = Monitor(P, MonitorConfig(warn_margin=m * 1.1, hysteresis=m * 0.5))
+    assert held.evaluate(_state([Q_OK] * 3)).fingers[0].level == WARN
+    held.config.warn_margin = m * 0.9
+    assert held.evaluate(_state([Q_OK] * 3)).fingers[0].level == WARN   # held in the band
+
+
+def test_a_zero_contact_force_is_stable():
+    """The criterion is f_i >= 0 (the paper): a considered contact with f_i = 0 exactly is stable."""
+    mon = Monitor(P, MonitorConfig())
+    r = mon._judge(0, np.array([0.0, 0.5, 0.5, 0.5]), np.ones(4, bool), Q_OK, 1.0, 'note')
+    assert r.stable and r.level == OK and r.margin == 0.0
+    r = mon._judge(0, np.array([-1e-12, 0.5, 0.5, 0.5]), np.ones(4, bool), Q_OK, 1.0, 'note')
+    assert not r.stable and r.level == WARN
