@@ -18,7 +18,9 @@ Not generated: removing a numba decorator (@njit...) - it changes compilation, n
 Each mutant ends as killed (a test failed), timeout (the tests ran past --timeout: counted as
 detected), survived, or equivalent (a survivor listed in mutation/equivalent.yaml with a reason).
 score = (killed + timeout) / (total - equivalent). Sessions (.mutation/<pkg>.sqlite) are resumed when
-the sources, tests, sample and seed are unchanged (else begun anew; --fresh always begins anew).
+the mutated sources, sample and seed are unchanged; if only the tests changed since, the survivors run
+again and the other results are kept (tests added cannot let a killed mutant live; a changed test
+could: --fresh begins anew).
 """
 from __future__ import annotations
 
@@ -93,9 +95,9 @@ def test_command(pkg: Package) -> str:
                      '--no-header', '-o', 'addopts=', *tests])
 
 
-def digest(pkg: Package, paths: list[str], extra: str) -> str:
+def digest(files, extra: str = '') -> str:
     h = hashlib.sha256(extra.encode())
-    for f in sorted(set(paths) | set(pkg.tests)):
+    for f in sorted(set(files)):
         p = ROOT / f
         h.update(f.encode() + (p.read_bytes() if p.exists() else b'absent'))
     return h.hexdigest()
@@ -134,9 +136,11 @@ def run_package(pkg: Package, paths: list[str], args) -> dict:
     cmd = test_command(pkg)
     session = STATE / f'{pkg.name}.sqlite'
     sidecar = STATE / f'{pkg.name}.json'
-    key = digest(pkg, paths, json.dumps([paths, args.sample, args.seed]))
-    resume = (not args.fresh and session.exists() and sidecar.exists()
-              and json.loads(sidecar.read_text()).get('key') == key)
+    src_key = digest(paths, json.dumps([paths, args.sample, args.seed]))
+    test_key = digest(list(pkg.tests) + ['test/monitor_cases.py', 'test/data/hand_monitor_cases.yaml'])
+    old = json.loads(sidecar.read_text()) if sidecar.exists() else {}
+    resume = not args.fresh and session.exists() and old.get('src') == src_key
+    rerun_survivors = resume and old.get('tests') != test_key
 
     t0 = time.monotonic()
     r = subprocess.run(cmd.split(), cwd=WORK, capture_output=True, text=True, env=test_env())
@@ -167,7 +171,15 @@ def run_package(pkg: Package, paths: list[str], args) -> dict:
                 skip += [w.job_id for w in runnable if w.job_id not in chosen]
             if skip:
                 db.set_multiple_results(skip, WorkResult(worker_outcome=WorkerOutcome.SKIPPED))
-        sidecar.write_text(json.dumps({'key': key}))
+    elif rerun_survivors:
+        # only tests were added or changed since: mutants killed stay killed; survivors run again
+        from cosmic_ray.work_db import WorkResultStorage
+        with use_db(str(session), WorkDB.Mode.open) as db:
+            again = [w.job_id for w, res in db.completed_work_items if res.test_outcome == TestOutcome.SURVIVED]
+            with db._session_maker.begin() as s:
+                s.query(WorkResultStorage).filter(WorkResultStorage.job_id.in_(again)).delete()
+        log(f'{pkg.name}: tests changed: {len(again)} survivors run again, the other results kept')
+    sidecar.write_text(json.dumps({'src': src_key, 'tests': test_key}))
 
     os.chdir(WORK)
     env_backup = dict(os.environ)

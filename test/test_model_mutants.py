@@ -76,3 +76,22 @@ def test_default_params_path_is_the_installed_share_file_when_installed():
     if not (share / 'config' / 'hand.yaml').exists():
         pytest.skip('installed without config/hand.yaml')
     assert default_params_path() == share / 'config' / 'hand.yaml'
+
+
+def test_sweep_designs_reports_each_designs_window_as_evaluated_point_by_point():
+    """sweep_designs' fractions and best margin over the default window, against evaluating each
+    configuration of the window on its own; an invalid design is reported, not raised."""
+    from hand_grasp.model.maps import default_window, sweep_designs
+    base = FingerParams()
+    res = sweep_designs(base, {'k3': [0.015, 0.025], 'l2': [-0.01]}, window_n=5)
+    assert len(res) == 2 and res[0].values == {'k3': 0.015, 'l2': -0.01} and res[0].error and res[1].error
+    res = sweep_designs(base, {'k3': [0.015, 0.025]}, window_n=5)
+    for r in res:
+        p = base.with_(k3=r.values['k3'])
+        qs = default_window(p, 5).reshape(-1, 4)
+        cs = [evaluate(p, q) for q in qs]
+        valid = [bool(np.ravel(c.valid)[0]) for c in cs]
+        mins = [float(np.min(c.f)) for c, v in zip(cs, valid) if v]
+        assert r.error == '' and r.valid_fraction == sum(valid) / len(qs)
+        assert r.stable_fraction == pytest.approx(sum(m >= 0 for m in mins) / len(mins))
+        assert r.best_margin == pytest.approx(max(mins), rel=1e-12)
