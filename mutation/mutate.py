@@ -7,7 +7,7 @@ package, e.g. hand_grasp/model/criterion.py) mutates only that part, with its pa
 
 cosmic-ray mutates a file in place, one mutant at a time, and runs a test command. So that a cut-off
 run never leaves a mutant in the work tree, everything runs in a copy of the repository's files
-(.mutation/work, refreshed each run); the tests import hand_grasp from that copy (`python -m pytest`
+(.mutation/work-<packages>, refreshed each run); the tests import hand_grasp from that copy (`python -m pytest`
 puts the working directory first on sys.path). Per package the test command is the package's fast,
 ROS-free unit tests (PACKAGES below), run with --noconftest (no ROS domains, no kernel warm-up) and
 -x. The numba kernels (model/kernel.py, model/dualmath.py, sim/engine.py, sim/workpiece.py) are
@@ -40,7 +40,7 @@ import yaml
 
 ROOT = Path(__file__).resolve().parent.parent
 STATE = ROOT / '.mutation'
-WORK = STATE / 'work'
+WORK = STATE / 'work'          # one per set of packages run (see main): runs of other packages may overlap
 EQUIVALENT = ROOT / 'mutation' / 'equivalent.yaml'
 
 
@@ -276,6 +276,8 @@ def main(argv=None) -> int:
     ap.add_argument('-v', '--verbose', action='store_true', help='print every mutant\'s outcome')
     args = ap.parse_args(argv)
     plan = select(args.targets)
+    global WORK
+    WORK = STATE / ('work-' + '-'.join(p.name for p, _ in plan))
     STATE.mkdir(exist_ok=True)
     copy_sources()
     rows = []
