@@ -95,3 +95,29 @@ def test_sweep_designs_reports_each_designs_window_as_evaluated_point_by_point()
         assert r.error == '' and r.valid_fraction == sum(valid) / len(qs)
         assert r.stable_fraction == pytest.approx(sum(m >= 0 for m in mins) / len(mins))
         assert r.best_margin == pytest.approx(max(mins), rel=1e-12)
+
+
+def test_singular_j_flag_is_numpys_condition_number_of_j_above_cond_max():
+    """S3 moved onto the joint that carries it (k3 -> 0) makes J singular: SINGULAR_J is set exactly
+    where numpy's cond_1(J) reaches COND_MAX, by evaluate_at and by evaluate_closed (J_c = J with all
+    four closed and every joint free)."""
+    from hand_grasp.model import evaluate_at, evaluate_closed
+    k3 = np.array([0.0, 1e-13, 1e-10, 1e-7, 1e-4, P.k3])
+    k = np.tile([P.k1, P.k2, 0.0, P.k4], (len(k3), 1))
+    k[:, 2] = k3
+    q = np.tile(Q_OK, (len(k3), 1))
+    c = evaluate_at(P, q, k)
+    cond = np.linalg.cond(c.J, 1)
+    flagged = (c.reason & Reason.SINGULAR_J) != 0
+    clear = np.abs(np.log(cond / COND_MAX)) > 1e-3
+    assert flagged[clear].tolist() == (cond >= COND_MAX)[clear].tolist()
+    assert flagged[0] and not flagged[-1] and not c.valid[0] and np.isnan(c.f[0]).all()
+    cc = evaluate_closed(P, q, np.ones((len(k3), 4), bool), None, k)
+    assert ((cc.reason & Reason.SINGULAR_J) != 0)[clear].tolist() == (cond >= COND_MAX)[clear].tolist()
+    assert cc.reason[0] & Reason.SINGULAR_J and not cc.valid[0] and cc.valid[-1]
+
+
+def test_stable_is_valid_with_every_force_nonnegative_point_by_point():
+    c = evaluate(P, np.stack([Q_OK, Q_BAD, Q_SING, home(P).q]))
+    want = [bool(v) and all(x >= 0 for x in f) for v, f in zip(c.valid, c.f)]
+    assert c.stable.dtype == bool and c.stable.tolist() == want and want[:3] == [True, False, False]
