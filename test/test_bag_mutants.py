@@ -1,0 +1,319 @@
+"""Bag format tests without ROS that kill mutants test_bag_format.py lets live (./run.sh mutate bag).
+
+The oracles are independent of hand_grasp.bag: rosbags' own rosbag2 reader, mcap's record reader,
+and the values the tests wrote themselves."""
+from __future__ import annotations
+
+import struct
+from pathlib import Path
+from types import SimpleNamespace
+
+import pytest
+import yaml
+from mcap.records import Message
+from mcap.stream_reader import StreamReader
+
+from hand_grasp.bag import BagError, BagWriter, open_bag, repair
+from hand_grasp.bag.metadata import (file_entry, qos_from_yaml, qos_yaml, read_metadata, span, write_metadata)
+from hand_grasp.bag.qos import INFINITE, default_qos, is_reliable, is_transient_local, profile_dict
+from hand_grasp.bag.reader import file_index, scan_file
+
+T0 = 1_700_000_000_000_000_000
+
+
+def f64(x: float) -> bytes:
+    return b'\x00\x01\x00\x00' + struct.pack('<d', x)
+
+
+def write_bag(d: Path, n: int = 50, dt: int = 10_000_000, **kw) -> list[tuple[str, int, bytes]]:
+    """n messages on /a (Float64), every fifth also one on /b, dt ns apart; returns what was written."""
+    w = BagWriter(d, **kw)
+    w.add_topic('/a', 'std_msgs/msg/Float64')
+    w.add_topic('/b', 'std_msgs/msg/Float64', qos=[default_qos(reliable=False, depth=3)], type_hash='RIHS01_ab')
+    w.add_topic('/a', 'std_msgs/msg/String')               # declared again: ignored
+    out, t = [], T0
+    for i in range(n):
+        out.append(('/a', t, f64(i)))
+        w.write('/a', f64(i), t, publish_time_ns=t - 5)
+        t += dt
+        if i % 5 == 4:
+            out.append(('/b', t, f64(-i)))
+            w.write('/b', f64(-i), t)
+            t += dt
+    w.close()
+    return out
+
+
+def info(d: Path) -> dict:
+    return yaml.safe_load((d / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
+
+
+def test_rosbags_reads_back_every_message_with_its_topic_time_and_bytes(tmp_path):
+    from rosbags.rosbag2 import Reader
+    d = tmp_path / 'bag'
+    wrote = write_bag(d, max_duration=0.1)
+    with Reader(d) as r:
+        got = [(c.topic, t, bytes(raw)) for c, t, raw in r.messages()]
+        conns = {c.topic: c for c in r.connections}
+        assert r.message_count == len(wrote)
+    assert got == wrote
+    assert conns['/a'].msgtype == 'std_msgs/msg/Float64' and conns['/a'].msgcount == 50
+    assert conns['/b'].msgcount == 10 and conns['/b'].digest == 'RIHS01_ab'
+    qb = conns['/b'].ext.offered_qos_profiles[0]
+    assert qb.depth == 3 and 'best_effort' in str(qb.reliability).lower()
+
+
+def test_metadata_counts_times_and_files_of_a_split_bag(tmp_path):
+    d = tmp_path / 'bag'
+    wrote = write_bag(d, max_duration=0.1)
+    m = info(d)
+    times = [t for _, t, _ in wrote]
+    assert m['version'] == 9 and m['storage_identifier'] == 'mcap' and m['ros_distro'] == 'jazzy'
+    assert m['message_count'] == len(wrote)
+    assert m['starting_time']['nanoseconds_since_epoch'] == min(times)
+    assert m['duration']['nanoseconds'] == max(times) - min(times)
+    counts = {e['topic_metadata']['name']: e['message_count'] for e in m['topics_with_message_count']}
+    assert counts == {'/a': 50, '/b': 10}
+    assert m['relative_file_paths'] == [f['path'] for f in m['files']] == [f'bag_{i}.mcap' for i in range(len(m['files']))]
+    assert len(m['files']) >= 4
+    total = 0
+    for f in m['files']:                                   # each entry against the file's own records
+        with open(d / f['path'], 'rb') as fh:
+            lt = [r.log_time for r in StreamReader(fh).records if isinstance(r, Message)]
+        assert f['message_count'] == len(lt) and lt
+        assert f['starting_time']['nanoseconds_since_epoch'] == min(lt)
+        assert f['duration']['nanoseconds'] == max(lt) - min(lt)
+        assert max(lt) - min(lt) <= 0.1e9 + 2 * 10_000_000
+        total += len(lt)
+    assert total == len(wrote)
+    # the writer's metadata() says the same while a bag is still open
+    w = BagWriter(tmp_path / 'open')
+    w.add_topic('/a', 'std_msgs/msg/Float64')
+    w.write('/a', f64(1.0), T0)
+    w.write('/a', f64(2.0), T0 + 7)
+    mo = w.metadata()['rosbag2_bagfile_information']
+    assert mo['message_count'] == 2 and mo['duration']['nanoseconds'] == 7
+    assert mo['starting_time']['nanoseconds_since_epoch'] == T0
+    w.close()
+
+
+def test_publish_time_and_sequence_as_written(tmp_path):
+    d = tmp_path / 'bag'
+    write_bag(d, n=10)
+    with open(d / 'bag_0.mcap', 'rb') as fh:
+        recs = [r for r in StreamReader(fh).records if isinstance(r, Message)]
+    a = [r for r in recs if r.channel_id == recs[0].channel_id]
+    assert all(r.publish_time == r.log_time - 5 for r in a) and [r.sequence for r in a] == list(range(10))
+
+
+def test_split_by_size_keeps_each_file_near_max_bytes(tmp_path):
+    d = tmp_path / 'bag'
+    write_bag(d, n=400, max_bytes=6000, chunk_size=256)
+    m = info(d)
+    assert len(m['files']) >= 3 and sum(f['message_count'] for f in m['files']) == 480
+    assert m['files'] == sorted(m['files'], key=lambda f: f['starting_time']['nanoseconds_since_epoch'])
+
+
+def test_writer_refusals(tmp_path):
+    (tmp_path / 'full').mkdir()
+    (tmp_path / 'full' / 'x').write_text('x')
+    with pytest.raises(BagError, match='not empty'):
+        BagWriter(tmp_path / 'full')
+    with pytest.raises(BagError, match='compression must be one of none, zstd, lz4'):
+        BagWriter(tmp_path / 'c', compression='gzip')
+    w = BagWriter(tmp_path / 'u')
+    with pytest.raises(BagError, match='unknown message type'):
+        w.add_topic('/x', 'no_pkg/msg/Nothing')
+    assert '/x' not in w.topics
+    w.add_topic('/a', 'std_msgs/msg/Float64')
+    w.close()
+    assert w.close()['rosbag2_bagfile_information']['message_count'] == 0          # closing twice is harmless
+    with pytest.raises(BagError, match='already closed'):
+        w.write('/a', f64(0.0), T0)
+    with pytest.raises(BagError, match='already closed'):
+        w.add_topic('/c', 'std_msgs/msg/Float64')
+    m = info(tmp_path / 'u')
+    assert [e['topic_metadata']['name'] for e in m['topics_with_message_count']] == ['/a']   # listed, no message
+    assert m['duration']['nanoseconds'] == 0 and m['starting_time']['nanoseconds_since_epoch'] == 0
+
+
+@pytest.mark.parametrize('compression', ['zstd', 'lz4'])
+def test_compressed_chunks_read_back(tmp_path, compression):
+    d = tmp_path / 'bag'
+    wrote = write_bag(d, n=20, compression=compression)
+    assert [(m.topic, m.log_time, m.data) for m in open_bag(d).messages()] == wrote
+
+
+# -- metadata -----------------------------------------------------------------------------------------
+def test_file_entry_and_span():
+    assert file_entry('x.mcap', None, 0, 0) == {'path': 'x.mcap', 'starting_time': {'nanoseconds_since_epoch': 0},
+                                                'duration': {'nanoseconds': 0}, 'message_count': 0}
+    assert file_entry('x.mcap', 100, 40, 1)['duration'] == {'nanoseconds': 0}          # never negative
+    assert file_entry('x.mcap', 100, 250, 2)['duration'] == {'nanoseconds': 150}
+    files = [file_entry('a', 500, 900, 3), file_entry('b', 0, 0, 0), file_entry('c', 1000, 1200, 1)]
+    assert span(files) == (500, 700)                       # the empty entry does not pull the start to 0
+    assert span([file_entry('b', 0, 0, 0)]) == (0, 0) and span([]) == (0, 0)
+    assert span([file_entry('a', 300, 300, 1)]) == (300, 0)
+
+
+def test_metadata_file_read_and_write(tmp_path):
+    assert read_metadata(tmp_path) is None
+    write_metadata(tmp_path, {'rosbag2_bagfile_information': {'version': 9}})
+    assert read_metadata(tmp_path) == {'rosbag2_bagfile_information': {'version': 9}}
+    assert not (tmp_path / 'metadata.yaml.tmp').exists()
+    (tmp_path / 'metadata.yaml').write_text('a: [1\n')
+    with pytest.raises(BagError, match='not a rosbag2 metadata file'):
+        read_metadata(tmp_path)
+    (tmp_path / 'metadata.yaml').write_text('other: 1\n')
+    with pytest.raises(BagError, match='not a rosbag2 metadata file'):
+        read_metadata(tmp_path)
+    with pytest.raises(BagError, match='write failed'):
+        write_metadata(tmp_path / 'absent', {})
+
+
+def test_qos_yaml_round_trip():
+    q = [default_qos(), default_qos(reliable=False, depth=1)]
+    assert qos_from_yaml(qos_yaml(q)) == q
+    assert yaml.safe_load(qos_yaml(q))[1]['reliability'] == 'best_effort'
+    assert qos_from_yaml('') == [] and qos_from_yaml('a: 1') == [] and qos_from_yaml('null') == []
+
+
+# -- qos ----------------------------------------------------------------------------------------------
+def test_default_qos_is_rosbag2s_layout():
+    q = default_qos()
+    assert q == {'history': 'keep_last', 'depth': 10, 'reliability': 'reliable', 'durability': 'volatile',
+                 'deadline': {'sec': 2147483647, 'nsec': 4294967295},
+                 'lifespan': {'sec': 2147483647, 'nsec': 4294967295}, 'liveliness': 'automatic',
+                 'liveliness_lease_duration': {'sec': 2147483647, 'nsec': 4294967295},
+                 'avoid_ros_namespace_conventions': False}
+    q['deadline']['sec'] = 0
+    assert INFINITE['sec'] == 2147483647 and default_qos()['deadline']['sec'] == 2147483647   # copies
+
+
+def test_profile_dict_of_a_qos_profile():
+    e = lambda n: SimpleNamespace(name=n)                            # noqa: E731 - as rclpy's enums
+    ns = lambda x: SimpleNamespace(nanoseconds=x)                    # noqa: E731 - as rclpy's Duration
+    p = SimpleNamespace(history=e('KEEP_LAST'), depth=7, reliability=e('BEST_EFFORT'),
+                        durability=e('TRANSIENT_LOCAL'), deadline=ns(1_500_000_000), lifespan=ns(999),
+                        liveliness=e('AUTOMATIC'), liveliness_lease_duration=ns(3_000_000_007),
+                        avoid_ros_namespace_conventions=0)
+    assert profile_dict(p) == {
+        'history': 'keep_last', 'depth': 7, 'reliability': 'best_effort', 'durability': 'transient_local',
+        'deadline': {'sec': 1, 'nsec': 500_000_000}, 'lifespan': {'sec': 0, 'nsec': 999},
+        'liveliness': 'automatic', 'liveliness_lease_duration': {'sec': 3, 'nsec': 7},
+        'avoid_ros_namespace_conventions': False}
+
+
+def test_reliability_and_durability_of_offered_profiles():
+    rel, be = default_qos(), default_qos(reliable=False)
+    tl = dict(rel, durability='transient_local')
+    assert is_reliable([]) and is_reliable([rel, tl]) and not is_reliable([rel, be]) and not is_reliable([be])
+    assert not is_transient_local([]) and is_transient_local([tl]) and not is_transient_local([tl, rel])
+
+
+# -- reader -------------------------------------------------------------------------------------------
+def test_file_index_orders_split_files_numerically():
+    names = [Path(f'bag_{i}.mcap') for i in (10, 2, 0, 1, 11)]
+    assert [file_index(p) for p in names] == [10, 2, 0, 1, 11]
+    assert file_index(Path('bag.mcap')) == 0 and file_index(Path('bag_x.mcap')) == 0
+    assert sorted(names, key=file_index)[-2:] == [Path('bag_10.mcap'), Path('bag_11.mcap')]
+
+
+def test_open_bag_without_metadata_reads_files_in_index_order(tmp_path):
+    d = tmp_path / 'bag'
+    wrote = write_bag(d, n=300, max_bytes=2500, chunk_size=256)
+    assert len(info(d)['files']) > 10                               # bag_10 sorts after bag_9
+    (d / 'metadata.yaml').unlink()
+    with pytest.raises(BagError, match='missing'):
+        open_bag(d)
+    b = open_bag(d, strict=False)
+    assert b.metadata is None and [f.path.name for f in b.files] == [f'bag_{i}.mcap' for i in range(len(b.files))]
+    assert [(m.topic, m.log_time, m.data) for m in b.messages()] == wrote
+    assert [m.log_time for m in b.messages(['/b'])] == [t for topic, t, _ in wrote if topic == '/b']
+    assert b.topics['/b'][0] == 'std_msgs/msg/Float64' and b.topics['/b'][1][0]['depth'] == 3
+    assert b.problems == []
+
+
+def test_open_bag_errors(tmp_path):
+    with pytest.raises(BagError, match='no such bag directory'):
+        open_bag(tmp_path / 'absent')
+    (tmp_path / 'empty').mkdir()
+    with pytest.raises(BagError, match='no .mcap file'):
+        open_bag(tmp_path / 'empty', strict=False)
+    d = tmp_path / 'bag'
+    write_bag(d, n=5)
+    (d / 'bag_0.mcap').rename(d / 'gone.mcap')
+    with pytest.raises(BagError, match='bag_0.mcap: listed in metadata.yaml but missing'):
+        open_bag(d)
+
+
+def _truncate(d: Path, keep: float = 0.6) -> int:
+    p = d / 'bag_0.mcap'
+    data = p.read_bytes()
+    p.write_bytes(data[:int(len(data) * keep)])
+    return len(data)
+
+
+def test_a_truncated_file_reads_up_to_its_last_complete_chunk(tmp_path):
+    d = tmp_path / 'bag'
+    wrote = write_bag(d, n=200, chunk_size=300)
+    _truncate(d)
+    s = scan_file(d / 'bag_0.mcap')
+    assert not s.complete and s.problem and 0 < len(s.messages) < len(wrote)
+    assert [m.log_time for m in s.messages] == [t for _, t, _ in wrote[:len(s.messages)]]
+    with pytest.raises(BagError, match='bag_0.mcap'):
+        open_bag(d)
+    b = open_bag(d, strict=False)
+    assert len(b.problems) == 1 and 'bag_0.mcap' in b.problems[0] and len(b.messages()) == len(s.messages)
+    assert scan_file(d / 'absent.mcap').problem.startswith('cannot open')
+
+
+def test_repair_rebuilds_metadata_from_what_survives(tmp_path):
+    d = tmp_path / 'bag'
+    wrote = write_bag(d, n=200, chunk_size=300)
+    _truncate(d)
+    (d / 'metadata.yaml').unlink()
+    n = len(scan_file(d / 'bag_0.mcap').messages)
+    meta = repair(d)['rosbag2_bagfile_information']
+    assert (d / 'bag_0.mcap.damaged').exists()
+    kept = wrote[:n]
+    assert meta == info(d) and meta['message_count'] == n
+    assert meta['starting_time']['nanoseconds_since_epoch'] == kept[0][1]
+    assert meta['duration']['nanoseconds'] == kept[-1][1] - kept[0][1]
+    counts = {e['topic_metadata']['name']: e['message_count'] for e in meta['topics_with_message_count']}
+    assert counts == {t: sum(1 for x in kept if x[0] == t) for t in ('/a', '/b')}
+    hashes = {e['topic_metadata']['name']: e['topic_metadata']['type_description_hash']
+              for e in meta['topics_with_message_count']}
+    assert hashes['/b'] == 'RIHS01_ab'
+    b = open_bag(d)
+    assert [(m.topic, m.log_time, m.data) for m in b.messages()] == kept
+    assert b.files[0].complete and b.topics['/b'][1][0]['reliability'] == 'best_effort'
+    with pytest.raises(BagError, match='no such bag directory'):
+        repair(tmp_path / 'absent')
+    (tmp_path / 'empty').mkdir()
+    with pytest.raises(BagError, match='no .mcap file'):
+        repair(tmp_path / 'empty')
+
+
+# -- registry -----------------------------------------------------------------------------------------
+def test_registry_definitions_and_the_projects_own_types():
+    from hand_grasp.bag.registry import TypeRegistry
+    r = TypeRegistry()
+    assert r.definition('std_msgs/msg/Float64').strip() == 'float64 data'
+    text = r.definition('hand_grasp_msgs/msg/ContactForces')
+    assert 'FingerContact[] contacts' in text and 'MSG: hand_grasp_msgs/FingerContact' in text
+    assert r.known('hand_grasp_msgs/msg/FingerContact') and not r.known('no_pkg/msg/Nothing')
+    with pytest.raises(BagError, match="unknown message type 'no_pkg/msg/Nothing'"):
+        r.definition('no_pkg/msg/Nothing')
+    assert r.type_hash('no_pkg/msg/Nothing') == ''
+
+
+def test_registry_type_hash_is_the_installed_rihs01_hash():
+    import re
+    from hand_grasp.bag.registry import TypeRegistry
+    pytest.importorskip('ament_index_python')
+    h = TypeRegistry().type_hash('std_msgs/msg/Float64')
+    if not h:
+        pytest.skip('std_msgs type descriptions not installed')
+    assert re.fullmatch(r'RIHS01_[0-9a-f]{64}', h)
+    assert TypeRegistry().type_hash('hand_grasp_msgs/msg/ContactForces').startswith('RIHS01_')
