@@ -85,6 +85,8 @@ def test_metadata_counts_times_and_files_of_a_split_bag(tmp_path):
         assert f['duration']['nanoseconds'] == max(lt) - min(lt)
         assert max(lt) - min(lt) <= 0.1e9 + 2 * 10_000_000
         total += len(lt)
+    for f in m['files'][:-1]:                              # split only once max_duration has passed
+        assert f['duration']['nanoseconds'] >= 0.1e9 - 2 * 10_000_000
     assert total == len(wrote)
     # the writer's metadata() says the same while a bag is still open
     w = BagWriter(tmp_path / 'open')
@@ -111,6 +113,8 @@ def test_split_by_size_keeps_each_file_near_max_bytes(tmp_path):
     write_bag(d, n=400, max_bytes=6000, chunk_size=256)
     m = info(d)
     assert len(m['files']) >= 3 and sum(f['message_count'] for f in m['files']) == 480
+    sizes = [(d / f['path']).stat().st_size for f in m['files']]
+    assert all(s > 6000 for s in sizes[:-1]), sizes          # a file is split only once past max_bytes
     assert m['files'] == sorted(m['files'], key=lambda f: f['starting_time']['nanoseconds_since_epoch'])
 
 
