@@ -13,7 +13,8 @@ ROS-free unit tests (PACKAGES below), run with --noconftest (no ROS domains, no 
 -x. The numba kernels (model/kernel.py, model/dualmath.py, sim/engine.py, sim/workpiece.py) are
 mutated like any code: a mutant there is compiled by numba for its run, which costs seconds.
 
-Not generated: removing a numba decorator (@njit...) - it changes compilation, not behaviour.
+Not counted: removing a numba decorator (@njit...) - it changes compilation, not behaviour; and any
+mutant inside an annotation of a module with `from __future__ import annotations` - never evaluated.
 
 Each mutant ends as killed (a test failed), timeout (the tests ran past --timeout: counted as
 detected), survived, or equivalent (a survivor listed in mutation/equivalent.yaml with a reason).
@@ -114,6 +115,38 @@ def load_equivalents() -> list[dict]:
     return data
 
 
+def annotation_spans(path: Path) -> list[tuple[tuple[int, int], tuple[int, int]]]:
+    """(start, end) (line, col) of every annotation in a module that never evaluates them
+    (`from __future__ import annotations`); [] for other modules."""
+    import ast
+    tree = ast.parse(path.read_text())
+    if not any(isinstance(n, ast.ImportFrom) and n.module == '__future__' and any(a.name == 'annotations' for a in n.names)
+               for n in tree.body):
+        return []
+    out = []
+    for n in ast.walk(tree):
+        anns = []
+        if isinstance(n, ast.arg) and n.annotation is not None:
+            anns.append(n.annotation)
+        elif isinstance(n, (ast.FunctionDef, ast.AsyncFunctionDef)) and n.returns is not None:
+            anns.append(n.returns)
+        elif isinstance(n, ast.AnnAssign):
+            anns.append(n.annotation)
+        out += [((a.lineno, a.col_offset), (a.end_lineno, a.end_col_offset)) for a in anns]
+    return out
+
+
+def excluded(spec, lines: dict[str, list[str]], spans: dict[str, list]) -> str:
+    """Why a mutant is not counted ('' when it is)."""
+    f, pos = str(spec.module_path), tuple(spec.start_pos)
+    text = lines[f][pos[0] - 1].strip()
+    if spec.operator_name == 'core/RemoveDecorator' and text.startswith(NUMBA_DECORATORS):
+        return 'numba decorator'
+    if any(a <= pos < b for a, b in spans[f]):
+        return 'annotation'
+    return ''
+
+
 def is_equivalent(spec, equivalents: list[dict], lines: dict[str, list[str]]) -> dict | None:
     f, (line, col) = str(spec.module_path), spec.start_pos
     for e in equivalents:
@@ -157,12 +190,11 @@ def run_package(pkg: Package, paths: list[str], args) -> dict:
             items = sorted(db.work_items, key=lambda w: (str(w.mutations[0].module_path), w.mutations[0].start_pos,
                                                         w.mutations[0].operator_name, w.mutations[0].occurrence))
             lines = {p: (WORK / p).read_text().splitlines() for p in paths}
+            spans = {p: annotation_spans(WORK / p) for p in paths}
             skip = []
             runnable = []
             for w in items:
-                m = w.mutations[0]
-                text = lines[str(m.module_path)][m.start_pos[0] - 1].strip()
-                if m.operator_name == 'core/RemoveDecorator' and text.startswith(NUMBA_DECORATORS):
+                if excluded(w.mutations[0], lines, spans):
                     skip.append(w.job_id)
                 else:
                     runnable.append(w)
@@ -207,12 +239,15 @@ def run_package(pkg: Package, paths: list[str], args) -> dict:
 
     equivalents = load_equivalents()
     lines = {p: (WORK / p).read_text().splitlines() for p in paths}
+    spans = {p: annotation_spans(WORK / p) for p in paths}
     counts = {'killed': 0, 'timeout': 0, 'survived': 0, 'equivalent': 0, 'error': 0}
     survivors, errors = [], []
     for w, res in results:
         if res.worker_outcome == WorkerOutcome.SKIPPED:
             continue
         m = w.mutations[0]
+        if excluded(m, lines, spans):          # sampled by a session begun before the rule
+            continue
         if res.worker_outcome != WorkerOutcome.NORMAL or res.test_outcome == TestOutcome.INCOMPETENT:
             counts['error'] += 1
             errors.append((m, res))

@@ -321,3 +321,84 @@ def test_registry_type_hash_is_the_installed_rihs01_hash():
         pytest.skip('std_msgs type descriptions not installed')
     assert re.fullmatch(r'RIHS01_[0-9a-f]{64}', h)
     assert TypeRegistry().type_hash('hand_grasp_msgs/msg/ContactForces').startswith('RIHS01_')
+
+
+def test_metadata_of_an_open_split_bag_lists_the_open_files_messages(tmp_path):
+    """BagWriter.metadata() (format.metadata_dict) while recording: the open file's entry counts its
+    messages, so the entries add up to message_count; a file just opened is an empty entry."""
+    w = BagWriter(tmp_path / 'bag', max_duration=0.05)
+    w.add_topic('/a', 'std_msgs/msg/Float64')
+    fresh = w.metadata()['rosbag2_bagfile_information']['files']
+    assert fresh == [file_entry('bag_0.mcap', 0, 0, 0)]
+    for i in range(25):
+        w.write('/a', f64(i), T0 + i * 10_000_000)
+    m = w.metadata()['rosbag2_bagfile_information']
+    assert len(m['files']) >= 4 and m['message_count'] == 25
+    assert sum(f['message_count'] for f in m['files']) == 25
+    last = m['files'][-1]
+    assert last['path'] == f'bag_{len(m["files"]) - 1}.mcap' and last['message_count'] > 0
+    assert last['starting_time']['nanoseconds_since_epoch'] + last['duration']['nanoseconds'] == T0 + 24 * 10_000_000
+    assert m['files'][0]['starting_time']['nanoseconds_since_epoch'] == T0
+    assert m['relative_file_paths'] == [f['path'] for f in m['files']]
+    w.close()
+    assert info(tmp_path / 'bag')['files'] == m['files']
+
+
+def _chunks(path: Path) -> int:
+    from mcap.records import Chunk
+    with open(path, 'rb') as fh:
+        return sum(isinstance(r, Chunk) for r in StreamReader(fh, emit_chunks=True).records)
+
+
+def test_chunks_close_at_chunk_size_or_flush_not_per_message(tmp_path):
+    w = BagWriter(tmp_path / 'big', flush_interval=3600.0)            # the default chunk_size (1 MiB)
+    w.add_topic('/a', 'std_msgs/msg/Float64')
+    for i in range(200):
+        w.write('/a', f64(i), T0 + i)
+    w.close()
+    assert _chunks(tmp_path / 'big' / 'big_0.mcap') == 1
+    w = BagWriter(tmp_path / 'small', flush_interval=3600.0, chunk_size=200)
+    w.add_topic('/a', 'std_msgs/msg/Float64')
+    for i in range(200):
+        w.write('/a', f64(i), T0 + i)
+    w.close()
+    assert 10 < _chunks(tmp_path / 'small' / 'small_0.mcap') < 200
+
+
+def test_flush_interval_closes_the_chunk_once_it_has_passed(tmp_path):
+    import threading
+    w = BagWriter(tmp_path / 'bag', flush_interval=1.0)
+    w.add_topic('/a', 'std_msgs/msg/Float64')
+    w.write('/a', f64(0.0), T0)
+    size = w._file.fh.tell()
+    w._last_flush = 100.0
+    w.maybe_flush(100.5)
+    assert w._file.fh.tell() == size                                  # not yet: still in memory
+    w.maybe_flush(101.0)
+    assert w._file.fh.tell() > size and w._last_flush == 101.0        # the chunk written through
+    w._last_flush = 1e12                                              # write's own check: not due
+    w.write('/a', f64(1.0), T0 + 1)
+    size = w._file.fh.tell()
+    w._last_flush = 100.0
+    w.maybe_flush(300.5)                                              # long after: flushed too
+    assert w._file.fh.tell() > size
+    done = threading.Event()
+    threading.Thread(target=lambda: (w.close(), done.set()), daemon=True).start()
+    assert done.wait(30), 'close() hangs on the background fsync of the flushed chunks'
+    assert [m.data for m in open_bag(tmp_path / 'bag').messages()] == [f64(0.0), f64(1.0)]
+
+
+def test_own_message_definitions_installed_first_else_the_source_tree(monkeypatch):
+    from hand_grasp.bag import registry
+    ament = pytest.importorskip('ament_index_python.packages')
+    try:
+        share = Path(ament.get_package_share_directory('hand_grasp_msgs'))
+    except Exception:  # noqa: BLE001
+        pytest.skip('hand_grasp_msgs not installed here')
+    assert registry.own_msg_dirs() == [share / 'msg']
+
+    def absent(_pkg):
+        raise LookupError(_pkg)
+    monkeypatch.setattr(ament, 'get_package_share_directory', absent)
+    src = Path(registry.__file__).resolve().parents[2] / 'msg_defs' / 'msg'
+    assert registry.own_msg_dirs() == [src] and (src / 'ContactForces.msg').exists()

@@ -234,7 +234,7 @@ class BagWriter:
         if f is not None and f.count:
             files[-1] = file_entry(f.path.name, f.start, f.end, f.count)
         start, duration = span(files)
-        return metadata(self.topics.values(), self.files, start, duration)
+        return metadata(self.topics.values(), files, start, duration)
 
     def close(self) -> dict:
         """Finish the open file and write metadata.yaml; returns the metadata."""
