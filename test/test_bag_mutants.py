@@ -402,3 +402,17 @@ def test_own_message_definitions_installed_first_else_the_source_tree(monkeypatc
     monkeypatch.setattr(ament, 'get_package_share_directory', absent)
     src = Path(registry.__file__).resolve().parents[2] / 'msg_defs' / 'msg'
     assert registry.own_msg_dirs() == [src] and (src / 'ContactForces.msg').exists()
+
+
+def test_durability_other_than_transient_local_is_not_latched():
+    for other in ('volatile', 'system_default', 'best_available', 'unknown'):
+        assert not is_transient_local([dict(default_qos(), durability=other)]), other
+    assert not is_transient_local([{'reliability': 'reliable'}])            # no durability given
+
+
+def test_open_bag_options_are_keyword_only(tmp_path):
+    d = tmp_path / 'bag'
+    write_bag(d, n=3)
+    assert len(open_bag(directory=d, strict=True).messages()) == 3
+    with pytest.raises(TypeError):
+        open_bag(d, False)
