@@ -313,14 +313,27 @@ def test_registry_definitions_and_the_projects_own_types():
 
 
 def test_registry_type_hash_is_the_installed_rihs01_hash():
+    """type_hash is the type's own entry of the type description rosidl installed (not one of its
+    dependencies'); skipped only where that file is not installed."""
+    import json
     import re
     from hand_grasp.bag.registry import TypeRegistry
-    pytest.importorskip('ament_index_python')
-    h = TypeRegistry().type_hash('std_msgs/msg/Float64')
-    if not h:
-        pytest.skip('std_msgs type descriptions not installed')
-    assert re.fullmatch(r'RIHS01_[0-9a-f]{64}', h)
-    assert TypeRegistry().type_hash('hand_grasp_msgs/msg/ContactForces').startswith('RIHS01_')
+    ament = pytest.importorskip('ament_index_python.packages')
+    r = TypeRegistry()
+    checked = 0
+    for t in ('std_msgs/msg/Float64', 'hand_grasp_msgs/msg/ContactForces', 'sensor_msgs/msg/JointState'):
+        pkg, kind, name = t.split('/')
+        try:
+            desc = Path(ament.get_package_share_directory(pkg)) / kind / f'{name}.json'
+        except Exception:  # noqa: BLE001
+            continue
+        if not desc.exists():
+            continue
+        own = [h['hash_string'] for h in json.loads(desc.read_text())['type_hashes'] if h['type_name'] == t]
+        assert r.type_hash(t) == own[0] and re.fullmatch(r'RIHS01_[0-9a-f]{64}', own[0]), t
+        checked += 1
+    if not checked:
+        pytest.skip('no type descriptions installed')
 
 
 def test_metadata_of_an_open_split_bag_lists_the_open_files_messages(tmp_path):
@@ -416,3 +429,25 @@ def test_open_bag_options_are_keyword_only(tmp_path):
     assert len(open_bag(directory=d, strict=True).messages()) == 3
     with pytest.raises(TypeError):
         open_bag(d, False)
+
+
+def test_strict_open_names_the_first_damaged_file(tmp_path):
+    d = tmp_path / 'bag'
+    write_bag(d, n=300, max_bytes=3000, chunk_size=256)
+    names = info(d)['relative_file_paths']
+    for n in names[:2]:
+        p = d / n
+        p.write_bytes(p.read_bytes()[:-200])
+    b = open_bag(d, strict=False)
+    assert [x.split(':')[0] for x in b.problems] == [str(d / names[0]), str(d / names[1])]
+    with pytest.raises(BagError, match=names[0]):
+        open_bag(d)
+
+
+def test_each_file_embeds_rosbag2s_metadata_record(tmp_path):
+    from hand_grasp.bag import read_metadata_record
+    d = tmp_path / 'bag'
+    write_bag(d, n=20)
+    rec = read_metadata_record(d / 'bag_0.mcap')
+    assert set(rec) == {'serialized_metadata'}
+    assert yaml.safe_load(rec['serialized_metadata']) == info(d)
