@@ -21,3 +21,12 @@
   reason: >-
     code is non-zero here (the configuration is invalid), so code ** SINGULAR_MASK is truthy, and the
     second conjunct (no bit outside SINGULAR_MASK) with code != 0 already implies code & SINGULAR_MASK
+
+- file: hand_grasp/bag/metadata.py
+  line: 27
+  col: 23
+  operator: core/NumberReplacer
+  code: 'channel_id: int = -1'
+  reason: >-
+    TopicInfo.channel_id is read nowhere (the writer keeps each file's channel ids in _File.channels,
+    repair and the reader use MCAP's own), so its default cannot be observed

@@ -451,3 +451,15 @@ def test_each_file_embeds_rosbag2s_metadata_record(tmp_path):
     rec = read_metadata_record(d / 'bag_0.mcap')
     assert set(rec) == {'serialized_metadata'}
     assert yaml.safe_load(rec['serialized_metadata']) == info(d)
+
+
+def test_a_bag_on_a_simulated_clock_from_zero(tmp_path):
+    """Log times from 0 (use_sim_time, the clock starting at 0): the start is 0 and the duration the
+    last time, in the metadata and in the file's entry."""
+    w = BagWriter(tmp_path / 'sim')
+    w.add_topic('/a', 'std_msgs/msg/Float64')
+    for t in (0, 10, 20):
+        w.write('/a', f64(t), t)
+    m = w.close()['rosbag2_bagfile_information']
+    assert m['starting_time']['nanoseconds_since_epoch'] == 0 and m['duration']['nanoseconds'] == 20
+    assert m['files'][0]['duration']['nanoseconds'] == 20 and m['files'][0]['message_count'] == 3
