@@ -72,8 +72,9 @@ BUGS = {
 }
 
 
-def plant(name: str, python: str) -> tuple[list[str], float, str]:
+def plant(name: str, python: str, only: list[str] | None = None) -> tuple[list[str], float, str]:
     _, rel, old, new, tests = BUGS[name]
+    tests = only or tests
     path = ROOT / rel
     if subprocess.run(['git', 'diff', '--quiet', '--', rel], cwd=ROOT).returncode != 0:
         raise SystemExit(f'{rel} has uncommitted changes: commit or stash them first')
@@ -98,6 +99,7 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
     ap.add_argument('names', nargs='*', help=f'bugs to plant (default: all): {", ".join(BUGS)}')
     ap.add_argument('--list', action='store_true')
+    ap.add_argument('--tests', nargs='+', help='run these tests instead of the bug\'s own')
     args = ap.parse_args()
     if args.list:
         for n, b in BUGS.items():
@@ -105,7 +107,7 @@ def main() -> int:
         return 0
     uncaught = 0
     for name in args.names or BUGS:
-        failed, secs, summary = plant(name, sys.executable)
+        failed, secs, summary = plant(name, sys.executable, args.tests)
         print(f'## {name}: {BUGS[name][0]}  [{summary}; {secs:.0f} s]', flush=True)
         for f in failed:
             print(f'   caught by {f}', flush=True)
