@@ -37,3 +37,29 @@ def test_contact_location_is_the_minimum_of_the_gap_along_the_face(kind):
         assert abs(best) < 1e-4, (f, k, best)
         checked += 1
     assert checked >= 2
+
+
+def test_grasp_to_rest_is_sim_step_in_a_python_loop():
+    """sim.grasp.grasp_to_rest (one compiled call) against HandSim.step driven by the same f10 ramp:
+    the same rest time, configuration, forces, contact locations, points and first closings."""
+    from hand_grasp.sim.grasp import grasp_to_rest
+    hold, ramp, dt = 2.0, 0.2, 1e-3
+    a = HandSim(P, workpiece=Workpiece.make('cylinder'))
+    rs = grasp_to_rest(a, hold, ramp, max_hold=2.0, dt=dt)
+    assert rs.at_rest and ramp < rs.t < ramp + 2.0
+    b = HandSim(P, workpiece=Workpiece.make('cylinder'))
+    first = np.full((3, 4), np.nan)
+    n_ramp = int(round(ramp / dt))
+    for s in range(int(round((ramp + 2.0) / dt))):
+        st = b.step(hold * min(1.0, (s + 0.5) * dt / ramp), dt)
+        first[np.isnan(first) & (st.force > 0)] = (s + 1) * dt
+        if s + 1 >= n_ramp and np.all(np.abs(st.qdot) < b.config.rest_speed):
+            break
+    assert rs.t == pytest.approx((s + 1) * dt, abs=1e-12)
+    np.testing.assert_allclose(rs.q, st.q, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(rs.force, st.force, rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(rs.k, st.k, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(rs.position, st.position, rtol=0, atol=1e-12)
+    np.testing.assert_array_equal(rs.in_contact, st.in_contact)
+    np.testing.assert_allclose(rs.first_contact, first, rtol=0, atol=1e-12)
+    assert np.isfinite(first).any() and np.isnan(first).any()
