@@ -114,3 +114,34 @@ def test_a_zero_contact_force_is_stable():
     assert r.stable and r.level == OK and r.margin == 0.0
     r = mon._judge(0, np.array([-1e-12, 0.5, 0.5, 0.5]), np.ones(4, bool), Q_OK, 1.0, 'note')
     assert not r.stable and r.level == WARN
+
+
+def test_status_and_level_codes_are_the_messages():
+    """S_* are FingerStability's constants (msg_defs/msg/FingerStability.msg, parsed here), the levels
+    diagnostic_msgs/DiagnosticStatus's OK, WARN, ERROR, STALE (0..3) and the modes GraspStability's."""
+    import re
+    from pathlib import Path
+    from hand_grasp.monitor import core
+    msg = Path(__file__).resolve().parents[1] / 'msg_defs' / 'msg'
+    consts = dict(re.findall(r'^uint8 (\w+) = (\d+)', (msg / 'FingerStability.msg').read_text(), re.M))
+    assert {n: int(v) for n, v in consts.items()} == {n[2:]: getattr(core, n) for n in dir(core) if n.startswith('S_')}
+    assert (core.OK, core.WARN, core.ERROR, core.STALE) == (0, 1, 2, 3)
+    modes = set(re.findall(r'^string MODE_\w+ = "(\w+)"', (msg / 'GraspStability.msg').read_text(), re.M))
+    assert modes == {'neutral', 'cylindrical', 'spherical', 'unknown'}
+
+
+def test_parse_joint_state_takes_its_arrays_by_name_and_its_options_by_keyword_only():
+    import pytest
+    names, pos, vel, eff = joint_state_arrays([Q_OK] * 3)
+    st = parse_joint_state(names=names, position=pos, velocity=vel, effort=eff, actuator_force=None, nominal_f10=1.0)
+    assert st.error == ''
+    with pytest.raises(TypeError):
+        parse_joint_state(names, pos, vel, eff, None, 1.0)
+
+
+def test_duplicate_joint_names_are_named_once_each():
+    names, pos, vel, eff = joint_state_arrays([Q_OK] * 3)
+    names = names + ['finger_2_theta6', 'finger_1_theta1', 'finger_2_theta6']
+    st = parse_joint_state(names, pos + [0.0] * 3, vel + [0.0] * 3, eff + [0.0] * 3, actuator_force=None,
+                           nominal_f10=1.0)
+    assert st.error == 'duplicate joint names: finger_1_theta1, finger_2_theta6'
