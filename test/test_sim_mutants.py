@@ -63,3 +63,21 @@ def test_grasp_to_rest_is_sim_step_in_a_python_loop():
     np.testing.assert_array_equal(rs.in_contact, st.in_contact)
     np.testing.assert_allclose(rs.first_contact, first, rtol=0, atol=1e-12)
     assert np.isfinite(first).any() and np.isnan(first).any()
+
+
+def test_close_on_records_the_order_of_first_closings_as_its_events_say():
+    """GraspRecord.order(finger): contacts 1..4 in the order of their first closing events; the
+    events' times are the record's first_contact."""
+    from hand_grasp.sim.grasp import ForceProfile, close_on
+    r = close_on(HandSim(P, workpiece=Workpiece.make('cylinder')),
+                 ForceProfile(hold=2.0, ramp=0.3, hold_time=0.6, release=0.3))
+    for finger in (1, 2, 3):
+        firsts: dict[int, float] = {}
+        for e in r.events:
+            if e.finger == finger and e.closed and e.contact not in firsts:
+                firsts[e.contact] = e.t
+        assert r.order(finger) == sorted(firsts, key=lambda c: (firsts[c], c))
+        for c, t in firsts.items():
+            assert r.first_contact[finger - 1, c - 1] == t
+        assert len(firsts) >= 1 and all(1 <= c <= 4 for c in firsts)
+    assert any(len(r.order(f)) >= 2 for f in (1, 2, 3))
