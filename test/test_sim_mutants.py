@@ -81,3 +81,16 @@ def test_close_on_records_the_order_of_first_closings_as_its_events_say():
             assert r.first_contact[finger - 1, c - 1] == t
         assert len(firsts) >= 1 and all(1 <= c <= 4 for c in firsts)
     assert any(len(r.order(f)) >= 2 for f in (1, 2, 3))
+
+
+def test_grasp_record_order_and_openings_under_load():
+    from hand_grasp.sim.grasp import ContactEvent, GraspRecord
+    ev = [ContactEvent(1, 1, 0.05, True, 0.0, 0.2),           # a closing
+          ContactEvent(1, 2, 0.10, False, 0.3, 0.5),          # opened while f10 = 0.5 N pushed
+          ContactEvent(2, 3, 0.20, False, 0.1, 0.0),          # opened in the release (f10 = 0)
+          ContactEvent(3, 4, 0.30, False, 0.2, 4.0)]          # opened under 4 N
+    fc = np.array([[0.3, 0.1, np.nan, 0.2], [np.nan] * 4, [0.0, 0.0, 0.5, np.nan]])
+    r = GraspRecord(t=None, f10=None, q=None, qdot=None, force=None, in_contact=None, states=[], events=ev,
+                    held=None, released=None, spring_torque_held=None, first_contact=fc)
+    assert r.opened_under_load() == [ev[1], ev[3]]
+    assert r.order(1) == [2, 4, 1] and r.order(2) == [] and r.order(3) == [1, 2, 3]
