@@ -145,3 +145,18 @@ def test_duplicate_joint_names_are_named_once_each():
     st = parse_joint_state(names, pos + [0.0] * 3, vel + [0.0] * 3, eff + [0.0] * 3, actuator_force=None,
                            nominal_f10=1.0)
     assert st.error == 'duplicate joint names: finger_1_theta1, finger_2_theta6'
+
+
+def test_default_mode_threshold_is_the_nodes():
+    """Monitor's default mode_threshold is stability_monitor's declared one (the README's 0.05 rad)."""
+    from hand_grasp.nodes.stability_monitor import SPECS
+    declared = {s.name: s.default for s in SPECS}
+    assert Monitor(P, MonitorConfig()).mode_threshold == declared['mode_threshold'] == 0.05
+
+
+def test_debounce_of_two_delays_a_change_by_one_evaluation():
+    mon = Monitor(P, MonitorConfig(debounce=2))
+    ok, warn = _state([Q_OK] * 3), _state([Q_OK, Q_BAD, Q_OK])
+    assert mon.evaluate(ok).fingers[1].level == OK
+    assert [mon.evaluate(warn).fingers[1].level for _ in range(2)] == [OK, WARN]
+    assert [mon.evaluate(ok).fingers[1].level for _ in range(2)] == [WARN, OK]
