@@ -1,17 +1,22 @@
 # Surviving mutants that are equivalent: no input changes the behaviour. One entry per mutant:
-# file, line, col (of the mutated node, 0-based, as cosmic-ray gives it), operator, code (the line as
+# file, line, col (of the mutated node, 0-based, as cosmic-ray gives it), operator (or a list of
+# operators, each equivalent for the same reason), code (the line as
 # it reads, stripped: an entry whose line has changed is reported stale and no longer counts), reason.
 # ./run.sh mutate counts these as "equivalent" and leaves them out of the score.
 
 - file: hand_grasp/monitor/core.py
   line: 188
   col: 15
-  operator: core/ReplaceComparisonOperator_NotEq_Eq
+  operator: [core/ReplaceComparisonOperator_NotEq_Eq, core/ReplaceComparisonOperator_NotEq_Is,
+             core/ReplaceComparisonOperator_NotEq_Gt, core/ReplaceComparisonOperator_NotEq_Lt,
+             core/ReplaceComparisonOperator_NotEq_IsNot]
   code: 'if raw != t.candidate:'
   reason: >-
-    debounce sees two levels only (OK, WARN; ERROR and STALE bypass it), so a raw level other than
-    the reported one always differs from a candidate equal to the reported one and the count runs
-    the same with or without updating the candidate
+    debounce sees two levels only (OK, WARN; ERROR and STALE bypass it; a raw level equal to the
+    reported one resets the track), so at a change's first evaluation the candidate is the reported
+    level (count 0: updating it changes no count) and later either that or the raw level; a
+    comparison false for equal operands (!=, <, >, is not; ==/is never hold, raw != reported) never
+    resets a running count, so the count runs as with != (not so >= and <=, which the tests kill)
 
 - file: hand_grasp/monitor/core.py
   line: 265

@@ -150,7 +150,8 @@ def excluded(spec, lines: dict[str, list[str]], spans: dict[str, list]) -> str:
 def is_equivalent(spec, equivalents: list[dict], lines: dict[str, list[str]]) -> dict | None:
     f, (line, col) = str(spec.module_path), spec.start_pos
     for e in equivalents:
-        if e['file'] == f and e['line'] == line and e['operator'] == spec.operator_name \
+        ops = e['operator'] if isinstance(e['operator'], list) else [e['operator']]
+        if e['file'] == f and e['line'] == line and spec.operator_name in ops \
                 and e.get('col', col) == col and e.get('occurrence', spec.occurrence) == spec.occurrence:
             src = lines[f][line - 1].strip() if line <= len(lines[f]) else ''
             if src != e['code'].strip():
