@@ -21,11 +21,14 @@
 - file: hand_grasp/monitor/core.py
   line: 265
   col: 44
-  operator: core/ReplaceBinaryOperator_BitAnd_Pow
+  operator: [core/ReplaceBinaryOperator_BitAnd_Pow, core/ReplaceBinaryOperator_BitAnd_BitOr,
+             core/ReplaceBinaryOperator_BitAnd_LShift, core/ReplaceBinaryOperator_BitAnd_Mul,
+             core/ReplaceBinaryOperator_BitAnd_Add]
   code: 'status = S_SINGULAR if code & SINGULAR_MASK and not code & ~SINGULAR_MASK else S_UNDEFINED'
   reason: >-
-    code is non-zero here (the configuration is invalid), so code ** SINGULAR_MASK is truthy, and the
-    second conjunct (no bit outside SINGULAR_MASK) with code != 0 already implies code & SINGULAR_MASK
+    code is non-zero here (the configuration is invalid), so code ** | << * + SINGULAR_MASK are all
+    truthy, and the second conjunct (no bit outside SINGULAR_MASK) with code != 0 already implies
+    code & SINGULAR_MASK (not so ^, -, //, %, >>, which can be 0: not listed)
 
 - file: hand_grasp/bag/metadata.py
   line: 27
@@ -35,3 +38,11 @@
   reason: >-
     TopicInfo.channel_id is read nowhere (the writer keeps each file's channel ids in _File.channels,
     repair and the reader use MCAP's own), so its default cannot be observed
+
+- file: hand_grasp/monitor/core.py
+  line: 278
+  col: 54
+  operator: core/ReplaceComparisonOperator_NotEq_IsNot
+  code: 'msgs = [r.message for r in results if r.level != OK]'
+  reason: >-
+    levels are the ints 0..3, which CPython keeps as single objects: `is not OK` is `!= OK`

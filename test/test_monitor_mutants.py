@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from hand_grasp.monitor.core import OK, WARN, S_CLOSING, S_EJECTION_RISK, S_OK, Monitor, MonitorConfig, parse_joint_state
+from hand_grasp.monitor.core import ERROR, OK, WARN, S_CLOSING, S_EJECTION_RISK, S_OK, Monitor, MonitorConfig, parse_joint_state
 
 from monitor_cases import cases, joint_state_arrays
 
@@ -160,3 +160,53 @@ def test_debounce_of_two_delays_a_change_by_one_evaluation():
     assert mon.evaluate(ok).fingers[1].level == OK
     assert [mon.evaluate(warn).fingers[1].level for _ in range(2)] == [OK, WARN]
     assert [mon.evaluate(ok).fingers[1].level for _ in range(2)] == [WARN, OK]
+
+
+def test_error_results_publish_four_zero_forces():
+    """Whatever the error (invalid input, out of range, singular, stop loaded), a finger's f is four zeros."""
+    from hand_grasp.model import home
+    q_oor = Q_OK.copy()
+    q_oor[2] += 5.0
+    names, pos, vel, eff = joint_state_arrays([Q_SING, q_oor, Q_OK])
+    pos[names.index('finger_3_theta1')] = float('nan')
+    r = Monitor(P, MonitorConfig()).evaluate(parse_joint_state(names, pos, vel, eff, actuator_force=None,
+                                                                 nominal_f10=1.0))
+    assert [f.level for f in r.fingers] == [ERROR, ERROR, ERROR]
+    for f in r.fingers:
+        assert f.f.shape == (4,) and np.all(f.f == 0.0)
+    h = home(P).q
+    stop = Monitor(P, MonitorConfig()).evaluate(_state([h] * 3), np.ones((3, 4), bool))
+    for f in stop.fingers:
+        assert f.f.shape == (4,) and np.all(f.f == 0.0)
+
+
+def test_a_closed_contact_held_by_a_stop_is_a_warning_not_an_error():
+    """At home theta6 and theta7 rest on their stops: all four contacts closed there leave two of them
+    without a free joint to hold them, so the stops take loads the criterion cannot tell: WARN
+    (S_UNDEFINED), naming the joints on their stops."""
+    from hand_grasp.model import home
+    from hand_grasp.monitor.core import S_UNDEFINED
+    r = Monitor(P, MonitorConfig()).evaluate(_state([home(P).q] * 3), np.ones((3, 4), bool))
+    for f in r.fingers:
+        assert f.status == S_UNDEFINED and f.level == WARN, f.message
+        assert 'presses it onto its stop' in f.message and 'theta6' in f.message and 'theta7' in f.message
+
+
+def test_the_grasp_message_names_only_the_fingers_not_ok():
+    r = Monitor(P, MonitorConfig()).evaluate(_state([Q_OK, Q_BAD, Q_OK]))
+    assert r.level == WARN and r.message.startswith('finger 2: ') and 'finger 1' not in r.message \
+        and 'finger 3' not in r.message
+    assert Monitor(P, MonitorConfig()).evaluate(_state([Q_OK] * 3)).message == 'all fingers stable'
+
+
+def test_a_finger_at_rest_without_contact():
+    """No contact closed, at rest: with an actuator force commanded nothing is grasped (NO_CONTACT,
+    WARN); with none the finger is simply open (OK, stable, margin 0)."""
+    from hand_grasp.monitor.core import S_NO_CONTACT
+    none = np.zeros((3, 4), bool)
+    pushed = Monitor(P, MonitorConfig()).evaluate(_state([Q_OK] * 3, f10=1.0), none)
+    assert all(f.status == S_NO_CONTACT and f.level == WARN and not f.stable for f in pushed.fingers)
+    idle = Monitor(P, MonitorConfig()).evaluate(_state([Q_OK] * 3, f10=0.0), none)
+    assert all(f.status == S_OK and f.level == OK and f.stable and f.margin == 0.0 for f in idle.fingers)
+    moving = Monitor(P, MonitorConfig()).evaluate(_state([Q_OK] * 3, speed=0.5, f10=1.0), none)
+    assert all(f.status == S_CLOSING and f.level == OK for f in moving.fingers)
