@@ -210,3 +210,12 @@ def test_a_finger_at_rest_without_contact():
     assert all(f.status == S_OK and f.level == OK and f.stable and f.margin == 0.0 for f in idle.fingers)
     moving = Monitor(P, MonitorConfig()).evaluate(_state([Q_OK] * 3, speed=0.5, f10=1.0), none)
     assert all(f.status == S_CLOSING and f.level == OK for f in moving.fingers)
+
+
+def test_grasp_mode_needs_fingers_2_and_3_only():
+    mon = Monitor(P, MonitorConfig(), mode_threshold=0.05)
+    q = np.tile(mon._home.q, (3, 1))
+    q[1:, 1] -= 0.2                                                   # fingers 2, 3 cylindrical
+    assert mon.grasp_mode(q, [False, True, True]) == 'cylindrical'     # finger 1 does not matter
+    assert mon.grasp_mode(q, [True, False, True]) == 'unknown'
+    assert mon.grasp_mode(q, [True, True, False]) == 'unknown'
