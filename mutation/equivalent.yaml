@@ -46,3 +46,12 @@
   code: 'msgs = [r.message for r in results if r.level != OK]'
   reason: >-
     levels are the ints 0..3, which CPython keeps as single objects: `is not OK` is `!= OK`
+
+- file: hand_grasp/monitor/core.py
+  line: 345
+  col: 51
+  operator: core/NumberReplacer
+  code: 'self._tracks[i] = _Track(STALE, STALE, 0)'
+  reason: >-
+    a STALE track's count is never read: the next evaluation's _report takes the branch for a
+    reported STALE level, which sets level, candidate and count before anything reads them

@@ -219,3 +219,23 @@ def test_grasp_mode_needs_fingers_2_and_3_only():
     assert mon.grasp_mode(q, [False, True, True]) == 'cylindrical'     # finger 1 does not matter
     assert mon.grasp_mode(q, [True, False, True]) == 'unknown'
     assert mon.grasp_mode(q, [True, True, False]) == 'unknown'
+
+
+def test_grasp_mode_unknown_when_one_finger_turned_less_than_the_threshold():
+    mon = Monitor(P, MonitorConfig(), mode_threshold=0.05)
+    for sign in (+1, -1):                                             # spherical, cylindrical side
+        q = np.tile(mon._home.q, (3, 1))
+        q[1, 1] += sign * 0.2
+        q[2, 1] += sign * 0.03                                       # below the threshold: not turned
+        assert mon.grasp_mode(q, [True] * 3) == 'unknown'
+        q[2, 1] += sign * 0.17
+        assert mon.grasp_mode(q, [True] * 3) == ('spherical' if sign > 0 else 'cylindrical')
+
+
+def test_stale_results_are_every_finger_without_data():
+    from hand_grasp.monitor.core import STALE, S_NO_DATA
+    s = Monitor(P, MonitorConfig()).stale(1.5)
+    assert [f.finger for f in s.fingers] == [1, 2, 3] and s.grasp_mode == 'unknown' and not s.stable
+    for f in s.fingers:
+        assert (f.status, f.level, f.q, f.f10, f.stable, f.margin) == (S_NO_DATA, STALE, None, 0.0, False, 0.0)
+        assert f.f.tolist() == [0.0] * 4 and f.considered.tolist() == [False] * 4
