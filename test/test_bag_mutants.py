@@ -463,3 +463,42 @@ def test_a_bag_on_a_simulated_clock_from_zero(tmp_path):
     m = w.close()['rosbag2_bagfile_information']
     assert m['starting_time']['nanoseconds_since_epoch'] == 0 and m['duration']['nanoseconds'] == 20
     assert m['files'][0]['duration']['nanoseconds'] == 20 and m['files'][0]['message_count'] == 3
+
+
+def test_qos_yaml_is_block_style_as_rosbag2_writes_it():
+    text = qos_yaml([default_qos()])
+    assert text.splitlines()[0] == '- history: keep_last' and '{' not in text
+    assert '  deadline:\n    sec: 2147483647\n    nsec: 4294967295' in text
+
+
+def test_transient_local_read_back_from_a_bags_yaml():
+    tl = dict(default_qos(), durability='transient_local')
+    assert is_transient_local(qos_from_yaml(qos_yaml([tl])))           # strings parsed, not the literals
+    assert is_reliable(qos_from_yaml(qos_yaml([tl])))
+
+
+def test_a_file_cut_after_a_flush_keeps_every_flushed_message(tmp_path):
+    """A recorder killed after a flush leaves whole chunks and no summary: the read keeps every
+    flushed message and says where the file ends (mcap raises EndOfFile there); a cut inside a
+    chunk keeps the chunks before it. Either way the problem says the file is truncated."""
+    w = BagWriter(tmp_path / 'bag', flush_interval=3600.0)
+    w.add_topic('/a', 'std_msgs/msg/Float64')
+    for i in range(10):
+        w.write('/a', f64(i), T0 + i)
+    w.flush()
+    w._file.fh.flush()
+    cut = w._file.fh.tell()
+    data = (tmp_path / 'bag' / 'bag_0.mcap').read_bytes()[:cut]
+    w.close()
+    (tmp_path / 'cut').mkdir()
+    (tmp_path / 'cut' / 'cut_0.mcap').write_bytes(data)
+    s = scan_file(tmp_path / 'cut' / 'cut_0.mcap')
+    assert not s.complete and s.problem.startswith('truncated or damaged after 10 messages') and len(s.messages) == 10
+    (tmp_path / 'cut' / 'cut_0.mcap').write_bytes(data[:-20])
+    s = scan_file(tmp_path / 'cut' / 'cut_0.mcap')
+    assert not s.complete and s.problem.startswith(('truncated or damaged', 'corrupt chunk')), s.problem
+    assert scan_file(tmp_path / 'bag' / 'bag_0.mcap').problem == ''
+
+
+def test_file_index_of_a_bag_whose_name_has_underscores():
+    assert file_index(Path('grasp_2026_12_7.mcap')) == 7 and file_index(Path('my_bag_10.mcap')) == 10

@@ -121,3 +121,23 @@ def test_stable_is_valid_with_every_force_nonnegative_point_by_point():
     c = evaluate(P, np.stack([Q_OK, Q_BAD, Q_SING, home(P).q]))
     want = [bool(v) and all(x >= 0 for x in f) for v, f in zip(c.valid, c.f)]
     assert c.stable.dtype == bool and c.stable.tolist() == want and want[:3] == [True, False, False]
+
+
+@pytest.mark.parametrize('name,value', [('b2', 0.2), ('b1', 0.01), ('b1', 0.2)])
+def test_a_loop_that_does_not_close_at_home_names_its_own_parameter(name, value):
+    from hand_grasp.model import ParameterError
+    with pytest.raises(ParameterError) as e:
+        FingerParams().with_(**{name: value})
+    assert e.value.name == name and 'does not close at home' in str(e.value)
+
+
+def test_f_printed_inverse_is_j_inverse_transpose_t_inverse_transpose_times_f10_e1():
+    from hand_grasp.model.criterion import f_printed_inverse
+    rng = np.random.default_rng(14)
+    J = rng.normal(size=(5, 4, 4)) + 4 * np.eye(4)
+    T = rng.normal(size=(5, 4, 4)) + 4 * np.eye(4)
+    for i in range(5):
+        t = np.array([2.5, 0.0, 0.0, 0.0])
+        want = np.linalg.solve(J[i].T, np.linalg.solve(T[i].T, t))
+        np.testing.assert_allclose(f_printed_inverse(J[i], T[i], 2.5), want, rtol=1e-10)
+    np.testing.assert_allclose(f_printed_inverse(J, T, 2.5)[3], np.linalg.solve(J[3].T, np.linalg.solve(T[3].T, t)))
