@@ -502,3 +502,24 @@ def test_a_file_cut_after_a_flush_keeps_every_flushed_message(tmp_path):
 
 def test_file_index_of_a_bag_whose_name_has_underscores():
     assert file_index(Path('grasp_2026_12_7.mcap')) == 7 and file_index(Path('my_bag_10.mcap')) == 10
+
+
+def test_the_rosbag2_metadata_record_among_others(tmp_path):
+    from mcap.writer import Writer
+    from hand_grasp.bag import read_metadata_record
+    p = tmp_path / 'x.mcap'
+    with open(p, 'wb') as fh:
+        w = Writer(fh)
+        w.start(profile='ros2', library='test')
+        w.add_metadata('a_tool', {'k': 'v'})
+        w.add_metadata('rosbag2', {'serialized_metadata': 'x: 1'})
+        w.add_metadata('zz_tool', {'k': 'w'})
+        w.finish()
+    assert read_metadata_record(p) == {'serialized_metadata': 'x: 1'}
+    q = tmp_path / 'y.mcap'
+    with open(q, 'wb') as fh:
+        w = Writer(fh)
+        w.start(profile='ros2', library='test')
+        w.add_metadata('a_tool', {'k': 'v'})
+        w.finish()
+    assert read_metadata_record(q) is None
