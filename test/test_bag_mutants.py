@@ -523,3 +523,16 @@ def test_the_rosbag2_metadata_record_among_others(tmp_path):
         w.add_metadata('a_tool', {'k': 'v'})
         w.finish()
     assert read_metadata_record(q) is None
+
+
+def test_an_empty_bag_and_its_repair(tmp_path):
+    """A bag with topics and no message: its file entry is empty (no duration); repair rebuilds it."""
+    d = tmp_path / 'bag'
+    w = BagWriter(d)
+    w.add_topic('/a', 'std_msgs/msg/Float64')
+    m = w.close()['rosbag2_bagfile_information']
+    assert m['files'] == [file_entry('bag_0.mcap', 0, 0, 0)] and m['message_count'] == 0
+    (d / 'metadata.yaml').unlink()
+    r = repair(d)['rosbag2_bagfile_information']
+    assert r['message_count'] == 0 and r['files'][0]['message_count'] == 0
+    assert [e['topic_metadata']['name'] for e in r['topics_with_message_count']] == ['/a']
