@@ -141,3 +141,13 @@ def test_f_printed_inverse_is_j_inverse_transpose_t_inverse_transpose_times_f10_
         want = np.linalg.solve(J[i].T, np.linalg.solve(T[i].T, t))
         np.testing.assert_allclose(f_printed_inverse(J[i], T[i], 2.5), want, rtol=1e-10)
     np.testing.assert_allclose(f_printed_inverse(J, T, 2.5)[3], np.linalg.solve(J[3].T, np.linalg.solve(T[3].T, t)))
+
+
+def test_best_margin_of_a_window_without_a_stable_configuration_is_negative():
+    """Invalid configurations never count towards best_margin: a window of one unstable and one
+    singular configuration has the unstable one's (negative) margin."""
+    from hand_grasp.model.maps import sweep_designs
+    res = sweep_designs(P, {'f10': [1.0]}, window=lambda p, n: np.stack([Q_BAD, Q_SING]))
+    want = float(np.min(evaluate(P, Q_BAD).f))
+    assert want < 0 and res[0].best_margin == pytest.approx(want, rel=1e-12)
+    assert res[0].valid_fraction == 0.5 and res[0].stable_fraction == 0.0
