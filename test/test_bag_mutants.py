@@ -536,3 +536,23 @@ def test_an_empty_bag_and_its_repair(tmp_path):
     r = repair(d)['rosbag2_bagfile_information']
     assert r['message_count'] == 0 and r['files'][0]['message_count'] == 0
     assert [e['topic_metadata']['name'] for e in r['topics_with_message_count']] == ['/a']
+
+
+def test_split_only_beyond_max_bytes_not_at_it(tmp_path):
+    """max_bytes is a bound the file may reach: a file whose size is exactly max_bytes when the next
+    message comes is not split yet (the same writes, watched without a bound, give the sizes)."""
+    def writes(w, tells=None):
+        w.add_topic('/a', 'std_msgs/msg/Float64')
+        for i in range(200):
+            if tells is not None:
+                tells.append(w._file.fh.tell())
+            w.write('/a', f64(i), T0 + i)
+        w.close()
+    tells: list[int] = []
+    writes(BagWriter(tmp_path / 'free', chunk_size=200, flush_interval=3600.0), tells)
+    i = next(n for n in range(1, 200) if tells[n] > tells[n - 1] and tells[n] > tells[0])   # a size reached
+    bound = tells[i]
+    j = next(n for n in range(200) if tells[n] > bound)                                    # first one beyond
+    d = tmp_path / 'bound'
+    writes(BagWriter(d, chunk_size=200, flush_interval=3600.0, max_bytes=bound))
+    assert info(d)['files'][0]['message_count'] == j > i
