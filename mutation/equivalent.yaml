@@ -55,3 +55,13 @@
   reason: >-
     a STALE track's count is never read: the next evaluation's _report takes the branch for a
     reported STALE level, which sets level, candidate and count before anything reads them
+
+- file: hand_grasp/bag/writer.py
+  line: 42
+  col: 15
+  operator: core/NumberReplacer
+  occurrence: 1
+  code: 'end: int = 0                 # ns, last log time'
+  reason: >-
+    end = -1 instead of 0: log times are never negative (ns since the epoch, or simulated time from
+    0), so max(end, log_time) is the same, and a file without messages still gets max(0, end - 0) = 0
