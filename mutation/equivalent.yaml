@@ -1,0 +1,67 @@
+# Surviving mutants that are equivalent: no input changes the behaviour. One entry per mutant:
+# file, line, col (of the mutated node, 0-based, as cosmic-ray gives it), operator (or a list of
+# operators, each equivalent for the same reason), code (the line as
+# it reads, stripped: an entry whose line has changed is reported stale and no longer counts), reason.
+# ./run.sh mutate counts these as "equivalent" and leaves them out of the score.
+
+- file: hand_grasp/monitor/core.py
+  line: 188
+  col: 15
+  operator: [core/ReplaceComparisonOperator_NotEq_Eq, core/ReplaceComparisonOperator_NotEq_Is,
+             core/ReplaceComparisonOperator_NotEq_Gt, core/ReplaceComparisonOperator_NotEq_Lt,
+             core/ReplaceComparisonOperator_NotEq_IsNot]
+  code: 'if raw != t.candidate:'
+  reason: >-
+    debounce sees two levels only (OK, WARN; ERROR and STALE bypass it; a raw level equal to the
+    reported one resets the track), so at a change's first evaluation the candidate is the reported
+    level (count 0: updating it changes no count) and later either that or the raw level; a
+    comparison false for equal operands (!=, <, >, is not; ==/is never hold, raw != reported) never
+    resets a running count, so the count runs as with != (not so >= and <=, which the tests kill)
+
+- file: hand_grasp/monitor/core.py
+  line: 265
+  col: 44
+  operator: [core/ReplaceBinaryOperator_BitAnd_Pow, core/ReplaceBinaryOperator_BitAnd_BitOr,
+             core/ReplaceBinaryOperator_BitAnd_LShift, core/ReplaceBinaryOperator_BitAnd_Mul,
+             core/ReplaceBinaryOperator_BitAnd_Add]
+  code: 'status = S_SINGULAR if code & SINGULAR_MASK and not code & ~SINGULAR_MASK else S_UNDEFINED'
+  reason: >-
+    code is non-zero here (the configuration is invalid), so code ** | << * + SINGULAR_MASK are all
+    truthy, and the second conjunct (no bit outside SINGULAR_MASK) with code != 0 already implies
+    code & SINGULAR_MASK (not so ^, -, //, %, >>, which can be 0: not listed)
+
+- file: hand_grasp/bag/metadata.py
+  line: 27
+  col: 23
+  operator: core/NumberReplacer
+  code: 'channel_id: int = -1'
+  reason: >-
+    TopicInfo.channel_id is read nowhere (the writer keeps each file's channel ids in _File.channels,
+    repair and the reader use MCAP's own), so its default cannot be observed
+
+- file: hand_grasp/monitor/core.py
+  line: 278
+  col: 54
+  operator: core/ReplaceComparisonOperator_NotEq_IsNot
+  code: 'msgs = [r.message for r in results if r.level != OK]'
+  reason: >-
+    levels are the ints 0..3, which CPython keeps as single objects: `is not OK` is `!= OK`
+
+- file: hand_grasp/monitor/core.py
+  line: 345
+  col: 51
+  operator: core/NumberReplacer
+  code: 'self._tracks[i] = _Track(STALE, STALE, 0)'
+  reason: >-
+    a STALE track's count is never read: the next evaluation's _report takes the branch for a
+    reported STALE level, which sets level, candidate and count before anything reads them
+
+- file: hand_grasp/bag/writer.py
+  line: 42
+  col: 15
+  operator: core/NumberReplacer
+  occurrence: 1
+  code: 'end: int = 0                 # ns, last log time'
+  reason: >-
+    end = -1 instead of 0: log times are never negative (ns since the epoch, or simulated time from
+    0), so max(end, log_time) is the same, and a file without messages still gets max(0, end - 0) = 0

@@ -1,0 +1,241 @@
+"""Monitor tests that kill mutants test_monitor_core.py lets live (./run.sh mutate monitor)."""
+from __future__ import annotations
+
+import numpy as np
+
+from hand_grasp.monitor.core import ERROR, OK, WARN, S_CLOSING, S_EJECTION_RISK, S_OK, Monitor, MonitorConfig, parse_joint_state
+
+from monitor_cases import cases, joint_state_arrays
+
+P, Q_OK, Q_BAD, Q_SING = cases()
+
+
+def _state(qs, speed=0.0, f10=1.0):
+    names, pos, vel, eff = joint_state_arrays(qs, f10)
+    vel = [speed if not n.endswith('actuator') else 0.0 for n in names]
+    return parse_joint_state(names, pos, vel, eff, actuator_force=None, nominal_f10=P.f10)
+
+
+def test_closing_only_while_moving_with_a_contact_open():
+    """A finger with a contact still open is CLOSING (no verdict) only while it moves: at rest, or
+    with all four closed, it is judged (OK or ejection risk), never CLOSING."""
+    some = np.tile([True, True, False, True], (3, 1))
+    rest = Monitor(P, MonitorConfig()).evaluate(_state([Q_OK] * 3), some)
+    assert [f.status for f in rest.fingers] != [S_CLOSING] * 3
+    assert all(f.status in (S_OK, S_EJECTION_RISK) for f in rest.fingers)
+    moving = Monitor(P, MonitorConfig()).evaluate(_state([Q_OK] * 3, speed=0.5), some)
+    assert all(f.status == S_CLOSING and f.level == OK and not f.stable for f in moving.fingers)
+    assert 'closing on S1, S2, S4' in moving.fingers[0].message
+    all4 = Monitor(P, MonitorConfig()).evaluate(_state([Q_OK] * 3, speed=0.5), np.ones((3, 4), bool))
+    assert all(f.status == S_OK for f in all4.fingers)
+    slow = Monitor(P, MonitorConfig(rest_speed=1.0)).evaluate(_state([Q_OK] * 3, speed=0.5), some)
+    assert all(f.status != S_CLOSING for f in slow.fingers)           # below rest_speed: at rest
+
+
+def test_a_long_joint_state_with_other_joints_is_parsed():
+    """A robot's joint_states with 300 joints, the hand's 15 among them (other joints ignored):
+    lengths that agree are no error, whatever their size."""
+    names, pos, vel, eff = joint_state_arrays([Q_OK] * 3, 1.0)
+    extra = [f'arm_joint_{n}' for n in range(285)]
+    st = parse_joint_state(extra + names, [0.0] * 285 + pos, [0.0] * 285 + vel, [0.0] * 285 + eff,
+                           actuator_force=None, nominal_f10=P.f10, ignore_unknown=True)
+    assert st.error == '' and all(fi.error == '' and fi.q is not None for fi in st.fingers)
+    np.testing.assert_array_equal(st.fingers[2].q, Q_OK)
+    bad = parse_joint_state(extra + names, [0.0] * 284 + pos, [], [], actuator_force=None, nominal_f10=P.f10,
+                            ignore_unknown=True)
+    assert bad.error == 'position has 299 values for 300 names'
+
+
+def test_monitor_options_are_keyword_only():
+    import pytest
+    cfg = MonitorConfig()
+    assert Monitor(params=P, config=cfg, mode_threshold=0.1).mode_threshold == 0.1
+    with pytest.raises(TypeError):
+        Monitor(P, cfg, 0.1)
+
+
+def test_debounce_lowered_at_run_time_applies_to_a_change_already_waiting():
+    """stability_monitor changes debounce at run time: a WARN already seen 3 times is reported at
+    the next evaluation once debounce drops to 2 (it has persisted long enough)."""
+    mon = Monitor(P, MonitorConfig(debounce=5))
+    ok = _state([Q_OK, Q_OK, Q_OK])
+    warn = _state([Q_OK, Q_BAD, Q_OK])
+    assert mon.evaluate(ok).fingers[1].level == OK
+    assert [mon.evaluate(warn).fingers[1].level for _ in range(3)] == [OK, OK, OK]
+    mon.config.debounce = 2
+    assert mon.evaluate(warn).fingers[1].level == WARN
+
+
+def test_spring_torque_is_minus_k_times_the_angle_from_the_springs_free_angle():
+    from hand_grasp.model import home
+    h = home(P).q
+    K = (0.01, 0.02, 0.03, 0.04)
+    assert Monitor(P, MonitorConfig()).spring_torque(np.tile(h, (3, 1))) is None         # not configured
+    mon = Monitor(P, MonitorConfig(spring_stiffness=K))
+    np.testing.assert_array_equal(mon.spring_torque(np.tile(h, (3, 1))), np.zeros((3, 4)))   # free at home
+    q = np.tile(h + np.array([0.1, -0.2, 0.3, 0.4]), (3, 1))
+    np.testing.assert_allclose(mon.spring_torque(q), np.tile([-0.001, 0.004, -0.009, -0.016], (3, 1)), rtol=1e-9)
+    off = Monitor(P, MonitorConfig(spring_stiffness=K, spring_rest_offset=(0.1, -0.2, 0.3, 0.4)))
+    np.testing.assert_allclose(off.spring_torque(q), np.zeros((3, 4)), atol=1e-15)
+
+
+def test_free_joints_are_those_away_from_both_stops():
+    from hand_grasp.model.limits import joint_limits
+    lim = joint_limits(P)
+    mon = Monitor(P, MonitorConfig(stop_tolerance=1e-4))
+    q = np.stack([lim[:, 0], lim[:, 1], lim.mean(axis=1)])                   # on the lower stops, the upper, between
+    free = mon.free_joints(q)
+    assert free.dtype == bool and free.tolist() == [[False] * 4, [False] * 4, [True] * 4]
+    near = np.stack([lim[:, 0] + 5e-5, lim[:, 1] - 5e-5, lim[:, 1] - 2e-4])   # within the tolerance, outside it
+    assert mon.free_joints(near).tolist() == [[False] * 4, [False] * 4, [True] * 4]
+
+
+def test_hysteresis_only_after_a_warn_not_after_stale_or_error():
+    """The hysteresis band holds a WARN; a finger coming from STALE (no data yet) or ERROR with a
+    margin above warn_margin, inside the band, is OK at once."""
+    from hand_grasp.model import evaluate
+    m = float(np.min(evaluate(P, Q_OK).f))
+    cfg = MonitorConfig(warn_margin=m * 0.9, hysteresis=m * 0.5)
+    fresh = Monitor(P, cfg)                                            # every finger STALE
+    assert [f.level for f in fresh.evaluate(_state([Q_OK] * 3)).fingers] == [OK] * 3
+    mon = Monitor(P, cfg)
+    mon.evaluate(_state([Q_SING, Q_OK, Q_OK]))                         # finger 1 ERROR
+    assert mon.evaluate(_state([Q_OK] * 3)).fingers[0].level == OK
+    held = Monitor(P, MonitorConfig(warn_margin=m * 1.1, hysteresis=m * 0.5))
+    assert held.evaluate(_state([Q_OK] * 3)).fingers[0].level == WARN
+    held.config.warn_margin = m * 0.9
+    assert held.evaluate(_state([Q_OK] * 3)).fingers[0].level == WARN   # held in the band
+
+
+def test_a_zero_contact_force_is_stable():
+    """The criterion is f_i >= 0 (the paper): a considered contact with f_i = 0 exactly is stable."""
+    mon = Monitor(P, MonitorConfig())
+    r = mon._judge(0, np.array([0.0, 0.5, 0.5, 0.5]), np.ones(4, bool), Q_OK, 1.0, 'note')
+    assert r.stable and r.level == OK and r.margin == 0.0
+    r = mon._judge(0, np.array([-1e-12, 0.5, 0.5, 0.5]), np.ones(4, bool), Q_OK, 1.0, 'note')
+    assert not r.stable and r.level == WARN
+
+
+def test_status_and_level_codes_are_the_messages():
+    """S_* are FingerStability's constants (msg_defs/msg/FingerStability.msg, parsed here), the levels
+    diagnostic_msgs/DiagnosticStatus's OK, WARN, ERROR, STALE (0..3) and the modes GraspStability's."""
+    import re
+    from pathlib import Path
+    from hand_grasp.monitor import core
+    msg = Path(__file__).resolve().parents[1] / 'msg_defs' / 'msg'
+    consts = dict(re.findall(r'^uint8 (\w+) = (\d+)', (msg / 'FingerStability.msg').read_text(), re.M))
+    assert {n: int(v) for n, v in consts.items()} == {n[2:]: getattr(core, n) for n in dir(core) if n.startswith('S_')}
+    assert (core.OK, core.WARN, core.ERROR, core.STALE) == (0, 1, 2, 3)
+    modes = set(re.findall(r'^string MODE_\w+ = "(\w+)"', (msg / 'GraspStability.msg').read_text(), re.M))
+    assert modes == {'neutral', 'cylindrical', 'spherical', 'unknown'}
+
+
+def test_parse_joint_state_takes_its_arrays_by_name_and_its_options_by_keyword_only():
+    import pytest
+    names, pos, vel, eff = joint_state_arrays([Q_OK] * 3)
+    st = parse_joint_state(names=names, position=pos, velocity=vel, effort=eff, actuator_force=None, nominal_f10=1.0)
+    assert st.error == ''
+    with pytest.raises(TypeError):
+        parse_joint_state(names, pos, vel, eff, None, 1.0)
+
+
+def test_duplicate_joint_names_are_named_once_each():
+    names, pos, vel, eff = joint_state_arrays([Q_OK] * 3)
+    names = names + ['finger_2_theta6', 'finger_1_theta1', 'finger_2_theta6']
+    st = parse_joint_state(names, pos + [0.0] * 3, vel + [0.0] * 3, eff + [0.0] * 3, actuator_force=None,
+                           nominal_f10=1.0)
+    assert st.error == 'duplicate joint names: finger_1_theta1, finger_2_theta6'
+
+
+def test_default_mode_threshold_is_the_nodes():
+    """Monitor's default mode_threshold is stability_monitor's declared one (the README's 0.05 rad)."""
+    from hand_grasp.nodes.stability_monitor import SPECS
+    declared = {s.name: s.default for s in SPECS}
+    assert Monitor(P, MonitorConfig()).mode_threshold == declared['mode_threshold'] == 0.05
+
+
+def test_debounce_of_two_delays_a_change_by_one_evaluation():
+    mon = Monitor(P, MonitorConfig(debounce=2))
+    ok, warn = _state([Q_OK] * 3), _state([Q_OK, Q_BAD, Q_OK])
+    assert mon.evaluate(ok).fingers[1].level == OK
+    assert [mon.evaluate(warn).fingers[1].level for _ in range(2)] == [OK, WARN]
+    assert [mon.evaluate(ok).fingers[1].level for _ in range(2)] == [WARN, OK]
+
+
+def test_error_results_publish_four_zero_forces():
+    """Whatever the error (invalid input, out of range, singular, stop loaded), a finger's f is four zeros."""
+    from hand_grasp.model import home
+    q_oor = Q_OK.copy()
+    q_oor[2] += 5.0
+    names, pos, vel, eff = joint_state_arrays([Q_SING, q_oor, Q_OK])
+    pos[names.index('finger_3_theta1')] = float('nan')
+    r = Monitor(P, MonitorConfig()).evaluate(parse_joint_state(names, pos, vel, eff, actuator_force=None,
+                                                                 nominal_f10=1.0))
+    assert [f.level for f in r.fingers] == [ERROR, ERROR, ERROR]
+    for f in r.fingers:
+        assert f.f.shape == (4,) and np.all(f.f == 0.0)
+    h = home(P).q
+    stop = Monitor(P, MonitorConfig()).evaluate(_state([h] * 3), np.ones((3, 4), bool))
+    for f in stop.fingers:
+        assert f.f.shape == (4,) and np.all(f.f == 0.0)
+
+
+def test_a_closed_contact_held_by_a_stop_is_a_warning_not_an_error():
+    """At home theta6 and theta7 rest on their stops: all four contacts closed there leave two of them
+    without a free joint to hold them, so the stops take loads the criterion cannot tell: WARN
+    (S_UNDEFINED), naming the joints on their stops."""
+    from hand_grasp.model import home
+    from hand_grasp.monitor.core import S_UNDEFINED
+    r = Monitor(P, MonitorConfig()).evaluate(_state([home(P).q] * 3), np.ones((3, 4), bool))
+    for f in r.fingers:
+        assert f.status == S_UNDEFINED and f.level == WARN, f.message
+        assert 'presses it onto its stop' in f.message and 'theta6' in f.message and 'theta7' in f.message
+
+
+def test_the_grasp_message_names_only_the_fingers_not_ok():
+    r = Monitor(P, MonitorConfig()).evaluate(_state([Q_OK, Q_BAD, Q_OK]))
+    assert r.level == WARN and r.message.startswith('finger 2: ') and 'finger 1' not in r.message \
+        and 'finger 3' not in r.message
+    assert Monitor(P, MonitorConfig()).evaluate(_state([Q_OK] * 3)).message == 'all fingers stable'
+
+
+def test_a_finger_at_rest_without_contact():
+    """No contact closed, at rest: with an actuator force commanded nothing is grasped (NO_CONTACT,
+    WARN); with none the finger is simply open (OK, stable, margin 0)."""
+    from hand_grasp.monitor.core import S_NO_CONTACT
+    none = np.zeros((3, 4), bool)
+    pushed = Monitor(P, MonitorConfig()).evaluate(_state([Q_OK] * 3, f10=1.0), none)
+    assert all(f.status == S_NO_CONTACT and f.level == WARN and not f.stable for f in pushed.fingers)
+    idle = Monitor(P, MonitorConfig()).evaluate(_state([Q_OK] * 3, f10=0.0), none)
+    assert all(f.status == S_OK and f.level == OK and f.stable and f.margin == 0.0 for f in idle.fingers)
+    moving = Monitor(P, MonitorConfig()).evaluate(_state([Q_OK] * 3, speed=0.5, f10=1.0), none)
+    assert all(f.status == S_CLOSING and f.level == OK for f in moving.fingers)
+
+
+def test_grasp_mode_needs_fingers_2_and_3_only():
+    mon = Monitor(P, MonitorConfig(), mode_threshold=0.05)
+    q = np.tile(mon._home.q, (3, 1))
+    q[1:, 1] -= 0.2                                                   # fingers 2, 3 cylindrical
+    assert mon.grasp_mode(q, [False, True, True]) == 'cylindrical'     # finger 1 does not matter
+    assert mon.grasp_mode(q, [True, False, True]) == 'unknown'
+    assert mon.grasp_mode(q, [True, True, False]) == 'unknown'
+
+
+def test_grasp_mode_unknown_when_one_finger_turned_less_than_the_threshold():
+    mon = Monitor(P, MonitorConfig(), mode_threshold=0.05)
+    for sign in (+1, -1):                                             # spherical, cylindrical side
+        q = np.tile(mon._home.q, (3, 1))
+        q[1, 1] += sign * 0.2
+        q[2, 1] += sign * 0.03                                       # below the threshold: not turned
+        assert mon.grasp_mode(q, [True] * 3) == 'unknown'
+        q[2, 1] += sign * 0.17
+        assert mon.grasp_mode(q, [True] * 3) == ('spherical' if sign > 0 else 'cylindrical')
+
+
+def test_stale_results_are_every_finger_without_data():
+    from hand_grasp.monitor.core import STALE, S_NO_DATA
+    s = Monitor(P, MonitorConfig()).stale(1.5)
+    assert [f.finger for f in s.fingers] == [1, 2, 3] and s.grasp_mode == 'unknown' and not s.stable
+    for f in s.fingers:
+        assert (f.status, f.level, f.q, f.f10, f.stable, f.margin) == (S_NO_DATA, STALE, None, 0.0, False, 0.0)
+        assert f.f.tolist() == [0.0] * 4 and f.considered.tolist() == [False] * 4

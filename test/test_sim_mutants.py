@@ -1,0 +1,96 @@
+"""Simulator tests that kill mutants test_sim.py lets live (./run.sh mutate sim)."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from hand_grasp.hand import HandLayout
+from hand_grasp.model import FingerParams, kernel
+from hand_grasp.model.geometry import block
+from hand_grasp.model.links import links_from_points
+from hand_grasp.sim.quasistatic import HandSim
+from hand_grasp.sim.workpiece import Workpiece
+
+P = FingerParams()
+
+
+@pytest.mark.parametrize('kind', ['cylinder', 'sphere'])
+def test_contact_location_is_the_minimum_of_the_gap_along_the_face(kind):
+    """Each closed contact sits where the workpiece's distance along its link's face is least: a
+    dense search of wp.sdf along the face line, around the published point, finds its minimum
+    within 0.1 mm of it (the face is sampled every L/32, about 2 mm: the location is refined
+    between the samples)."""
+    wp = Workpiece.make(kind)
+    sim = HandSim(P, workpiece=wp)
+    for _ in range(1500):
+        st = sim.step(2.0, 1e-3)
+    G, R = HandLayout().bases(P)
+    links = links_from_points(P, kernel.run(block(P), st.q, full=True)[0])
+    d = np.einsum('fij,fkj->fki', R, links.dir[..., 0])                 # link directions, hand frame
+    delta = np.linspace(-3e-3, 3e-3, 1201)
+    checked = 0
+    for f, k in zip(*np.nonzero(st.in_contact)):
+        if not 3e-3 < st.k[f, k] < links.length[k] - 3e-3:
+            continue
+        pts = st.position[f, k] + delta[:, None] * d[f, k]
+        best = delta[np.argmin(wp.sdf(pts))]
+        assert abs(best) < 1e-4, (f, k, best)
+        checked += 1
+    assert checked >= 2
+
+
+def test_grasp_to_rest_is_sim_step_in_a_python_loop():
+    """sim.grasp.grasp_to_rest (one compiled call) against HandSim.step driven by the same f10 ramp:
+    the same rest time, configuration, forces, contact locations, points and first closings."""
+    from hand_grasp.sim.grasp import grasp_to_rest
+    hold, ramp, dt = 2.0, 0.2, 1e-3
+    a = HandSim(P, workpiece=Workpiece.make('cylinder'))
+    rs = grasp_to_rest(a, hold, ramp, max_hold=2.0, dt=dt)
+    assert rs.at_rest and ramp < rs.t < ramp + 2.0
+    b = HandSim(P, workpiece=Workpiece.make('cylinder'))
+    first = np.full((3, 4), np.nan)
+    n_ramp = int(round(ramp / dt))
+    for s in range(int(round((ramp + 2.0) / dt))):
+        st = b.step(hold * min(1.0, (s + 0.5) * dt / ramp), dt)
+        first[np.isnan(first) & (st.force > 0)] = (s + 1) * dt
+        if s + 1 >= n_ramp and np.all(np.abs(st.qdot) < b.config.rest_speed):
+            break
+    assert rs.t == pytest.approx((s + 1) * dt, abs=1e-12)
+    np.testing.assert_allclose(rs.q, st.q, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(rs.force, st.force, rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(rs.k, st.k, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(rs.position, st.position, rtol=0, atol=1e-12)
+    np.testing.assert_array_equal(rs.in_contact, st.in_contact)
+    np.testing.assert_allclose(rs.first_contact, first, rtol=0, atol=1e-12)
+    assert np.isfinite(first).any() and np.isnan(first).any()
+
+
+def test_close_on_records_the_order_of_first_closings_as_its_events_say():
+    """GraspRecord.order(finger): contacts 1..4 in the order of their first closing events; the
+    events' times are the record's first_contact."""
+    from hand_grasp.sim.grasp import ForceProfile, close_on
+    r = close_on(HandSim(P, workpiece=Workpiece.make('cylinder')),
+                 ForceProfile(hold=2.0, ramp=0.3, hold_time=0.6, release=0.3))
+    for finger in (1, 2, 3):
+        firsts: dict[int, float] = {}
+        for e in r.events:
+            if e.finger == finger and e.closed and e.contact not in firsts:
+                firsts[e.contact] = e.t
+        assert r.order(finger) == sorted(firsts, key=lambda c: (firsts[c], c))
+        for c, t in firsts.items():
+            assert r.first_contact[finger - 1, c - 1] == t
+        assert len(firsts) >= 1 and all(1 <= c <= 4 for c in firsts)
+    assert any(len(r.order(f)) >= 2 for f in (1, 2, 3))
+
+
+def test_grasp_record_order_and_openings_under_load():
+    from hand_grasp.sim.grasp import ContactEvent, GraspRecord
+    ev = [ContactEvent(1, 1, 0.05, True, 0.0, 0.2),           # a closing
+          ContactEvent(1, 2, 0.10, False, 0.3, 0.5),          # opened while f10 = 0.5 N pushed
+          ContactEvent(2, 3, 0.20, False, 0.1, 0.0),          # opened in the release (f10 = 0)
+          ContactEvent(3, 4, 0.30, False, 0.2, 4.0)]          # opened under 4 N
+    fc = np.array([[0.3, 0.1, np.nan, 0.2], [np.nan] * 4, [0.0, 0.0, 0.5, np.nan]])
+    r = GraspRecord(t=None, f10=None, q=None, qdot=None, force=None, in_contact=None, states=[], events=ev,
+                    held=None, released=None, spring_torque_held=None, first_contact=fc)
+    assert r.opened_under_load() == [ev[1], ev[3]]
+    assert r.order(1) == [2, 4, 1] and r.order(2) == [] and r.order(3) == [1, 2, 3]
