@@ -151,3 +151,25 @@ def test_best_margin_of_a_window_without_a_stable_configuration_is_negative():
     want = float(np.min(evaluate(P, Q_BAD).f))
     assert want < 0 and res[0].best_margin == pytest.approx(want, rel=1e-12)
     assert res[0].valid_fraction == 0.5 and res[0].stable_fraction == 0.0
+
+
+def test_held_joints_s3_s4_never_hold_theta2():
+    """Each closed contact balances one joint: S1, S2 theta1 then theta2; S3 theta6 then theta1; S4
+    theta7, theta6, theta1. S3 and S4 push in the closing plane (no lever about theta2 at neutral)."""
+    from hand_grasp.model.criterion import held_joints
+    T, F = True, False
+    assert held_joints([T, T, T, T]).tolist() == [0, 1, 2, 3]
+    assert held_joints([T, F, F, F]).tolist() == [0, -1, -1, -1]
+    assert held_joints([F, F, T, T], [T, T, F, F]).tolist() == [-1, -1, 0, -1]      # S4: only stops left
+    assert held_joints([F, F, F, T], [T, T, F, F]).tolist() == [-1, -1, -1, 0]
+    assert held_joints([T, F, T, T], [T, T, F, F]).tolist() == [0, -1, -1, -1]      # theta1 taken by S1
+
+
+def test_open_hand_touched_on_its_outer_phalanges_is_stop_loaded_not_singular():
+    """At home (theta6, theta7 on their stops) with S3 and S4 closed, S4 has no joint left to hold: the
+    stops take its load (STOP_LOADED), not a singular J_c (theta2 was given to S4 and J_c was singular
+    at neutral)."""
+    from hand_grasp.model import evaluate_closed
+    q = home(P).q[None]
+    c = evaluate_closed(P, q, [[False, False, True, True]], 1.0, free=[[True, True, False, False]])
+    assert int(c.reason[0]) & Reason.STOP_LOADED and not int(c.reason[0]) & Reason.SINGULAR_J

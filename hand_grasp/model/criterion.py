@@ -147,17 +147,19 @@ def evaluate_at(p: FingerParams, q: np.ndarray, k: np.ndarray, f10: float | np.n
     return _evaluate(p, q, f10a, k)
 
 
-#: the joints each contact prefers to hold, in order (J is lower block-triangular, Eq. JJ)
-_PREFERRED = ((0, 1), (0, 1), (2, 0, 1), (3, 2, 0, 1))
+#: the joints each contact prefers to hold, in order (J is lower block-triangular, Eq. JJ). S3 and S4
+#: push in the closing plane: about theta2 they have a lever arm only while the plane is turned (none
+#: at neutral), so they never hold theta2; its spring or stop does when S1, S2 are open
+_PREFERRED = ((0, 1), (0, 1), (2, 0), (3, 2, 0))
 
 
 def held_joints(closed: np.ndarray, free: np.ndarray | None = None) -> np.ndarray:
     """int (..., 4): for each contact, the joint it balances (-1: open, or no free joint left for it).
 
     Contacts in the order S1..S4 take the first joint of their preference that is free (not on a stop)
-    and not taken yet: S1 theta1 then theta2, S2 the same, S3 theta6 then theta1, theta2, S4 theta7
-    then theta6, theta1, theta2. So S1 and S2 together hold theta1 and theta2; alone, one holds
-    theta1; S3 and S4 hold their own joints; a joint on its stop is held by the stop.
+    and not taken yet: S1 theta1 then theta2, S2 the same, S3 theta6 then theta1, S4 theta7 then
+    theta6, theta1 (never theta2: see _PREFERRED). So S1 and S2 together hold theta1 and theta2;
+    alone, one holds theta1; S3 and S4 hold their own joints; a joint on its stop is held by the stop.
     """
     closed = np.asarray(closed, bool)
     free = np.ones(closed.shape, bool) if free is None else np.broadcast_to(np.asarray(free, bool), closed.shape)
