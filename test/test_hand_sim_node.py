@@ -195,10 +195,15 @@ def test_reset_opens_the_hand(sim):
     assert res.success
     rest = HandSim(FingerParams()).q_rest                            # the node runs the Table
     n = c.count('joint_states')
-    assert c.wait(lambda: c.count('joint_states') > n)
-    js = c.messages['joint_states'][n]
-    np.testing.assert_allclose(js.position[0:4], rest, atol=0.05)   # at most a few steps after the reset
-    assert js.effort[4] == 0.0
+    # the reply and the joint states travel on different writers: a few published before the reset can
+    # still arrive after the reply, so the open hand must come within the next few, and stay
+    assert c.wait(lambda: c.count('joint_states') > n + 8)
+    after = c.messages['joint_states'][n:n + 8]
+    is_open = [bool(np.all(np.abs(np.array(js.position[0:4]) - rest) <= 0.05)) for js in after]
+    assert any(is_open), [list(js.position[0:4]) for js in after]
+    first = is_open.index(True)
+    assert all(is_open[first:]), is_open
+    assert all(js.effort[4] == 0.0 for js in after[first:])
 
 
 def test_simulated_time_follows_the_clock():

@@ -42,11 +42,12 @@ def test_two_quick_sigints_exit_cleanly():
     for gap, running in zip(GAPS, RUNNING):
         procs = [Proc('hand_sim', domain), Proc('stability_monitor', domain)]
         try:
-            end = time.monotonic() + 60
+            end = time.monotonic() + 120               # bounds the wait only (a loaded machine starts slowly)
             while not all(p.ready() for p in procs) and all(p.proc.poll() is None for p in procs) \
                     and time.monotonic() < end:
                 time.sleep(0.05)
-            assert all(p.ready() for p in procs), [p.text() for p in procs]
+            ready = [p.ready() for p in procs]
+            assert all(ready), [(p.name, r, p.proc.poll(), p.text()[-600:]) for p, r in zip(procs, ready)]
             time.sleep(running)
             for p in procs:
                 p.proc.send_signal(signal.SIGINT)

@@ -85,6 +85,10 @@ def test_with_stability_monitor_the_monitor_follows_the_model():
                     if matches(closed, crit):
                         break
                 else:
+                    if hi <= 2:
+                        # among the first replies collected: the monitor may have judged on a
+                        # contact_forces received before the collection began, which is not here
+                        continue
                     raise AssertionError((stamp, got, cons_got, hi - lo, cf_t[max(hi - 4, 0):hi]))
             for i, fs in enumerate(g.fingers):
                 cons = np.array(fs.contact_considered)
