@@ -120,7 +120,9 @@ class NodeProcess:
     def __enter__(self) -> 'NodeProcess':
         import subprocess
         import tempfile
-        self.log = tempfile.TemporaryFile(mode='w+')
+        # append mode: the child shares this file's offset, so with 'w+' a line it writes while
+        # output() has rewound lands at 0 and overwrites the start of the log
+        self.log = tempfile.TemporaryFile(mode='a+')
         self.proc = subprocess.Popen(self.cmd, env=self.env, stdout=self.log, stderr=subprocess.STDOUT)
         return self
 

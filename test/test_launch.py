@@ -58,7 +58,7 @@ def test_launch_starts_both_nodes_in_a_namespace_and_ctrl_c_stops_them_cleanly(t
     from hand_grasp_msgs.msg import GraspStability
     domain = int(os.environ['ROS_DOMAIN_ID']) + 56
     for attempt in range(3):           # Ctrl-C three times, at different moments after start-up
-        log = (tmp_path / f'launch{attempt}.log').open('w+')
+        log = (tmp_path / f'launch{attempt}.log').open('a+')   # append: the child shares the offset we rewind
         proc = subprocess.Popen([sys.executable, '-c', RUNNER, str(installed()), 'namespace:=test_hand',
                                  'workpiece:=cylinder', 'joint_prefix:=test_'], env=ros_env(domain),
                                 stdout=log, stderr=subprocess.STDOUT, start_new_session=True)

@@ -22,8 +22,9 @@ ARGS = {'hand_sim': ['-p', 'publish_rate:=1000.0', '-p', 'workpiece.type:=cylind
 class Proc:
     def __init__(self, name: str, domain: int) -> None:
         self.name = name
-        self.log = tempfile.TemporaryFile(mode='w+')
-        self.proc = subprocess.Popen([executable(name), '--ros-args', *ARGS[name]], env=ros_env(domain),
+        self.log = tempfile.TemporaryFile(mode='a+')   # append: the child shares the offset text() rewinds
+        self.proc = subprocess.Popen([executable(name), '--ros-args', *ARGS[name]],
+                                     env=dict(ros_env(domain), PYTHONFAULTHANDLER='1'),
                                      stdout=self.log, stderr=subprocess.STDOUT)
 
     def text(self) -> str:
@@ -59,9 +60,14 @@ def test_two_quick_sigints_exit_cleanly():
                     rc = p.proc.wait(timeout=20)
                 except subprocess.TimeoutExpired:
                     rc = 'no exit within 20 s'
+                    p.proc.send_signal(signal.SIGABRT)      # faulthandler writes where it hangs to the log
+                    try:
+                        p.proc.wait(timeout=5)
+                    except subprocess.TimeoutExpired:
+                        pass
                 out = p.text()
                 if rc != 0 or 'Traceback' in out or 'Error' in out:
-                    failures.append((p.name, gap, running, rc, out[-2000:]))
+                    failures.append((p.name, gap, running, rc, out[-6000:]))
         finally:
             for p in procs:
                 stop_process(p.proc)

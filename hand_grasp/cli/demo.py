@@ -182,7 +182,8 @@ def ros_session(scn, bag: Path) -> None:
     verdicts = [deserialize_message(m.data, GraspStability) for m in b.messages(['/grasp_stability'])]
     if verdicts:
         last = verdicts[-1]
-        names = {getattr(FingerStability, n): n for n in ('OK', 'EJECTION_RISK', 'SINGULAR', 'UNDEFINED', 'NO_DATA')}
+        names = {getattr(FingerStability, n): n for n in ('OK', 'EJECTION_RISK', 'SINGULAR', 'UNDEFINED', 'NO_DATA',
+                                                          'CLOSING', 'NO_CONTACT')}
         fingers = ', '.join(f'finger {x.finger} {names.get(x.status, x.status)} (margin {x.margin:+.4f} N)'
                           for x in last.fingers)
         print(f'{len(verdicts)} grasp_stability verdicts recorded, {sum(v.stable for v in verdicts)} stable; '

@@ -24,7 +24,7 @@ MM = 1e3                           # mm per m: the pictures' unit
 VIEWS = (('side', 0.0, -90.0), ('top', 90.0, -90.0))    # name, elevation, azimuth (deg)
 FINGER_COLOURS = ('tab:blue', 'tab:orange', 'tab:purple')
 STATUS_SHADE = {1: ('tab:red', 'ejection risk'), 2: ('0.6', 'singular'), 3: ('0.6', 'undefined'),
-                4: ('0.8', 'no data')}
+                4: ('0.8', 'no data'), 5: ('tab:blue', 'closing'), 6: ('tab:orange', 'no contact')}
 
 
 @dataclass
