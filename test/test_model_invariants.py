@@ -308,3 +308,19 @@ def test_J_and_T_of_a_geometry_are_the_points_derivatives():
     T = transmission_T(g, layout(P).actuator_sign)
     assert np.allclose(T, c.T, rtol=1e-10, atol=1e-12)
     assert np.all(T[:, 1:, 1:] == np.eye(3)) and np.all(T[:, 1:, 0] == 0.0)
+
+
+def test_the_parallel_sweep_gives_the_serial_numbers_bitwise():
+    """kernel.run splits a sweep over numba's threads: every output equals the one-thread loop's."""
+    from hand_grasp.model import kernel
+    from hand_grasp.model.geometry import block
+    p = FingerParams()
+    rng = np.random.default_rng(7)
+    q = home(p).q + rng.uniform([-0.2, -0.4, 0.0, 0.0], [0.6, 0.4, 1.5, 1.5], size=(kernel.PARALLEL_MIN + 123, 4))
+    for full in (False, kernel.OUT_LINKS, True):
+        par = kernel.run(block(p), q, full)
+        out = kernel.OUT_ALL if full is True else int(full)
+        ser = (np.zeros_like(par[0]), np.zeros_like(par[1]), np.zeros_like(par[2]), np.zeros_like(par[3]))
+        kernel.finger(block(p), q, out, *ser)
+        for a, b in zip(par, ser):
+            np.testing.assert_array_equal(a, b)

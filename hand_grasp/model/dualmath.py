@@ -13,12 +13,14 @@ import math
 import os
 
 try:  # numba is the fast path; without it the same code runs in Python
-    from numba import njit
+    from numba import njit, prange
 except ImportError:  # pragma: no cover - exercised only where numba is missing
     def njit(*args, **kwargs):
         if args and callable(args[0]):
             return args[0]
         return lambda f: f
+
+    prange = range
 
 #: cache compiled code on disk (HAND_GRASP_NUMBA_CACHE=0 turns it off)
 CACHE = os.environ.get('HAND_GRASP_NUMBA_CACHE', '1') != '0'

@@ -17,11 +17,12 @@ from __future__ import annotations
 
 import enum
 import math
+import threading
 from typing import NamedTuple
 
 import numpy as np
 
-from .dualmath import (CACHE, acos_, add, addf, atan2_, const, cos_, div, mul, mulf, neg, njit, signed_angle,
+from .dualmath import (CACHE, acos_, prange, add, addf, atan2_, const, cos_, div, mul, mulf, neg, njit, signed_angle,
                        sin_, sqrt_, sub, turn, turn_y, vadd, vcomb, vconst, vcross, vdot, vneg, vnorm, vscale,
                        vscalef, vsub, vunit)
 
@@ -366,16 +367,47 @@ def finger(b, q, out, pts, ang, jt, reason):
                 _store(ang, i, k, a)
 
 
+#: configurations from which run() splits the loop over numba's threads (a sweep; a few fingers of a
+#: joint state stay on the calling thread)
+PARALLEL_MIN = 16384
+# numba's default 'workqueue' threading layer must not be entered by two Python threads at once
+_PARALLEL_LOCK = threading.Lock()
+
+
+def _threads() -> int:
+    try:
+        import numba
+        return int(numba.get_num_threads())
+    except Exception:  # pragma: no cover - without numba
+        return 1
+
+
+@njit(cache=CACHE, parallel=True)
+def finger_blocks(b, q, out, pts, ang, jt, reason, n_blocks):
+    """:func:`finger` on n_blocks contiguous slices of q in parallel (numba prange): the same numbers."""
+    n = q.shape[0]
+    for j in prange(n_blocks):
+        lo, hi = j * n // n_blocks, (j + 1) * n // n_blocks
+        finger(b, q[lo:hi], out, pts[lo:hi], ang[lo:hi], jt[lo:hi], reason[lo:hi])
+
+
 def run(b: Block, q: np.ndarray, full: bool | int):
     """(pts, ang, jt, reason) for q (N, 4); pts and the angles other than d0 only when ``full`` (True:
-    everything, OUT_ALL; or OUT_LINKS: the contact links' points)."""
+    everything, OUT_ALL; or OUT_LINKS: the contact links' points). N >= PARALLEL_MIN runs on all of
+    numba's threads."""
     n = q.shape[0]
     out = OUT_ALL if full is True else int(full)
     pts = np.zeros((n if out else 0, len(Pt), 3, 5))
     ang = np.zeros((n, len(Ang), 5))
     jt = np.zeros((n, 4, 5))
     reason = np.zeros(n, dtype=np.uint16)
-    finger(b, np.ascontiguousarray(q, dtype=float), out, pts, ang, jt, reason)
+    qc = np.ascontiguousarray(q, dtype=float)
+    threads = _threads() if n >= PARALLEL_MIN else 1
+    if threads > 1:
+        with _PARALLEL_LOCK:
+            finger_blocks(b, qc, out, pts, ang, jt, reason, 4 * threads)
+    else:
+        finger(b, qc, out, pts, ang, jt, reason)
     return pts, ang, jt, reason
 
 
