@@ -30,6 +30,7 @@ from typing import Any, Mapping
 
 import yaml
 
+from hand_grasp.yamlfile import read_yaml
 from hand_grasp.hand import MAX_ACTUATOR_FORCE, N_FINGERS, HandLayout
 from hand_grasp.model import FingerParams, ParameterError, default_params_path, load_params
 from hand_grasp.sim.workpiece import TYPES, Workpiece, WorkpieceError
@@ -160,14 +161,7 @@ def _sim_section(path: Path, params_file: Path) -> tuple[HandLayout, dict[str, A
 def load_scenario(path: str | Path) -> Scenario:
     """Read and validate a scenario file; ScenarioError naming the field on any problem."""
     path = Path(path)
-    try:
-        doc = yaml.safe_load(path.read_text())
-    except OSError as exc:
-        raise ScenarioError(f'scenario {path}: cannot read it ({exc.strerror})') from None
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, 'problem_mark', None)
-        raise ScenarioError(f'scenario {path}: not valid YAML' + (f' (line {mark.line + 1})' if mark else '')) \
-            from None
+    doc = read_yaml(path, ScenarioError, 'scenario ')
     top = _mapping(path, '', doc, _TOP)
     for required in ('workpiece', 'force'):
         if required not in top:

@@ -21,8 +21,8 @@ from pathlib import Path
 from typing import Any, Sequence
 
 import numpy as np
-import yaml
 
+from hand_grasp.yamlfile import read_yaml
 from hand_grasp.sim.workpiece import SIZE_DOC, SIZE_LEN, Workpiece, WorkpieceError
 
 PART_TYPES = ('sphere', 'cylinder', 'box')
@@ -133,13 +133,7 @@ def family_from_document(doc: Any, source: str = '<parts>') -> PartsFamily:
 def load_parts(path: str | Path) -> PartsFamily:
     """Read and validate a parts file; :class:`PartsError` names the file and the field."""
     path = Path(path)
-    try:
-        doc = yaml.safe_load(path.read_text())
-    except OSError as exc:
-        raise PartsError(f'{path}: cannot read it ({exc.strerror})') from None
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, 'problem_mark', None)
-        raise PartsError(f'{path}: not valid YAML' + (f' (line {mark.line + 1})' if mark else '')) from None
+    doc = read_yaml(path, PartsError)
     try:
         return family_from_document(doc, str(path))
     except PartsError as exc:

@@ -22,8 +22,8 @@ from dataclasses import dataclass, field, fields
 from pathlib import Path
 from typing import Any
 
-import yaml
 
+from hand_grasp.yamlfile import read_yaml
 from hand_grasp.hand import MAX_ACTUATOR_FORCE, HandLayout
 from hand_grasp.model import FingerParams, ParameterError, default_params_path, load_params
 from hand_grasp.model.params import KEYS
@@ -163,13 +163,7 @@ def spec_from_document(doc: Any, source: str = '<spec>', root: Path | None = Non
 def load_spec(path: str | Path) -> StudySpec:
     """Read and validate a spec file; :class:`SpecError` names the file and the field."""
     path = Path(path)
-    try:
-        doc = yaml.safe_load(path.read_text())
-    except OSError as exc:
-        raise SpecError(f'{path}: cannot read it ({exc.strerror})') from None
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, 'problem_mark', None)
-        raise SpecError(f'{path}: not valid YAML' + (f' (line {mark.line + 1})' if mark else '')) from None
+    doc = read_yaml(path, SpecError)
     try:
         return spec_from_document(doc, str(path), path.parent)
     except SpecError as exc:
