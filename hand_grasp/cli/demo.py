@@ -118,7 +118,7 @@ def ros_session(scn, bag: Path) -> None:
     from std_msgs.msg import Float64MultiArray
 
     from hand_grasp.bag import open_bag
-    from hand_grasp_msgs.msg import ContactForces, FingerStability, GraspStability
+    from hand_grasp_msgs.msg import ContactForces, GraspStability
     from hand_grasp.rosproc import Collector, NodeProcess, executable, isolated_domain_id, ros_env
 
     shutil.rmtree(bag, ignore_errors=True)
@@ -182,9 +182,8 @@ def ros_session(scn, bag: Path) -> None:
     verdicts = [deserialize_message(m.data, GraspStability) for m in b.messages(['/grasp_stability'])]
     if verdicts:
         last = verdicts[-1]
-        names = {getattr(FingerStability, n): n for n in ('OK', 'EJECTION_RISK', 'SINGULAR', 'UNDEFINED', 'NO_DATA',
-                                                          'CLOSING', 'NO_CONTACT')}
-        fingers = ', '.join(f'finger {x.finger} {names.get(x.status, x.status)} (margin {x.margin:+.4f} N)'
+        from hand_grasp.viz.stability_markers import STATUS_NAMES   # the monitor's codes are FingerStability's
+        fingers = ', '.join(f'finger {x.finger} {STATUS_NAMES.get(x.status, x.status)} (margin {x.margin:+.4f} N)'
                           for x in last.fingers)
         print(f'{len(verdicts)} grasp_stability verdicts recorded, {sum(v.stable for v in verdicts)} stable; '
               f'last: {"stable" if last.stable else "NOT stable"}, mode {last.grasp_mode}; {fingers}')
