@@ -214,6 +214,13 @@ class Collector:
         sub = self.subscriptions[topic]
         return self.wait(lambda: sub.get_publisher_count() >= n, timeout)
 
+    def wait_for_node_subscriptions(self, node_name: str, topics, timeout: float = 15.0) -> bool:
+        """Until the graph shows node ``node_name`` subscribed to every topic in ``topics``."""
+        def subscribed() -> bool:
+            return all(any(i.node_name == node_name for i in self.node.get_subscriptions_info_by_topic(t))
+                       for t in topics)
+        return self.wait(subscribed, timeout)
+
     def call(self, srv_type, name: str, request, timeout: float = 10.0, ready_timeout: float = 15.0):
         """Call service ``name`` and return its response; TimeoutError if it is not available within
         ``ready_timeout`` s or does not answer within ``timeout`` s."""

@@ -210,6 +210,9 @@ def test_a_finger_at_rest_without_contact():
     assert all(f.status == S_OK and f.level == OK and f.stable and f.margin == 0.0 for f in idle.fingers)
     moving = Monitor(P, MonitorConfig()).evaluate(_state([Q_OK] * 3, speed=0.5, f10=1.0), none)
     assert all(f.status == S_CLOSING and f.level == OK for f in moving.fingers)
+    # released (f10 = 0) and still moving: the springs open it; open, not closing
+    opening = Monitor(P, MonitorConfig()).evaluate(_state([Q_OK] * 3, speed=0.5, f10=0.0), none)
+    assert all(f.status == S_OK and f.stable and 'opening' in f.message for f in opening.fingers)
 
 
 def test_grasp_mode_needs_fingers_2_and_3_only():

@@ -27,6 +27,8 @@ from . import design_sweep, stability_map
 ROS_SCENARIO = 'cylinder'
 PUBLISH_RATE = 100.0            # Hz, hand_sim's publish_rate in the demo
 MAX_HOLD_EXTENSION = 30.0       # s
+RECORDED_TOPICS = ('/actuator_force', '/joint_states', '/contact_forces', '/grasp_stability', '/diagnostics',
+                   '/markers', '/stability_markers')     # what the demo's bag holds
 
 
 class Progress:
@@ -135,7 +137,11 @@ def ros_session(scn, bag: Path) -> None:
                 pub = c.publisher(Float64MultiArray, 'actuator_force')
                 if not (c.wait_for_subscribers(pub, 2, timeout=20) and c.wait_for_publishers('/grasp_stability')):
                     raise RuntimeError('hand_sim, stability_monitor or bag_recorder did not come up')
-                c.spin(1.0)                      # the recorder subscribes to what it discovered
+                # the recorder subscribes to what it discovered: on a loaded machine that can take
+                # seconds, and a fixed pause lost the start of the profile
+                if not c.wait_for_node_subscriptions('bag_recorder', RECORDED_TOPICS, timeout=30):
+                    raise RuntimeError('bag_recorder did not subscribe to ' + ', '.join(RECORDED_TOPICS))
+                c.spin(0.5)                      # its subscriptions matched with the publishers
                 progress = Progress(scn.name)
                 # the profile runs on the wall clock; on a machine too loaded for hand_sim to simulate
                 # in real time (it then publishes less often), the hold is extended until as many

@@ -291,13 +291,14 @@ class Monitor:
         k = i + 1
         closed = ', '.join(f'S{n + 1}' for n in range(4) if cons[n]) or 'none'
         if not cons.any():
+            if f10 <= 0.0:              # released: at rest, or the springs bringing it back to neutral
+                what = 'opening' if moving else 'open'
+                return self._result(k, f, cons, S_OK, OK, f'finger {k}: {what}, no force; {note}', q, f10,
+                                    stable=True, margin=0.0)
             if moving:
                 return self._result(k, f, cons, S_CLOSING, OK, f'finger {k}: closing, no contact yet; {note}', q, f10)
-            if f10 > 0.0:
-                return self._result(k, f, cons, S_NO_CONTACT, WARN, f'finger {k}: at rest with f10 = {f10:.4g} N '
-                                    f'and no contact closed: nothing grasped; {note}', q, f10)
-            return self._result(k, f, cons, S_OK, OK, f'finger {k}: open, no force; {note}', q, f10,
-                                stable=True, margin=0.0)
+            return self._result(k, f, cons, S_NO_CONTACT, WARN, f'finger {k}: at rest with f10 = {f10:.4g} N '
+                                f'and no contact closed: nothing grasped; {note}', q, f10)
         margin = float(np.min(f[cons]))
         stable = bool(np.all(f[cons] >= 0.0))
         cfg = self.config

@@ -6,7 +6,7 @@ uint8 EJECTION_RISK = 1    # some considered f_i is below the warning margin (f_
 uint8 SINGULAR = 2         # J or T singular (or condition number above threshold): f undefined
 uint8 UNDEFINED = 3        # configuration outside the mechanism's domain (a loop does not close)
 uint8 NO_DATA = 4          # no (valid) joint state for this finger yet
-uint8 CLOSING = 5          # still moving with a contact open: judged on its closed contacts only, no warning unless one is low
+uint8 CLOSING = 5          # still moving under a force with a contact open: judged on its closed contacts only, no warning unless one is low
 uint8 NO_CONTACT = 6       # at rest with an actuator force commanded and no contact closed: nothing is grasped (WARN)
 
 uint8 finger               # finger index, 1..3
