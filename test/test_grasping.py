@@ -107,16 +107,19 @@ def test_closing_fingers_are_reported_closing_not_at_risk(records):
     criterion is a static balance, judged once at rest - never an ejection risk from a contact it has not."""
     p = PARAMS[TABLE]
     mon = Monitor(p, MonitorConfig())
-    seen = 0
+    seen = opening = 0
     for st in records[TABLE]['sphere 35 mm'].states:
         for i, r in enumerate(_judge(mon, st)):
             moving = np.max(np.abs(st.qdot[i])) > mon.config.rest_speed
-            if moving and not st.in_contact[i].all():
+            if moving and not st.in_contact[i].all() and st.f10[i] > 0:    # f10 = 0: nothing closes it
                 assert r.status == S_CLOSING and r.level == 0 and not r.stable, r.message
                 seen += 1
+            if moving and not st.in_contact[i].any() and st.f10[i] == 0:     # released: the springs open it
+                assert r.status == S_OK and r.stable and 'opening, no force' in r.message, r.message
+                opening += 1
             if r.status == S_EJECTION_RISK:
                 assert np.any(r.considered & (r.f < 0)) and not np.any(~st.in_contact[i] & r.considered)
-    assert seen > 50
+    assert seen > 50 and opening > 10, (seen, opening)
 
 
 def test_released_fingers_return_to_neutral(records):

@@ -180,10 +180,19 @@ def main(argv: list[str] | None = None) -> int:
     errors: list[float] = []
     count = 0
 
+    def publish(pub, msg) -> None:
+        """pub.publish(msg); a SIGINT that shut the context down in between ends the playing."""
+        try:
+            pub.publish(msg)
+        except Exception:                  # RCLError: the publisher's context is invalid
+            if rclpy.ok():
+                raise
+            raise ExternalShutdownException() from None
+
     def publish_clock(bag_ns: int) -> None:
         c = Clock()
         c.clock.sec, c.clock.nanosec = divmod(bag_ns, 1_000_000_000)
-        clock_pub.publish(c)
+        publish(clock_pub, c)
 
     def idle(seconds: float) -> None:
         """Before the first message: sim-time subscribers get the bag's start time first."""
@@ -230,7 +239,7 @@ def main(argv: list[str] | None = None) -> int:
                     if now >= due:
                         break
                     time.sleep(sleep_time(now, due, next_clock if clock_pub else None))
-                pubs[m.topic].publish(m.data)
+                publish(pubs[m.topic], m.data)
                 errors.append(time.monotonic() - due)
                 count += 1
                 if not rclpy.ok():

@@ -37,15 +37,16 @@ def solve_lcp(A, b, active, f):
             n += 1
     best = 1e300
     fbest = np.zeros(4)
+    sel = np.zeros(4, np.int64)          # scratch, allocated once: this runs 3 times a step
+    M = np.zeros((4, 5))
+    x = np.zeros(4)
     for mask in range(1 << n):
         m = 0
-        sel = np.zeros(4, np.int64)
         for j in range(n):
             if mask >> j & 1:
                 sel[m] = idx[j]
                 m += 1
         # solve A[sel, sel] x = -b[sel] by Gaussian elimination with partial pivoting
-        M = np.zeros((4, 5))
         for r in range(m):
             for c in range(m):
                 M[r, c] = A[sel[r], sel[c]]
@@ -69,7 +70,7 @@ def solve_lcp(A, b, active, f):
                         M[r, k] -= fac * M[c, k]
         if not ok:
             continue
-        x = np.zeros(4)
+        x[:] = 0.0
         for r in range(m):
             x[sel[r]] = M[r, m] / M[r, r]
         # violation of the complementarity conditions
