@@ -15,5 +15,7 @@ closing:                             # how the hand reaches rest (hand_grasp/des
   ramp_time: 0.2                     # s, f10 from 0 to the holding force
   max_time: 4.0                      # s, bound when rest is not reached
   rest_speed: 0.001                  # rad/s
+  hold_dt_max: 0.02                  # s, the longest step of the hold (= dt: fixed steps, as hand_sim)
+  step_motion: 0.005                 # rad, hold steps grow while no joint moves more than this in one
 # sim: and hand: (optional) set hand_sim's sim.* and hand.* for the study (default: hand_sim's
 # defaults); they are then written into the --save-best file too.

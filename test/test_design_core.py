@@ -90,6 +90,7 @@ def test_parts_file_errors_name_the_file(tmp_path):
     ({'parameters': {'c2': {'min': 0.01, 'max': 0.02}}, 'f10': -1}, 'f10: holding force'),
     ({'parameters': {'c2': {'min': 0.01, 'max': 0.02}}, 'closing': {'dt': 0}}, 'closing.dt: must be'),
     ({'parameters': {'c2': {'min': 0.01, 'max': 0.02}}, 'closing': {'ramp_time': 5.0}}, 'closing.ramp_time'),
+    ({'parameters': {'c2': {'min': 0.01, 'max': 0.02}}, 'closing': {'hold_dt_max': 0.001}}, 'closing.hold_dt_max: at least dt'),
     ({'parameters': {'c2': {'min': 0.01, 'max': 0.02}}, 'sim': {'stiffness': [1, 2]}}, 'sim.stiffness: 4 numbers'),
     ({'parameters': {'c2': {'min': 0.01, 'max': 0.02}}, 'hand': {'palm_radius': -1}}, 'hand.palm_radius'),
     ({'parameters': {'c2': {'min': 0.01, 'max': 0.02}}, 'budget': 3}, 'budget: unknown field'),
@@ -179,8 +180,8 @@ def test_grasp_part_is_hand_sim_stepped_to_rest_and_judged_by_the_monitor():
     """grasp_part's rest state is HandSim.step's, step for step (the compiled path), and its verdict the
     monitor's on that state."""
     part = Part('shaft', Workpiece.make('cylinder', [0.035, 0.12]))
-    cl = Closing()
-    r = grasp_part(P, part, f10=2.0)
+    cl = Closing(hold_dt_max=Closing().dt)                  # fixed steps: HandSim.step's
+    r = grasp_part(P, part, f10=2.0, closing=cl)
     sim = HandSim(P, SimConfig(), HandLayout(), part.workpiece)
     n_ramp = int(round(cl.ramp_time / cl.dt))
     for n in range(int(round(cl.max_time / cl.dt))):
@@ -202,15 +203,34 @@ def test_grasp_part_is_hand_sim_stepped_to_rest_and_judged_by_the_monitor():
 
 
 def test_grasp_part_5ms_steps_equal_1khz_stepping():
-    """The default step (5 ms) reaches the rest state of hand_sim's 1 kHz stepping."""
+    """The default steps (5 ms, growing to 20 ms in the hold) reach the rest state of hand_sim's 1 kHz stepping."""
     part = Part('ball', Workpiece.make('sphere', [0.035]))
     a = grasp_part(P, part, f10=2.0)
-    b = grasp_part(P, part, f10=2.0, closing=Closing(dt=1e-3))
+    b = grasp_part(P, part, f10=2.0, closing=Closing(dt=1e-3, hold_dt_max=1e-3))
     assert a.at_rest and b.at_rest
     assert a.grasped == b.grasped and a.contacts == b.contacts
     np.testing.assert_array_equal(a.in_contact, b.in_contact)
     assert abs(a.margin - b.margin) < 2e-3                  # N
     np.testing.assert_allclose(a.q, b.q, atol=5e-3)         # rad
+
+
+def test_the_adaptive_hold_gives_the_verdicts_of_1khz_stepping_on_the_shipped_family():
+    """The default closing (hold steps up to 20 ms) against hand_sim's fixed 1 kHz stepping, the Table's
+    finger on every part of config/parts/machined.yaml: the same verdict and mode on every part; the
+    same contacts, joints within 1 mrad and margins within 1 mN where no finger sits on a tie between two
+    rest states (at most one part: a finger on a centred ball resting on S1 alone or on S1 and S2)."""
+    fam = load_parts(ROOT / 'config' / 'parts' / 'machined.yaml')
+    fast, ref = Closing(), Closing(dt=1e-3, hold_dt_max=1e-3)
+    ties = 0
+    for part in fam.parts:
+        a, b = grasp_part(P, part, f10=2.0, closing=fast), grasp_part(P, part, f10=2.0, closing=ref)
+        assert a.at_rest and b.at_rest and (a.grasped, a.mode) == (b.grasped, b.mode), part.name
+        if a.contacts != b.contacts:
+            ties += 1
+            continue
+        np.testing.assert_allclose(a.q, b.q, atol=1e-3, err_msg=part.name)
+        assert (math.isnan(a.margin) and math.isnan(b.margin)) or abs(a.margin - b.margin) < 1e-3, part.name
+    assert ties <= 1
 
 
 # -- scores --------------------------------------------------------------------------------------------

@@ -1,9 +1,12 @@
 """One design closing on one part, judged as stability_monitor judges it.
 
 :func:`grasp_part` is the only place that knows how the hand reaches rest: hand_sim's core stepped in
-one compiled call (``hand_grasp.sim.grasp.grasp_to_rest``, the same steps as ``HandSim.step``): f10
-ramps from 0 to the holding force over ``Closing.ramp_time``, is then held until every joint speed is
-below ``Closing.rest_speed`` (or ``Closing.max_time`` passes). The rest state is then judged by the
+one compiled call (``hand_grasp.sim.grasp.grasp_to_rest``, the steps of ``HandSim.step``): f10
+ramps from 0 to the holding force over ``Closing.ramp_time`` in steps of ``Closing.dt``, is then held
+until every joint speed is below ``Closing.rest_speed`` (or ``Closing.max_time`` passes), in steps that
+grow up to ``Closing.hold_dt_max`` while no joint moves more than ``Closing.step_motion`` in one: the
+springs relax over 0.2 s or more, so most of the hold is a slow approach that short steps only
+repeat (test_design_core: the verdicts of 1 kHz stepping on the shipped family, 2.5x fewer steps). The rest state is then judged by the
 monitor's core (``hand_grasp.monitor.core.Monitor``, default MonitorConfig) given the closed contacts
 and their points, as hand_sim's contact_forces give them to stability_monitor: each finger's closed
 contacts balance the joints they hold (model.evaluate_closed, the paper's f = J^-T T^T t when all four
@@ -28,7 +31,7 @@ from hand_grasp.sim.quasistatic import HandSim, SimConfig
 from .parts import Part
 
 #: bumped whenever grasp_part's numbers change (a results file of an older evaluator is not resumed)
-GRASP_METHOD = 'rest-monitor-2'
+GRASP_METHOD = 'rest-monitor-3'
 #: the monitor's statuses of a finger whose criterion was evaluated (others: undefined, singular, ...)
 _JUDGED = (S_OK, S_EJECTION_RISK)
 
@@ -37,20 +40,24 @@ _JUDGED = (S_OK, S_EJECTION_RISK)
 class Closing:
     """How the stepping path reaches rest (s, rad/s). Only :func:`grasp_part` reads it."""
 
-    dt: float = 5e-3            # s, time step: the rest state equals 1 kHz stepping's (hand_sim) on the
-                                #    shipped family to 1e-4 N, penetration < 0.1 mm, at a fifth of the cost
+    dt: float = 5e-3            # s, time step of the ramp (and the shortest of the hold): fixed 5 ms steps
+                                #    reach the rest state of 1 kHz stepping (hand_sim) at a fifth of the cost
     ramp_time: float = 0.2      # s, f10 rises linearly from 0 to the holding force
     max_time: float = 4.0       # s, bound of the closing (ramp included) when rest is not reached
     rest_speed: float = 1e-3    # rad/s: at rest when every |qdot| is below it (after the ramp)
+    hold_dt_max: float = 0.02   # s, the longest step of the hold (dt: fixed steps, hand_sim's stepping)
+    step_motion: float = 0.005  # rad, a hold step is as long as no joint moves by more than this in it
 
     def problem(self) -> str:
         """Why the settings are unusable ('' when they are fine); the message names the field."""
-        for name in ('dt', 'ramp_time', 'max_time', 'rest_speed'):
+        for name in ('dt', 'ramp_time', 'max_time', 'rest_speed', 'hold_dt_max', 'step_motion'):
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not (math.isfinite(v) and v > 0):
                 return f'{name}: must be a finite number > 0 (got {v!r})'
         if self.dt > 0.01:
             return f'dt: at most 0.01 s for the stepping to resolve the contacts (got {self.dt!r})'
+        if self.hold_dt_max < self.dt:
+            return f'hold_dt_max: at least dt = {self.dt!r} s (got {self.hold_dt_max!r})'
         if self.ramp_time >= self.max_time:
             return f'ramp_time: must be less than max_time ({self.ramp_time!r} >= {self.max_time!r})'
         return ''
@@ -112,7 +119,7 @@ def grasp_part(params: FingerParams, part: Part, *, f10: float, sim_config: SimC
     hand = hand or HandLayout()
     sim = HandSim(params, sim_config or SimConfig(), hand, part.workpiece)
     rs = grasp_to_rest(sim, float(f10), closing.ramp_time, closing.max_time - closing.ramp_time, closing.dt,
-                       closing.rest_speed)
+                       closing.rest_speed, closing.hold_dt_max, closing.step_motion)
     in_contact = rs.in_contact
     grasped, margin, f, error, res = judge(params, rs.q, rs.position, in_contact, f10, hand)
     return PartResult(part=part.name, grasped=grasped, margin=margin,

@@ -61,9 +61,14 @@ class DaskEvaluator:
         self.fingerprint = ctx.fingerprint()
         self.cluster = None
         if scheduler == 'local':
+            import dask
             n = workers or os.cpu_count() or 1
-            self.cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
-                                        silence_logs=logging.ERROR)
+            # the workers' statistical profiler samples every thread's stack each 10 ms, in Python: with
+            # tasks of 0.1 s it took a fifth of each worker's CPU (bench_study). Without a dashboard
+            # nobody reads it. The nannies pass this configuration on to the worker processes
+            with dask.config.set({'distributed.worker.profile.enabled': False}):
+                self.cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                                            dashboard_address=None, silence_logs=logging.ERROR)
             self.client = Client(self.cluster, timeout=timeout)
             self.name = f'local cluster, {n} worker processes'
         else:

@@ -9,7 +9,7 @@ Format (SI units; only ``parameters`` is required)::
     base: hand.yaml             # finger parameter file the designs start from, relative to this file
                                 # (default: the package's config/hand.yaml, the paper's Table)
     f10: 2.0                    # N, holding force of the actuators (0 < f10 <= 20, hand_sim's limit)
-    closing: {dt: 0.005, ramp_time: 0.2, max_time: 4.0, rest_speed: 0.001}   # the stepping path to rest
+    closing: {dt: 0.005, ramp_time: 0.2, max_time: 4.0, rest_speed: 0.001, hold_dt_max: 0.02, step_motion: 0.005}   # the stepping path to rest
     sim: {stiffness: [...], damping: [...], rest_offset: [...], link_thickness: 0.008}  # hand_sim's sim.*
     hand: {palm_radius: 0.025, finger_spacing: 0.05}                               # hand_sim's hand.*
 

@@ -253,11 +253,18 @@ def hand_step(q, f10, K, q_free, Cinv, lim, dt, g, J, gap, q_new, qdot, force):
 
 @njit(cache=CACHE)
 def grasp_to_rest(b, q0, G, R, L, half, k_nominal, actuator_sign, wk, wc, wr, ws, wpts, K, q_free, Cinv, lim,
-                  dt, hold, ramp, max_hold, rest_speed, buf, first, q_out, force_out, k_out, gap_out, position_out):
+                  dt, hold, ramp, max_hold, rest_speed, buf, first, q_out, force_out, k_out, gap_out, position_out,
+                  dt_max, step_motion):
     """f10 ramped from 0 to ``hold`` N in ``ramp`` s, then held until every finger is at rest (all joint
     rates below rest_speed) or for ``max_hold`` s, from q0 (3, 4) at rest. Returns the time (s);
     writes first (3, 4): each contact's first closing (s, nan: never), and the final q, force, k, gap and
-    position (3, 4, 3) m, hand frame: the contact point where closed, the link's nominal point where open."""
+    position (3, 4, 3) m, hand frame: the contact point where closed, the link's nominal point where open.
+
+    Steps of dt s during the ramp; during the hold each step is as long as a joint may move by
+    ``step_motion`` rad at the last step's rates, between dt and ``dt_max`` s (dt_max = dt: fixed steps,
+    HandSim.step's). The springs relax with time constants C/K of 0.2 s or more, far longer than
+    dt_max, and the contacts are the complementarity problem's at every step, so the rest state is the
+    fixed step's (test_design_core); step_motion keeps a link's travel per step well below ACTIVE_GAP."""
     nf = q0.shape[0]
     q = q0.copy()
     q_new = np.empty_like(q)
@@ -280,15 +287,27 @@ def grasp_to_rest(b, q0, G, R, L, half, k_nominal, actuator_sign, wk, wc, wr, ws
     hand_links(b, q, G, R, L, half, k_nominal, actuator_sign, wk, wc, wr, ws, wpts, buf, gap, k, point, nominal,
                normal, J, g, d0, dd0, reason)
     n_ramp = int(round(ramp / dt))
-    n_max = n_ramp + int(round(max_hold / dt))
+    t_end = (n_ramp + int(round(max_hold / dt))) * dt
     t = 0.0
-    for s in range(n_max):
-        f = hold * min(1.0, (s + 0.5) * dt / ramp) if ramp > 0 else hold
+    s = 0
+    h = dt
+    while t < t_end - 0.5 * dt:
+        if s < n_ramp:
+            f = hold * min(1.0, (s + 0.5) * dt / ramp) if ramp > 0 else hold
+            h = dt
+        else:
+            f = hold
+            speed = 0.0
+            for i in range(nf):
+                for j in range(4):
+                    speed = max(speed, abs(qdot[i, j]))
+            h = dt_max if speed * dt_max <= step_motion else max(dt, step_motion / speed)
+            h = min(h, t_end - t)
         for i in range(nf):
             f10[i] = f
-        hand_step(q, f10, K, q_free, Cinv, lim, dt, g, J, gap, q_new, qdot, force)
+        hand_step(q, f10, K, q_free, Cinv, lim, h, g, J, gap, q_new, qdot, force)
         q[:] = q_new
-        t = (s + 1) * dt
+        t = (s + 1) * dt if s < n_ramp else t + h
         hand_links(b, q, G, R, L, half, k_nominal, actuator_sign, wk, wc, wr, ws, wpts, buf, gap, k, point,
                    nominal, normal, J, g, d0, dd0, reason)
         rest = True
@@ -301,6 +320,7 @@ def grasp_to_rest(b, q0, G, R, L, half, k_nominal, actuator_sign, wk, wc, wr, ws
                     rest = False
         if rest and s >= n_ramp:
             break
+        s += 1
     q_out[:] = q
     force_out[:] = force
     k_out[:] = k
