@@ -6,8 +6,8 @@ ramps from 0 to the holding force over ``Closing.ramp_time`` in steps of ``Closi
 until every joint speed is below ``Closing.rest_speed`` (or ``Closing.max_time`` passes), in steps that
 grow up to ``Closing.hold_dt_max`` while no joint moves more than ``Closing.step_motion`` in one: the
 springs relax over 0.2 s or more, so most of the hold is a slow approach that short steps only
-repeat (test_design_core: the verdicts of 1 kHz stepping on the shipped family, 2.5x fewer steps). The rest state is then judged by the
-monitor's core (``hand_grasp.monitor.core.Monitor``, default MonitorConfig) given the closed contacts
+repeat (test_design_core: the verdicts of 1 kHz stepping on the shipped family; the closing in 1.7x
+less time). The rest state is then judged by the monitor's core (``hand_grasp.monitor.core.Monitor``, default MonitorConfig) given the closed contacts
 and their points, as hand_sim's contact_forces give them to stability_monitor: each finger's closed
 contacts balance the joints they hold (model.evaluate_closed, the paper's f = J^-T T^T t when all four
 are closed). Everything downstream (scores, studies, files) takes only the :class:`PartResult`.
