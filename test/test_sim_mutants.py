@@ -65,6 +65,23 @@ def test_grasp_to_rest_is_sim_step_in_a_python_loop():
     assert np.isfinite(first).any() and np.isnan(first).any()
 
 
+@pytest.mark.parametrize('shape, size', [('cylinder', [0.03, 0.1]), ('sphere', [0.035]), ('box', [0.05, 0.05, 0.05]),
+                                         ('none', [])])
+def test_screening_far_faces_changes_no_state_of_a_grasp(shape, size):
+    """grasp_to_rest with the far faces sampled coarsely (screen, the default) and with every face sampled:
+    bitwise the same rest time, joints, forces, first closings, and (the last state being exact) contact
+    locations, points and gaps; fixed and growing hold steps alike."""
+    from hand_grasp.sim.grasp import grasp_to_rest
+    for dt_max in (None, 0.02):
+        runs = [grasp_to_rest(HandSim(P, workpiece=Workpiece.make(shape, size)), 2.0, 0.2, 2.0, 5e-3, None, dt_max,
+                              0.005, screen) for screen in (True, False)]
+        a, b = runs
+        assert a.t == b.t and a.at_rest == b.at_rest
+        for name in ('q', 'force', 'k', 'gap', 'first_contact', 'position'):
+            np.testing.assert_array_equal(getattr(a, name), getattr(b, name), err_msg=f'{name}, dt_max {dt_max}')
+    assert shape == 'none' or a.in_contact.any()
+
+
 def test_close_on_records_the_order_of_first_closings_as_its_events_say():
     """GraspRecord.order(finger): contacts 1..4 in the order of their first closing events; the
     events' times are the record's first_contact."""

@@ -18,6 +18,7 @@ from .workpiece import sdf_points
 
 N_FINGERS = 3
 N_SAMPLES = 33                # points per link face where the gap is sampled (refined by a parabola)
+SCREEN_STRIDE = 8             # a grasp's steps first sample every 8th point of a face (_screened_gaps)
 ACTIVE_GAP = 0.004            # m: contacts closer than this enter the complementarity problem
 
 
@@ -111,6 +112,47 @@ def _face_samples(base, d, n, L, half, G, R, out):
 
 
 @njit(cache=CACHE)
+def _screened_gaps(base, d, n, L, half, G, R, wk, wc, wr, ws, wpts, samples, sdf):
+    """The gaps of :func:`_face_samples` + sdf_points, a link far from the workpiece sampled coarsely.
+
+    Every SCREEN_STRIDE-th sample first; the signed distance is 1-Lipschitz and every point of the face
+    is within SCREEN_STRIDE / 2 sample spacings of one of them, so when their minimum less that bound
+    is at least ACTIVE_GAP the link is out of the complementarity problem whatever its exact gap, and
+    its other samples are left at +inf. The others get every sample, the same numbers as
+    :func:`_face_samples` and sdf_points. Only the steps of a grasp use it; their last state is exact.
+    """
+    S = samples.shape[2]
+    for f in range(samples.shape[0]):
+        for k in range(4):
+            lo = math.inf
+            for s in range(0, S, SCREEN_STRIDE):
+                t = L[k] * s / (S - 1)
+                for a in range(3):
+                    acc = G[f, a]
+                    for b in range(3):
+                        pb = base[f, k, b, 0] + t * d[f, k, b, 0] + half * n[f, k, b]
+                        acc += R[f, a, b] * pb
+                    samples[f, k, s, a] = acc
+            sdf_points(wk, wc, wr, ws, wpts, samples[f, k, ::SCREEN_STRIDE], sdf[f, k, ::SCREEN_STRIDE])
+            for s in range(0, S, SCREEN_STRIDE):
+                lo = min(lo, sdf[f, k, s])
+            if lo - 0.5 * SCREEN_STRIDE * L[k] / (S - 1) >= ACTIVE_GAP:
+                for s in range(S):
+                    if s % SCREEN_STRIDE:
+                        sdf[f, k, s] = math.inf
+                continue
+            for s in range(S):
+                t = L[k] * s / (S - 1)
+                for a in range(3):
+                    acc = G[f, a]
+                    for b in range(3):
+                        pb = base[f, k, b, 0] + t * d[f, k, b, 0] + half * n[f, k, b]
+                        acc += R[f, a, b] * pb
+                    samples[f, k, s, a] = acc
+            sdf_points(wk, wc, wr, ws, wpts, samples[f, k], sdf[f, k])
+
+
+@njit(cache=CACHE)
 def _closest(base, d, n, L, half, G, R, sdf, k_nominal, k_out, point, nominal, normal, J):
     """Contact location k (parabola through the sampled minimum), points, normals and J rows there."""
     S = sdf.shape[2]
@@ -172,16 +214,21 @@ def _link_lines(pts, L, base, d, n):
 
 @njit(cache=CACHE)
 def hand_links(b, q, G, R, L, half, k_nominal, actuator_sign, wk, wc, wr, ws, wpts, buf, gap, k, point, nominal,
-               normal, J, g, d0, dd0, reason):
+               normal, J, g, d0, dd0, reason, screen=False):
     """The links of the three fingers at q (3, 4): their gaps to the workpiece, the contact locations k,
     points, nominal points and normals (hand frame), J (3, 4, 4) there, the actuator row g (3, 4), d0 (3,),
     dd0 (3, 4) and the model's reason (3,). b: the model's Block; G (3, 3), R (3, 3, 3) the finger bases;
-    wk, wc, wr, ws, wpts: the workpiece (workpiece.Workpiece.arrays); buf: scratch (:func:`buffers`)."""
+    wk, wc, wr, ws, wpts: the workpiece (workpiece.Workpiece.arrays); buf: scratch (:func:`buffers`).
+    screen: the links far from the workpiece sampled coarsely (:func:`_screened_gaps`): their gap, k,
+    point and J rows are then approximate, but they are out of the next step's contact problem."""
     pts, ang, jt, base, d, n, samples, sdf = buf
     finger(b, q, OUT_LINKS, pts, ang, jt, reason)
     _link_lines(pts, L, base, d, n)
-    _face_samples(base, d, n, L, half, G, R, samples)
-    sdf_points(wk, wc, wr, ws, wpts, samples.reshape(-1, 3), sdf.reshape(-1))
+    if screen:
+        _screened_gaps(base, d, n, L, half, G, R, wk, wc, wr, ws, wpts, samples, sdf)
+    else:
+        _face_samples(base, d, n, L, half, G, R, samples)
+        sdf_points(wk, wc, wr, ws, wpts, samples.reshape(-1, 3), sdf.reshape(-1))
     _closest(base, d, n, L, half, G, R, sdf, k_nominal, k, point, nominal, normal, J)
     at = np.empty(1)
     for f in range(q.shape[0]):
@@ -254,7 +301,7 @@ def hand_step(q, f10, K, q_free, Cinv, lim, dt, g, J, gap, q_new, qdot, force):
 @njit(cache=CACHE)
 def grasp_to_rest(b, q0, G, R, L, half, k_nominal, actuator_sign, wk, wc, wr, ws, wpts, K, q_free, Cinv, lim,
                   dt, hold, ramp, max_hold, rest_speed, buf, first, q_out, force_out, k_out, gap_out, position_out,
-                  dt_max, step_motion):
+                  dt_max, step_motion, screen):
     """f10 ramped from 0 to ``hold`` N in ``ramp`` s, then held until every finger is at rest (all joint
     rates below rest_speed) or for ``max_hold`` s, from q0 (3, 4) at rest. Returns the time (s);
     writes first (3, 4): each contact's first closing (s, nan: never), and the final q, force, k, gap and
@@ -264,7 +311,8 @@ def grasp_to_rest(b, q0, G, R, L, half, k_nominal, actuator_sign, wk, wc, wr, ws
     ``step_motion`` rad at the last step's rates, between dt and ``dt_max`` s (dt_max = dt: fixed steps,
     HandSim.step's). The springs relax with time constants C/K of 0.2 s or more, far longer than
     dt_max, and the contacts are the complementarity problem's at every step, so the rest state is the
-    fixed step's (test_design_core); step_motion keeps a link's travel per step well below ACTIVE_GAP."""
+    fixed step's (test_design_core); step_motion keeps a link's travel per step well below ACTIVE_GAP.
+    screen: the steps sample the faces far from the workpiece coarsely (hand_links), the same numbers."""
     nf = q0.shape[0]
     q = q0.copy()
     q_new = np.empty_like(q)
@@ -309,7 +357,7 @@ def grasp_to_rest(b, q0, G, R, L, half, k_nominal, actuator_sign, wk, wc, wr, ws
         q[:] = q_new
         t = (s + 1) * dt if s < n_ramp else t + h
         hand_links(b, q, G, R, L, half, k_nominal, actuator_sign, wk, wc, wr, ws, wpts, buf, gap, k, point,
-                   nominal, normal, J, g, d0, dd0, reason)
+                   nominal, normal, J, g, d0, dd0, reason, screen)
         rest = True
         for i in range(nf):
             for c in range(4):
@@ -321,6 +369,9 @@ def grasp_to_rest(b, q0, G, R, L, half, k_nominal, actuator_sign, wk, wc, wr, ws
         if rest and s >= n_ramp:
             break
         s += 1
+    if screen:      # the rest state's links exactly (the force of the last step is the same either way)
+        hand_links(b, q, G, R, L, half, k_nominal, actuator_sign, wk, wc, wr, ws, wpts, buf, gap, k, point,
+                   nominal, normal, J, g, d0, dd0, reason, False)
     q_out[:] = q
     force_out[:] = force
     k_out[:] = k

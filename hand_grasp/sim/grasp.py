@@ -144,13 +144,14 @@ class RestState:
 
 def grasp_to_rest(sim: HandSim, hold: float, ramp: float, max_hold: float = 2.0, dt: float = 1e-3,
                   rest_speed: float | None = None, dt_max: float | None = None,
-                  step_motion: float = 0.01) -> RestState:
+                  step_motion: float = 0.01, screen: bool = True) -> RestState:
     """The grasp of ``sim`` (from its current state, at rest) with f10 ramped from 0 to ``hold`` N in
     ``ramp`` s, then held until every joint moves slower than rest_speed (rad/s; default the
     simulator's) or for ``max_hold`` s: the same steps as ``sim.step``, without Python in the loop.
 
     dt_max (s, default dt: fixed steps): during the hold, steps grow up to dt_max as long as no joint
-    moves by more than ``step_motion`` rad in one (engine.grasp_to_rest)."""
+    moves by more than ``step_motion`` rad in one (engine.grasp_to_rest). screen: the faces far from the
+    workpiece sampled coarsely during the steps (engine._screened_gaps; the same states, faster)."""
     from .engine import grasp_to_rest as run
     nf = sim.q.shape[0]
     first, q, force, k, gap = (np.empty((nf, 4)) for _ in range(5))
@@ -158,6 +159,6 @@ def grasp_to_rest(sim: HandSim, hold: float, ramp: float, max_hold: float = 2.0,
     t = run(sim._block, np.ascontiguousarray(sim.q), sim.G, sim.R, sim._L, sim.config.link_thickness / 2,
             sim._k_nominal, sim._lay.actuator_sign, *sim._wp, sim.K, sim.q_free, sim.Cinv, sim.limits, dt, hold,
             ramp, max_hold, sim.config.rest_speed if rest_speed is None else rest_speed, sim._buf, first, q, force,
-            k, gap, position, dt if dt_max is None else max(dt, dt_max), step_motion)
+            k, gap, position, dt if dt_max is None else max(dt, dt_max), step_motion, bool(screen))
     n_ramp, n_hold = int(round(ramp / dt)), int(round(max_hold / dt))
     return RestState(float(t), q, force, k, gap, first, position, bool(t < (n_ramp + n_hold - 0.5) * dt))
