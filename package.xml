@@ -25,7 +25,9 @@
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <!-- design studies (design_study): Dask's distributed scheduler, scipy's samplers and optimiser,
-       tqdm's progress bar (Ubuntu noble packages python3-distributed, python3-scipy, python3-tqdm) -->
+       tqdm's progress bar (Ubuntu noble packages python3-dask, python3-distributed, python3-scipy,
+       python3-tqdm) -->
+  <exec_depend>python3-dask</exec_depend>
   <exec_depend>python3-distributed</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-tqdm</exec_depend>

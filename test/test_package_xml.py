@@ -16,7 +16,8 @@ PYTHON_KEYS = {
     'rosbags': 'python3-rosbags-pip',          # a pip rule: no apt package
     'mcap_ros2': 'mcap-ros2-support',          # a pip rule
     'mcap': 'mcap-ros2-support',               # no key of its own: mcap-ros2-support depends on it
-    'distributed': 'python3-distributed', 'scipy': 'python3-scipy', 'tqdm': 'python3-tqdm',
+    'dask': 'python3-dask', 'distributed': 'python3-distributed', 'scipy': 'python3-scipy',
+    'tqdm': 'python3-tqdm',
     'hypothesis': 'python3-hypothesis',
 }
 # declared although nothing imports them yet, and why

@@ -196,8 +196,12 @@ def evaluate_closed(p: FingerParams, q: np.ndarray, closed: np.ndarray, f10: flo
     f = np.zeros(q.shape)
     reason = c.reason & ~np.uint16(Reason.SINGULAR_J)           # J_c, not J, must be regular
     cond = np.ones(len(q))
-    for pattern in np.unique(np.where(closed, held, -2), axis=0):
-        rows = np.all(np.where(closed, held, -2) == pattern, axis=-1)
+    patterns = np.where(closed, held, -2)                        # entries -2 (open) .. 3
+    codes = (patterns + 2) @ (6 ** np.arange(4))                # one integer per pattern: a 1-D unique
+    groups, inverse = np.unique(codes, return_inverse=True)
+    for g in range(len(groups)):
+        rows = inverse.reshape(-1) == g
+        pattern = patterns[np.argmax(rows)]
         ci = np.nonzero(pattern > -2)[0]
         if not len(ci):
             continue
