@@ -151,6 +151,7 @@ def evaluate_at(p: FingerParams, q: np.ndarray, k: np.ndarray, f10: float | np.n
 #: push in the closing plane: about theta2 they have a lever arm only while the plane is turned (none
 #: at neutral), so they never hold theta2; its spring or stop does when S1, S2 are open
 _PREFERRED = ((0, 1), (0, 1), (2, 0), (3, 2, 0))
+_PREFERRED_TABLE = np.array([list(p) + [-1] * (3 - len(p)) for p in _PREFERRED], dtype=np.int64)   # kernel's
 
 
 def held_joints(closed: np.ndarray, free: np.ndarray | None = None) -> np.ndarray:
@@ -163,13 +164,9 @@ def held_joints(closed: np.ndarray, free: np.ndarray | None = None) -> np.ndarra
     """
     closed = np.asarray(closed, bool)
     free = np.ones(closed.shape, bool) if free is None else np.broadcast_to(np.asarray(free, bool), closed.shape)
-    out = np.full(closed.shape, -1, dtype=int)
-    taken = ~free.copy()
-    for c, pref in enumerate(_PREFERRED):
-        for j in pref:
-            pick = closed[..., c] & (out[..., c] < 0) & ~taken[..., j]
-            out[..., c] = np.where(pick, j, out[..., c])
-            taken[..., j] |= pick
+    out = np.empty(closed.shape, dtype=np.int64)
+    kernel.held_joints(np.ascontiguousarray(closed).reshape(-1, 4), np.ascontiguousarray(free).reshape(-1, 4),
+                       _PREFERRED_TABLE, out.reshape(-1, 4))
     return out
 
 
@@ -182,7 +179,8 @@ def evaluate_closed(p: FingerParams, q: np.ndarray, closed: np.ndarray, f10: flo
     (N, 4) N m: other joint torques to balance (the return springs, -K (q - q_free)), None for none
     (the paper neglects the springs); free (N, 4) bool: the joints not on a stop (None: all). A finger
     resting on fewer than four contacts holds its other joints by springs or stops: each closed contact
-    balances the joint :func:`held_joints` gives it. f of an open contact is 0. With all four closed,
+    balances the joint :func:`held_joints` gives it (kernel.closed_contacts, LU with partial pivoting per
+    configuration). f of an open contact is 0. With all four closed,
     every joint free and tau None this is :func:`evaluate`; with no contact closed, f = 0 (valid). A
     closed contact left without a free joint (its load taken by stops) sets STOP_LOADED.
     """
@@ -192,32 +190,14 @@ def evaluate_closed(p: FingerParams, q: np.ndarray, closed: np.ndarray, f10: flo
     kk = np.broadcast_to(np.array([p.k1, p.k2, p.k3, p.k4]) if k is None else np.asarray(k, float), q.shape)
     c = _evaluate(p, q, f10a, np.ascontiguousarray(kk))
     rhs = f10a[:, None] * c.g + (0.0 if tau is None else np.broadcast_to(np.asarray(tau, float), q.shape))
-    held = held_joints(closed, free)
+    free_a = np.ones(q.shape, bool) if free is None else np.broadcast_to(np.asarray(free, bool), q.shape)
     f = np.zeros(q.shape)
-    reason = c.reason & ~np.uint16(Reason.SINGULAR_J)           # J_c, not J, must be regular
     cond = np.ones(len(q))
-    patterns = np.where(closed, held, -2)                        # entries -2 (open) .. 3
-    codes = (patterns + 2) @ (6 ** np.arange(4))                # one integer per pattern: a 1-D unique
-    groups, inverse = np.unique(codes, return_inverse=True)
-    for g in range(len(groups)):
-        rows = inverse.reshape(-1) == g
-        pattern = patterns[np.argmax(rows)]
-        ci = np.nonzero(pattern > -2)[0]
-        if not len(ci):
-            continue
-        if np.any(pattern[ci] < 0):                              # a contact with no free joint to hold
-            reason[rows] |= np.uint16(Reason.STOP_LOADED)
-            continue
-        ji = pattern[ci]
-        A = np.swapaxes(c.J[rows][:, ci][:, :, ji], -1, -2)          # (n, joints, contacts) = J_c^T
-        with np.errstate(all='ignore'):
-            cond[rows] = np.linalg.cond(A, 1)
-            bad = ~(cond[rows] < COND_MAX)
-            sol = np.linalg.solve(np.where(bad[:, None, None], np.eye(len(ci)), A), rhs[rows][:, ji][..., None])[..., 0]
-        fr = np.zeros((rows.sum(), 4))
-        fr[:, ci] = sol
-        f[rows] = fr
-        reason[rows] |= np.where(bad, Reason.SINGULAR_J, 0).astype(np.uint16)
+    held = np.empty(q.shape, dtype=np.int64)
+    reason = c.reason & ~np.uint16(Reason.SINGULAR_J)           # J_c, not J, must be regular
+    kernel.closed_contacts(np.ascontiguousarray(c.J), np.ascontiguousarray(rhs, dtype=float),
+                           np.ascontiguousarray(closed), np.ascontiguousarray(free_a), _PREFERRED_TABLE, COND_MAX, f,
+                           cond, held, reason)
     valid = reason == 0
     f[~valid] = np.nan
     return Criterion(f=f, J=c.J, g=c.g, valid=valid, reason=reason, cond_J=cond, d0=c.d0)

@@ -460,3 +460,138 @@ def criterion(jt, ang, f10, actuator_sign, cond_max, f, cond_j, reason):
         if reason[i] != 0:
             for k in range(4):
                 f[i, k] = math.nan
+
+
+STOP_LOADED = 512      # reasons.Reason.STOP_LOADED
+
+
+@njit(cache=CACHE)
+def _lu(A, m, piv):
+    """LU factorisation with partial pivoting of A[:m, :m] in place (piv: the row swaps); False when a
+    pivot is zero (singular)."""
+    for c in range(m):
+        p = c
+        for r in range(c + 1, m):
+            if abs(A[r, c]) > abs(A[p, c]):
+                p = r
+        piv[c] = p
+        if A[p, c] == 0.0:
+            return False
+        if p != c:
+            for k in range(m):
+                A[c, k], A[p, k] = A[p, k], A[c, k]
+        for r in range(c + 1, m):
+            A[r, c] /= A[c, c]
+            for k in range(c + 1, m):
+                A[r, k] -= A[r, c] * A[c, k]
+    return True
+
+
+@njit(cache=CACHE)
+def _lu_solve(LU, m, piv, x):
+    """x[:m] := A^-1 x[:m] with the factors of :func:`_lu`."""
+    for c in range(m):
+        p = piv[c]
+        if p != c:
+            x[c], x[p] = x[p], x[c]
+    for r in range(1, m):
+        for k in range(r):
+            x[r] -= LU[r, k] * x[k]
+    for r in range(m - 1, -1, -1):
+        for k in range(r + 1, m):
+            x[r] -= LU[r, k] * x[k]
+        x[r] /= LU[r, r]
+
+
+@njit(cache=CACHE)
+def _hold(closed, free, preferred, held, taken):
+    """One configuration: held[c] = the joint closed contact c balances, the first of preferred[c] (-1
+    ends a row) that is free and not taken by an earlier contact; -1 when open or none is left."""
+    for j in range(4):
+        taken[j] = not free[j]
+    for c in range(4):
+        held[c] = -1
+        if not closed[c]:
+            continue
+        for p in range(preferred.shape[1]):
+            j = preferred[c, p]
+            if j < 0:
+                break
+            if not taken[j]:
+                held[c] = j
+                taken[j] = True
+                break
+
+
+@njit(cache=CACHE)
+def held_joints(closed, free, preferred, held):
+    """:func:`_hold` for every configuration of closed, free (N, 4) bool into held (N, 4)."""
+    taken = np.empty(4, np.bool_)
+    for i in range(closed.shape[0]):
+        _hold(closed[i], free[i], preferred, held[i], taken)
+
+
+@njit(cache=CACHE)
+def closed_contacts(J, rhs, closed, free, preferred, cond_max, f, cond, held, reason):
+    """The closed contacts' forces (criterion.evaluate_closed), per configuration i of J (N, 4, 4).
+
+    held[i] from :func:`_hold` (a closed contact with no joint left: STOP_LOADED). Then
+    J_c^T f_c = rhs[i, held] over the closed contacts, A = J_c^T (joints x contacts) solved by LU with
+    partial pivoting; cond[i] = cond_1(A) (1 with no contact closed); above cond_max (or singular)
+    SINGULAR_J. Writes f (N, 4) (0 where open), cond, held and the reason bits.
+    """
+    A = np.empty((4, 4))
+    LU = np.empty((4, 4))
+    piv = np.empty(4, np.int64)
+    x = np.empty(4)
+    ci = np.empty(4, np.int64)
+    taken = np.empty(4, np.bool_)
+    for i in range(J.shape[0]):
+        _hold(closed[i], free[i], preferred, held[i], taken)
+        m = 0
+        loaded_stop = False
+        for c in range(4):
+            f[i, c] = 0.0
+            if not closed[i, c]:
+                continue
+            if held[i, c] < 0:
+                loaded_stop = True
+            ci[m] = c
+            m += 1
+        cond[i] = 1.0
+        if m == 0:
+            continue
+        if loaded_stop:
+            reason[i] |= STOP_LOADED
+            continue
+        for a in range(m):
+            for b in range(m):
+                A[a, b] = J[i, ci[b], held[i, ci[a]]]
+                LU[a, b] = A[a, b]
+        ok = _lu(LU, m, piv)
+        c1 = math.inf
+        if ok:
+            n_a = 0.0
+            n_inv = 0.0
+            for b in range(m):
+                col = 0.0
+                for a in range(m):
+                    col += abs(A[a, b])
+                n_a = max(n_a, col)
+                for a in range(m):             # column b of A^-1
+                    x[a] = 1.0 if a == b else 0.0
+                _lu_solve(LU, m, piv, x)
+                col = 0.0
+                for a in range(m):
+                    col += abs(x[a])
+                n_inv = max(n_inv, col)
+            c1 = n_a * n_inv
+        cond[i] = c1
+        for a in range(m):
+            x[a] = rhs[i, held[i, ci[a]]]
+        if not (c1 < cond_max):
+            reason[i] |= SINGULAR_J
+        else:
+            _lu_solve(LU, m, piv, x)
+        for b in range(m):
+            f[i, ci[b]] = x[b]

@@ -114,9 +114,11 @@ class StabilityMonitorNode(Node):
         self.pub_markers = self.create_publisher(MarkerArray, 'stability_markers', QoSProfile(
             depth=10, reliability=ReliabilityPolicy.RELIABLE))
         self.pub_diag = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
-        self.create_subscription(JointState, 'joint_states', self.on_joint_state, qos)
+        # when several messages wait at once the executor takes the subscriptions in the order they were
+        # created: contacts and commands first, so a joint state is judged with what came with it
         self.create_subscription(ContactForces, 'contact_forces', self.on_contacts, qos)
         self.create_subscription(Float64MultiArray, 'actuator_force', self.on_command, 10)
+        self.create_subscription(JointState, 'joint_states', self.on_joint_state, qos)
         self.diag_timer = self.create_timer(v['diagnostics_period'], self.publish_diagnostics)
         self.stale_timer = self.create_timer(self.stale_period(v['stale_timeout']), self.check_stale)
         watch_parameters(self, SPECS, self.on_change)

@@ -46,7 +46,11 @@ def record_inputs(name: str, sc: dict, out: Path) -> None:
         with Collector({}, domain_id=domain) as c:
             pub = c.publisher(Float64MultiArray, 'actuator_force')
             c.wait_for_subscribers(pub, 2)      # hand_sim and the recorder
-            c.spin(1.5)
+            # the recorder subscribes to each topic once it sees it: wait for all three, or the bag
+            # may start after the closing
+            if not c.wait_for_node_subscriptions('bag_recorder', INPUTS, timeout=30):
+                raise RuntimeError(f'bag_recorder did not subscribe to {INPUTS}')
+            c.spin(1.0)
             end = time.monotonic() + SECONDS
             while time.monotonic() < end:
                 pub.publish(Float64MultiArray(data=[sc['f10']]))
