@@ -41,7 +41,7 @@ def warm(ctx) -> int:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument('--designs', type=int, default=6)
+    ap.add_argument('--designs', type=int, default=24)
     ap.add_argument('--parts', type=Path, default=ROOT / 'config' / 'parts' / 'machined.yaml')
     ap.add_argument('--spec', type=Path, default=ROOT / 'config' / 'study.yaml')
     a = ap.parse_args()
@@ -72,9 +72,9 @@ def main() -> None:
         try:
             pids = ev.client.run(warm, ctx)                      # every worker loaded
             c0 = ev.client.run(cpu_s)
-            t0 = time.perf_counter()
+            t0, m0 = time.perf_counter(), time.process_time()
             got = {r.design_id: r for r in ev.run(designs)}
-            wall = time.perf_counter() - t0
+            wall, main_cpu = time.perf_counter() - t0, time.process_time() - m0
             cpu = sum(v - c0[k] for k, v in ev.client.run(cpu_s).items())
             mem = ev.client.run(peak_kib)
         finally:
@@ -87,7 +87,8 @@ def main() -> None:
         print(f'LocalCluster, {workers} worker(s): {n / wall:.2f} grasp evaluations/s '
               f'({n / wall / workers:.2f} per worker, {n / cpu:.2f} per worker CPU second); peak memory per worker '
               f'{", ".join(f"{v / 1024:.0f} MiB" for v in mem.values())}; same results as serial: '
-              f'{"yes" if same else "NO"} ({len(pids)} workers)')
+              f'{"yes" if same else "NO"} ({len(pids)} workers); scheduler and client (this process) '
+              f'{100 * main_cpu / wall:.0f} % of a core')
     print(f'2 workers / 1 worker: {rates[2] / rates[1]:.2f}x (target >= 1.8x; load average now '
           f'{os.getloadavg()[0]:.1f} on {os.cpu_count()} cores)')
     print(f'per worker: {rates[1]:.2f} grasp evaluations/s (target >= 100/s)')

@@ -145,7 +145,7 @@ def test_a_worker_killed_mid_study_loses_and_duplicates_nothing(tiny, reference,
             while killed is None and time.monotonic() < deadline and proc.poll() is None:
                 processing = c.processing()                        # worker address -> keys running there
                 for w, keys in processing.items():
-                    if any(str(k).startswith('design-') for k in keys) and out.exists() and len(rows(out)) >= 2:
+                    if any(str(k).startswith('designs-') for k in keys) and out.exists() and len(rows(out)) >= 2:
                         killed = pids[w]
                         os.kill(killed, signal.SIGKILL)              # a design of this worker is in flight
                         break

@@ -48,6 +48,27 @@ class SerialEvaluator:
         pass
 
 
+#: the embedded LocalCluster's settings (DaskEvaluator): less of its own housekeeping on a small machine
+LOCAL_CLUSTER_CONFIG = {'distributed.worker.profile.enabled': False, 'distributed.admin.tick.interval': '1s',
+                        'distributed.admin.system-monitor.interval': '2s',
+                        'distributed.worker.memory.monitor-interval': '500ms'}
+
+#: designs per Dask task at most: the scheduler and client spend about 14 ms of CPU per task (bench_study),
+#: a design takes about 0.1 s; a batch of a few keeps them under a tenth of a core on two workers
+MAX_BATCH = 8
+
+
+def batch_size(n_designs: int, n_workers: int) -> int:
+    """Designs per task: at least 4 tasks per worker (balance, streaming), at most MAX_BATCH designs."""
+    return max(1, min(MAX_BATCH, n_designs // (4 * max(1, n_workers))))
+
+
+def evaluate_designs(designs: Sequence[Mapping[str, float]], ctx: StudyContext,
+                     fingerprint: str | None = None) -> list[DesignResult]:
+    """evaluate_design for each of a batch (one Dask task)."""
+    return [evaluate_design(d, ctx, fingerprint=fingerprint) for d in designs]
+
+
 class DaskEvaluator:
     """Scores designs on a Dask cluster: ``scheduler`` 'local' (an embedded LocalCluster of
     ``workers`` single-threaded processes) or the address of a running scheduler (tcp://HOST:PORT)."""
@@ -65,8 +86,10 @@ class DaskEvaluator:
             n = workers or os.cpu_count() or 1
             # the workers' statistical profiler samples every thread's stack each 10 ms, in Python: with
             # tasks of 0.1 s it took a fifth of each worker's CPU (bench_study). Without a dashboard
-            # nobody reads it. The nannies pass this configuration on to the worker processes
-            with dask.config.set({'distributed.worker.profile.enabled': False}):
+            # nobody reads it, nor the event-loop ticks (each 20 ms in every process) and system
+            # monitors; the memory monitors (a worker's limit) stay, at 0.5 s. The nannies pass this
+            # configuration on to the worker processes
+            with dask.config.set(LOCAL_CLUSTER_CONFIG):
                 self.cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
                                             dashboard_address=None, silence_logs=logging.ERROR)
             self.client = Client(self.cluster, timeout=timeout)
@@ -77,20 +100,26 @@ class DaskEvaluator:
             self.name = f'scheduler {scheduler} ({n} workers now)'
 
     def run(self, designs: Sequence[Mapping[str, float]]) -> Iterator[DesignResult]:
+        """The designs' results as they arrive, in batches of :func:`batch_size` designs per task."""
         from distributed import as_completed
         designs = [dict(d) for d in designs]
-        keys = [f'design-{design_id(d, self.ctx, self.fingerprint)}' for d in designs]
-        futures = self.client.map(evaluate_design, designs, key=keys, ctx=self.ctx, fingerprint=self.fingerprint,
+        n = batch_size(len(designs), self.n_workers())
+        batches = [designs[i:i + n] for i in range(0, len(designs), n)]
+        keys = [f'designs-{design_id(b[0], self.ctx, self.fingerprint)}-{len(b)}' for b in batches]
+        futures = self.client.map(evaluate_designs, batches, key=keys, ctx=self.ctx, fingerprint=self.fingerprint,
                                   pure=False)
         try:
             for fut in as_completed(futures):
-                r = fut.result()
+                rs = fut.result()
                 fut.release()
-                yield r
+                yield from rs
         finally:
             for fut in futures:            # an interruption: nothing is left running for this client
                 if not fut.done():
                     fut.cancel()
+
+    def n_workers(self) -> int:
+        return max(1, len(self.client.scheduler_info().get('workers', {})))
 
     def close(self) -> None:
         try:
