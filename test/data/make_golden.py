@@ -33,7 +33,7 @@ SCENARIOS = {
 }
 INPUTS = ['/actuator_force', '/contact_forces', '/joint_states']
 OUTPUTS = ['/grasp_stability', '/diagnostics']
-SECONDS = 2.5
+SECONDS = 1.5                  # s of the command: the closing is over within 0.6 s
 
 
 def record_inputs(name: str, sc: dict, out: Path) -> None:
@@ -50,7 +50,7 @@ def record_inputs(name: str, sc: dict, out: Path) -> None:
             # may start after the closing
             if not c.wait_for_node_subscriptions('bag_recorder', INPUTS, timeout=30):
                 raise RuntimeError(f'bag_recorder did not subscribe to {INPUTS}')
-            c.spin(1.0)
+            c.spin(0.3)
             end = time.monotonic() + SECONDS
             while time.monotonic() < end:
                 pub.publish(Float64MultiArray(data=[sc['f10']]))
