@@ -146,7 +146,8 @@ class HandSim:
     # -- stepping ------------------------------------------------------------------------------------
     def step(self, f10: np.ndarray, dt: float) -> HandState:
         """Advance by dt (s) with actuator forces f10 (3,) N >= 0 (engine.hand_step)."""
-        f10 = np.broadcast_to(np.asarray(f10, float), (N_FINGERS,)).copy()
+        f10 = np.asarray(f10, float)
+        f10 = np.full(N_FINGERS, float(f10)) if f10.ndim == 0 else np.broadcast_to(f10, (N_FINGERS,)).copy()
         lk = self._lk                               # links at the current q (computed by the last step)
         q_new, qdot, force = np.empty((N_FINGERS, 4)), np.empty((N_FINGERS, 4)), np.empty((N_FINGERS, 4))
         hand_step(self.q, f10, self.K, self.q_free, self.Cinv, self.limits, dt, lk['g'], lk['J'], lk['gap'],
@@ -171,9 +172,11 @@ class HandSim:
 
     def _observe(self, lk: dict) -> HandState:
         in_contact = self.force > 0.0
-        speed = np.max(np.abs(self.qdot), axis=-1)
-        status = np.where(in_contact.any(-1), np.where(speed < self.config.rest_speed, STALLED, CONTACT),
-                          np.where((self.f10 > 0) | (speed >= self.config.rest_speed), MOVING, OPEN))
+        rest = self.config.rest_speed
+        # three fingers: plain Python is several times cheaper than nested np.where here (every step)
+        status = np.array([(STALLED if s < rest else CONTACT) if c else (MOVING if f > 0 or s >= rest else OPEN)
+                           for c, s, f in zip(in_contact.any(-1).tolist(), np.abs(self.qdot).max(-1).tolist(),
+                                              self.f10.tolist())])
         position = np.where(in_contact[..., None], lk['point'], lk['nominal'])
         return HandState(t=self.t, q=self.q.copy(), qdot=self.qdot.copy(), d0=lk['d0'].copy(), f10=self.f10.copy(),
                          force=self.force.copy(), in_contact=in_contact, position=position, normal=lk['normal'],
