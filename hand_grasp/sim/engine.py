@@ -96,19 +96,25 @@ def solve_lcp(A, b, active, f):
 
 
 @njit(cache=CACHE)
+def _face_point(base, d, n, L, half, G, R, f, k, s, out):
+    """Sample s of finger f's link k face centre line in the hand frame into out[f, k, s] (3,)."""
+    S = out.shape[2]
+    t = L[k] * s / (S - 1)
+    for a in range(3):
+        acc = G[f, a]
+        for b in range(3):
+            pb = base[f, k, b, 0] + t * d[f, k, b, 0] + half * n[f, k, b]
+            acc += R[f, a, b] * pb
+        out[f, k, s, a] = acc
+
+
+@njit(cache=CACHE)
 def _face_samples(base, d, n, L, half, G, R, out):
     """Points of each link face's centre line in the hand frame: out (3, 4, S, 3)."""
-    S = out.shape[2]
     for f in range(out.shape[0]):
         for k in range(4):
-            for s in range(S):
-                t = L[k] * s / (S - 1)
-                for a in range(3):
-                    acc = G[f, a]
-                    for b in range(3):
-                        pb = base[f, k, b, 0] + t * d[f, k, b, 0] + half * n[f, k, b]
-                        acc += R[f, a, b] * pb
-                    out[f, k, s, a] = acc
+            for s in range(out.shape[2]):
+                _face_point(base, d, n, L, half, G, R, f, k, s, out)
 
 
 @njit(cache=CACHE)
@@ -126,13 +132,7 @@ def _screened_gaps(base, d, n, L, half, G, R, wk, wc, wr, ws, wpts, samples, sdf
         for k in range(4):
             lo = math.inf
             for s in range(0, S, SCREEN_STRIDE):
-                t = L[k] * s / (S - 1)
-                for a in range(3):
-                    acc = G[f, a]
-                    for b in range(3):
-                        pb = base[f, k, b, 0] + t * d[f, k, b, 0] + half * n[f, k, b]
-                        acc += R[f, a, b] * pb
-                    samples[f, k, s, a] = acc
+                _face_point(base, d, n, L, half, G, R, f, k, s, samples)
             sdf_points(wk, wc, wr, ws, wpts, samples[f, k, ::SCREEN_STRIDE], sdf[f, k, ::SCREEN_STRIDE])
             for s in range(0, S, SCREEN_STRIDE):
                 lo = min(lo, sdf[f, k, s])
@@ -142,13 +142,7 @@ def _screened_gaps(base, d, n, L, half, G, R, wk, wc, wr, ws, wpts, samples, sdf
                         sdf[f, k, s] = math.inf
                 continue
             for s in range(S):
-                t = L[k] * s / (S - 1)
-                for a in range(3):
-                    acc = G[f, a]
-                    for b in range(3):
-                        pb = base[f, k, b, 0] + t * d[f, k, b, 0] + half * n[f, k, b]
-                        acc += R[f, a, b] * pb
-                    samples[f, k, s, a] = acc
+                _face_point(base, d, n, L, half, G, R, f, k, s, samples)
             sdf_points(wk, wc, wr, ws, wpts, samples[f, k], sdf[f, k])
 
 
