@@ -27,7 +27,6 @@ from .params import FingerParams
 from .reasons import Reason
 
 COND_MAX = 1e6       # cond_1(J) or cond_1(T) above this: reported SINGULAR_J / SINGULAR_T
-CHUNK = 1 << 16      # configurations per block: bounds the peak memory of the vectorized post-processing
 
 
 @dataclass
@@ -111,8 +110,9 @@ def _evaluate(p: FingerParams, q: np.ndarray, f10: np.ndarray, k: np.ndarray | N
 def evaluate(p: FingerParams, q: np.ndarray, f10: float | np.ndarray | None = None) -> Criterion:
     """The criterion at configurations ``q`` (..., 4) rad for actuator force ``f10`` (N, broadcastable).
 
-    ``f10`` defaults to the parameters' nominal force. Large inputs are evaluated in blocks of
-    :data:`CHUNK` configurations so that peak memory stays bounded.
+    ``f10`` defaults to the parameters' nominal force. One compiled pass (kernel.forces) computes
+    each configuration's J, T and f with nothing stored between, so the memory is that of the
+    results (about 210 bytes per configuration).
     """
     q = np.asarray(q, dtype=float)
     if q.shape[-1:] != (4,):
@@ -121,19 +121,10 @@ def evaluate(p: FingerParams, q: np.ndarray, f10: float | np.ndarray | None = No
     shape = np.broadcast_shapes(q.shape[:-1], f10a.shape)
     qf = np.broadcast_to(q, shape + (4,)).reshape(-1, 4)
     ff = np.broadcast_to(f10a, shape).reshape(-1)
-    # range(0, max(n, 1)) gives one (empty) block for n == 0, so the shapes below stay defined
-    parts = [_evaluate(p, qf[i:i + CHUNK], ff[i:i + CHUNK]) for i in range(0, max(len(qf), 1), CHUNK)]
-
-    def cat(name: str, tail: tuple[int, ...]) -> np.ndarray:
-        return np.concatenate([getattr(c, name) for c in parts]).reshape(shape + tail)
-
-    if len(parts) == 1:          # one block: no copy
-        c = parts[0]
-        return Criterion(f=c.f.reshape(shape + (4,)), J=c.J.reshape(shape + (4, 4)), g=c.g.reshape(shape + (4,)),
-                         valid=c.valid.reshape(shape), reason=c.reason.reshape(shape), cond_J=c.cond_J.reshape(shape),
-                         d0=c.d0.reshape(shape))
-    return Criterion(f=cat('f', (4,)), J=cat('J', (4, 4)), g=cat('g', (4,)), valid=cat('valid', ()),
-                     reason=cat('reason', ()), cond_J=cat('cond_J', ()), d0=cat('d0', ()))
+    f, J, g, d0, cond_J, reason = kernel.run_forces(block(p), qf, ff, layout(p).actuator_sign, COND_MAX)
+    return Criterion(f=f.reshape(shape + (4,)), J=J.reshape(shape + (4, 4)), g=g.reshape(shape + (4,)),
+                     valid=(reason == 0).reshape(shape), reason=reason.reshape(shape), cond_J=cond_J.reshape(shape),
+                     d0=d0.reshape(shape))
 
 
 def evaluate_at(p: FingerParams, q: np.ndarray, k: np.ndarray, f10: float | np.ndarray | None = None) -> Criterion:

@@ -32,84 +32,87 @@ except ImportError:  # pragma: no cover - exercised only where numba is missing
 #: cache compiled code on disk (HAND_GRASP_NUMBA_CACHE=0 turns it off)
 CACHE = os.environ.get('HAND_GRASP_NUMBA_CACHE', '1') != '0'
 
+DUAL_FLAGS = {'nnan', 'ninf', 'nsz'}
+dual_op = njit(cache=CACHE, fastmath=DUAL_FLAGS)
+
 
 # --- scalars ------------------------------------------------------------------------------------
-@njit(cache=CACHE)
+@dual_op
 def const(x):
     """A constant (zero derivatives)."""
     return (x, 0.0, 0.0, 0.0, 0.0)
 
 
-@njit(cache=CACHE)
+@dual_op
 def add(a, b):
     return (a[0] + b[0], a[1] + b[1], a[2] + b[2], a[3] + b[3], a[4] + b[4])
 
 
-@njit(cache=CACHE)
+@dual_op
 def sub(a, b):
     return (a[0] - b[0], a[1] - b[1], a[2] - b[2], a[3] - b[3], a[4] - b[4])
 
 
-@njit(cache=CACHE)
+@dual_op
 def neg(a):
     return (-a[0], -a[1], -a[2], -a[3], -a[4])
 
 
-@njit(cache=CACHE)
+@dual_op
 def addf(a, s):
     """a + s, s a float."""
     return (a[0] + s, a[1], a[2], a[3], a[4])
 
 
-@njit(cache=CACHE)
+@dual_op
 def mul(a, b):
     return (a[0] * b[0], a[1] * b[0] + a[0] * b[1], a[2] * b[0] + a[0] * b[2], a[3] * b[0] + a[0] * b[3],
             a[4] * b[0] + a[0] * b[4])
 
 
-@njit(cache=CACHE)
+@dual_op
 def mulf(a, s):
     """a * s, s a float."""
     return (a[0] * s, a[1] * s, a[2] * s, a[3] * s, a[4] * s)
 
 
-@njit(cache=CACHE)
+@dual_op
 def div(a, b):
     q = a[0] / b[0]
     inv = 1.0 / b[0]
     return (q, (a[1] - q * b[1]) * inv, (a[2] - q * b[2]) * inv, (a[3] - q * b[3]) * inv, (a[4] - q * b[4]) * inv)
 
 
-@njit(cache=CACHE)
+@dual_op
 def chain(a, v, g):
     """f(a) given f(a0) = v and f'(a0) = g."""
     return (v, a[1] * g, a[2] * g, a[3] * g, a[4] * g)
 
 
-@njit(cache=CACHE)
+@dual_op
 def sqrt_(a):
     s = math.sqrt(max(a[0], 0.0))
     return chain(a, s, 0.5 / s if s > 0.0 else 0.0)
 
 
-@njit(cache=CACHE)
+@dual_op
 def sin_(a):
     return chain(a, math.sin(a[0]), math.cos(a[0]))
 
 
-@njit(cache=CACHE)
+@dual_op
 def cos_(a):
     return chain(a, math.cos(a[0]), -math.sin(a[0]))
 
 
-@njit(cache=CACHE)
+@dual_op
 def acos_(a):
     """acos; the caller records a reason when |a| > 1 (the value is taken at the clip)."""
     c = min(1.0, max(-1.0, a[0]))
     return chain(a, math.acos(c), -1.0 / math.sqrt(max(1.0 - c * c, 1e-300)))
 
 
-@njit(cache=CACHE)
+@dual_op
 def atan2_(y, x):
     r2 = x[0] * x[0] + y[0] * y[0]
     if r2 == 0.0:
@@ -120,79 +123,79 @@ def atan2_(y, x):
 
 
 # --- vectors --------------------------------------------------------------------------------------
-@njit(cache=CACHE)
+@dual_op
 def vconst(x, y, z):
     return (const(x), const(y), const(z))
 
 
-@njit(cache=CACHE)
+@dual_op
 def vadd(a, b):
     return (add(a[0], b[0]), add(a[1], b[1]), add(a[2], b[2]))
 
 
-@njit(cache=CACHE)
+@dual_op
 def vsub(a, b):
     return (sub(a[0], b[0]), sub(a[1], b[1]), sub(a[2], b[2]))
 
 
-@njit(cache=CACHE)
+@dual_op
 def vneg(a):
     return (neg(a[0]), neg(a[1]), neg(a[2]))
 
 
-@njit(cache=CACHE)
+@dual_op
 def vscale(a, s):
     """a * s, s a dual scalar."""
     return (mul(a[0], s), mul(a[1], s), mul(a[2], s))
 
 
-@njit(cache=CACHE)
+@dual_op
 def vscalef(a, s):
     """a * s, s a float."""
     return (mulf(a[0], s), mulf(a[1], s), mulf(a[2], s))
 
 
-@njit(cache=CACHE)
+@dual_op
 def vdot(a, b):
     return add(add(mul(a[0], b[0]), mul(a[1], b[1])), mul(a[2], b[2]))
 
 
-@njit(cache=CACHE)
+@dual_op
 def vcross(a, b):
     return (sub(mul(a[1], b[2]), mul(a[2], b[1])), sub(mul(a[2], b[0]), mul(a[0], b[2])),
             sub(mul(a[0], b[1]), mul(a[1], b[0])))
 
 
-@njit(cache=CACHE)
+@dual_op
 def vnorm(a):
     return sqrt_(vdot(a, a))
 
 
-@njit(cache=CACHE)
+@dual_op
 def vunit(a):
     n = vnorm(a)
     return (div(a[0], n), div(a[1], n), div(a[2], n))
 
 
-@njit(cache=CACHE)
+@dual_op
 def vcomb(a, ca, b, cb):
     """a * ca + b * cb (ca, cb dual scalars)."""
     return vadd(vscale(a, ca), vscale(b, cb))
 
 
-@njit(cache=CACHE)
+@dual_op
 def signed_angle(a, b, axis):
     """rad, the angle that turns direction a to direction b about the unit axis (both normal to it)."""
     return atan2_(vdot(vcross(a, b), axis), vdot(a, b))
 
 
-@njit(cache=CACHE)
+@dual_op
 def turn(v, axis, angle):
     """v (normal to the unit axis) turned by the dual angle about it: v cos + (axis x v) sin."""
     return vcomb(v, cos_(angle), vcross(axis, v), sin_(angle))
 
 
-@njit(cache=CACHE)
+@dual_op
 def turn_y(v, c, s):
     """v turned about y by the angle of cosine c and sine s (dual scalars): z towards x."""
     return (add(mul(c, v[0]), mul(s, v[2])), v[1], sub(mul(c, v[2]), mul(s, v[0])))

@@ -127,7 +127,7 @@ TWO_PI = 2.0 * math.pi
 
 
 # --- the spherical parallelogram ------------------------------------------------------------------
-@njit(cache=CACHE)
+@njit(cache=CACHE, inline="always")
 def ground_link(b):
     """B1's constants of the spherical mechanism: u2, u5 (unit C -> O2, O5), and t25, w25: the unit
     tangent at O2 towards O5 and its turn by pi/2 about O2 -> C (the R2 frame's y and -x axes)."""
@@ -137,7 +137,7 @@ def ground_link(b):
     return u2, u5, t25, vcross(vneg(u2), t25)
 
 
-@njit(cache=CACHE)
+@njit(cache=CACHE, inline="always")
 def spherical(b, u2, u5, t25, w25, th2):
     """Unit directions C -> O3, O4 on B1 for theta2, and the reason bits.
 
@@ -166,7 +166,7 @@ def spherical(b, u2, u5, t25, w25, th2):
 
 
 # --- intermediate and distal phalanges ------------------------------------------------------------
-@njit(cache=CACHE)
+@njit(cache=CACHE, inline="always")
 def phalanges(b, u3, u4, th6, th7):
     """O6, its axis y6 (O4 -> O3), x6 = O6 -> C; the phalanges d6, d7 with their normals n3, n4; O7, P8.
 
@@ -191,7 +191,7 @@ def phalanges(b, u3, u4, th6, th7):
 
 
 # --- Loop 1: the virtual mechanism (P1, V1, P6) ------------------------------------------------------
-@njit(cache=CACHE)
+@njit(cache=CACHE, inline="always")
 def loop1(p1, x6):
     """n_pi and nu1 (Eq. nu1) from p1 = unit C -> P1 and x6 = unit P6 -> C.
 
@@ -203,7 +203,7 @@ def loop1(p1, x6):
     return n_pi, nu1
 
 
-@njit(cache=CACHE)
+@njit(cache=CACHE, inline="always")
 def loop1_turns(u2, u5, p1, n_pi, x6, y6):
     """psi1, psi6 (Eqs. psi1, psi6): the turns of the revolutes P1 (about R1z = P1 -> C, from R1y) and
     P6 (about O6 -> C, from y6) that bring their cross axes onto n_pi and -n_pi."""
@@ -218,7 +218,7 @@ def loop1_turns(u2, u5, p1, n_pi, x6, y6):
 
 
 # --- Loop 2: RSSR (O7, P8, P7, P5) ---------------------------------------------------------------------
-@njit(cache=CACHE)
+@njit(cache=CACHE, inline="always")
 def loop2(b, O6, x6, n_pi, P8):
     """psi5 (Eq. psi5) and the rocker direction e5 = unit P5 -> P7; the reason bits.
 
@@ -241,7 +241,7 @@ def loop2(b, O6, x6, n_pi, P8):
 
 
 # --- Loop 3: the planar five-bar (P2, P3, P4, P5, V1) ----------------------------------------------------
-@njit(cache=CACHE)
+@njit(cache=CACHE, inline="always")
 def loop3(b, p1, n_pi, nu1, psi5):
     """l'1, psi'5, psi'2, psi2 (Eqs. moneq5, moneq6, moneq9, psi2) and the lever direction; the reason.
 
@@ -265,7 +265,7 @@ def loop3(b, p1, n_pi, nu1, psi5):
 
 
 # --- contacts -------------------------------------------------------------------------------------------
-@njit(cache=CACHE)
+@njit(cache=CACHE, inline="always")
 def contact_on_arc(b, ua, ub, k, q, m):
     """Contact at k along the chord from r ua to r ub (an alpha link), force direction tilted by m
     (Eq. m) out of the plane (C, a, b) from the inward radial: cos m (-unit(ua + ub)) + sin m unit(ua x ub).
@@ -278,6 +278,78 @@ def contact_on_arc(b, ua, ub, k, q, m):
 
 
 # --- the finger -----------------------------------------------------------------------------------------
+@njit(cache=CACHE, inline="always")
+def _store_vec(out, i, k, v):
+    for a in range(3):
+        for j in range(5):
+            out[i, k, a, j] = v[a][j]
+
+
+@njit(cache=CACHE, inline="always")
+def _store(out, i, k, s):
+    for j in range(5):
+        out[i, k, j] = s[j]
+
+
+@njit(cache=CACHE, inline="always")
+def flex(v, P1, c, s):
+    """Point v of B1 in F: turned by the flexion about O1 (through P1, along y_F)."""
+    return vadd(P1, turn_y(vsub(v, P1), c, s))
+
+
+@njit(cache=CACHE, inline="always")
+def fixed_points(b):
+    """What B1 carries for every configuration: the ground link (see :func:`ground_link`), p1 = unit C -> P1
+    (the midpoint of O2O5, |u2 + u5| = 2 cos(eta/2)), P1 and the palm anchor P9."""
+    u2, u5, t25, w25 = ground_link(b)
+    p1 = vscalef(vadd(u2, u5), 0.5 / math.cos(0.5 * b.eta))
+    return u2, u5, t25, w25, p1, vscalef(p1, b.z1), vconst(b.p9x, b.p9y, b.p9z)
+
+
+@njit(cache=CACHE, inline="always")
+def pose(b, fixed, q0, q1, q2, q3):
+    """One configuration (theta1, theta2, theta6, theta7) = (q0, q1, q2, q3), every point with d/dq.
+
+    Returns (code, d0, S, n, c, s, inner): the reason bits, the actuator length d0 (Loop 4), the
+    contact points S1..S4 and force directions n1..n4 in F, the cosine and sine of the flexion, and
+    the points and angles of B1 that only the full output needs (compiled away where unused).
+    """
+    u2, u5, t25, w25, p1, P1, P9 = fixed
+    th1 = (q0, 1.0, 0.0, 0.0, 0.0)
+    th2 = (q1, 0.0, 1.0, 0.0, 0.0)
+    th6 = (q2, 0.0, 0.0, 1.0, 0.0)
+    th7 = (q3, 0.0, 0.0, 0.0, 1.0)
+    u3, u4, code = spherical(b, u2, u5, t25, w25, th2)
+    O6, y6, x6, d6, n3, O7, P8, d7, n4 = phalanges(b, u3, u4, th6, th7)
+    n_pi, nu1 = loop1(p1, x6)
+    psi5, e5, code2 = loop2(b, O6, x6, n_pi, P8)
+    l1p, psi5p, psi2p, psi2, lever, code3 = loop3(b, p1, n_pi, nu1, psi5)
+    code |= code2 | code3
+    P11 = vadd(P1, vscalef(lever, b.c0))                      # Loop 4: the lever P2P11 along P2P3
+    S1, n1 = contact_on_arc(b, u2, u3, b.k1, b.q1, b.m1)
+    S2, n2 = contact_on_arc(b, u5, u4, b.k2, b.q2, b.m2)
+    S3 = vadd(vadd(O6, vscalef(d6, b.k3)), vscalef(n3, b.q3))
+    S4 = vadd(vadd(O7, vscalef(d7, b.k4)), vscalef(n4, b.q4))
+    # flexion theta1 about O1, the line through P1 along y_F
+    phi1 = addf(th1, -b.theta1_home)
+    c, s = cos_(phi1), sin_(phi1)
+    S = (flex(S1, P1, c, s), flex(S2, P1, c, s), flex(S3, P1, c, s), flex(S4, P1, c, s))
+    n = (turn_y(n1, c, s), turn_y(n2, c, s), turn_y(n3, c, s), turn_y(n4, c, s))
+    P11f = flex(P11, P1, c, s)
+    d0 = vnorm(vsub(P11f, P9))                                # Loop 4: d0 = |P9 P11|
+    inner = (u3, u4, O6, y6, x6, d6, O7, P8, d7, n_pi, nu1, psi5, e5, l1p, psi5p, psi2p, psi2, lever, P11f)
+    return code, d0, S, n, c, s, inner
+
+
+@njit(cache=CACHE, inline="always")
+def j_row(S, n):
+    """J[k, :] = n_k . dS_k/dq (Eq. JJ), m: the four derivatives of one contact."""
+    return ((n[0][0] * S[0][1] + n[1][0] * S[1][1] + n[2][0] * S[2][1]),
+            (n[0][0] * S[0][2] + n[1][0] * S[1][2] + n[2][0] * S[2][2]),
+            (n[0][0] * S[0][3] + n[1][0] * S[1][3] + n[2][0] * S[2][3]),
+            (n[0][0] * S[0][4] + n[1][0] * S[1][4] + n[2][0] * S[2][4]))
+
+
 @njit(cache=CACHE)
 def _store_vec(out, i, k, v):
     for a in range(3):
@@ -292,12 +364,6 @@ def _store(out, i, k, s):
 
 
 @njit(cache=CACHE)
-def flex(v, P1, c, s):
-    """Point v of B1 in F: turned by the flexion about O1 (through P1, along y_F)."""
-    return vadd(P1, turn_y(vsub(v, P1), c, s))
-
-
-@njit(cache=CACHE)
 def finger(b, q, out, pts, ang, jt, reason):
     """Loop over configurations q (N, 4) = (theta1, theta2, theta6, theta7), b a :class:`Block`.
 
@@ -305,39 +371,17 @@ def finger(b, q, out, pts, ang, jt, reason):
     out >= OUT_LINKS: pts[i, Pt.X] (value, then d/dq) for the points and directions of the contact links
     (O2..O7, S1..S4, n1..n4, d6, d7); out == OUT_ALL: every point of :class:`Pt` and angle of :class:`Ang`.
     """
-    u2, u5, t25, w25 = ground_link(b)
-    # P1, midpoint of the ground link O2O5, is fixed on B1 (|u2 + u5| = 2 cos(eta/2))
-    p1 = vscalef(vadd(u2, u5), 0.5 / math.cos(0.5 * b.eta))
-    P1 = vscalef(p1, b.z1)
-    P9 = vconst(b.p9x, b.p9y, b.p9z)
+    fixed = fixed_points(b)
+    u2, u5, _, _, p1, P1, P9 = fixed
     for i in range(q.shape[0]):
-        th1 = (q[i, 0], 1.0, 0.0, 0.0, 0.0)
-        th2 = (q[i, 1], 0.0, 1.0, 0.0, 0.0)
-        th6 = (q[i, 2], 0.0, 0.0, 1.0, 0.0)
-        th7 = (q[i, 3], 0.0, 0.0, 0.0, 1.0)
-        u3, u4, code = spherical(b, u2, u5, t25, w25, th2)
-        O6, y6, x6, d6, n3, O7, P8, d7, n4 = phalanges(b, u3, u4, th6, th7)
-        n_pi, nu1 = loop1(p1, x6)
-        psi5, e5, code2 = loop2(b, O6, x6, n_pi, P8)
-        l1p, psi5p, psi2p, psi2, lever, code3 = loop3(b, p1, n_pi, nu1, psi5)
-        code |= code2 | code3
-        P11 = vadd(P1, vscalef(lever, b.c0))                  # Loop 4: the lever P2P11 along P2P3
-        S1, n1 = contact_on_arc(b, u2, u3, b.k1, b.q1, b.m1)
-        S2, n2 = contact_on_arc(b, u5, u4, b.k2, b.q2, b.m2)
-        S3 = vadd(vadd(O6, vscalef(d6, b.k3)), vscalef(n3, b.q3))
-        S4 = vadd(vadd(O7, vscalef(d7, b.k4)), vscalef(n4, b.q4))
-        # flexion theta1 about O1, the line through P1 along y_F
-        phi1 = addf(th1, -b.theta1_home)
-        c, s = cos_(phi1), sin_(phi1)
-        S = (flex(S1, P1, c, s), flex(S2, P1, c, s), flex(S3, P1, c, s), flex(S4, P1, c, s))
-        n = (turn_y(n1, c, s), turn_y(n2, c, s), turn_y(n3, c, s), turn_y(n4, c, s))
-        P11f = flex(P11, P1, c, s)
-        d0 = vnorm(vsub(P11f, P9))                            # Loop 4: d0 = |P9 P11|
+        code, d0, S, n, c, s, inner = pose(b, fixed, q[i, 0], q[i, 1], q[i, 2], q[i, 3])
+        u3, u4, O6, y6, x6, d6, O7, P8, d7, n_pi, nu1, psi5, e5, l1p, psi5p, psi2p, psi2, lever, P11f = inner
         _store(ang, i, Ang.d0, d0)
         reason[i] = code
         for k in range(4):
-            for j in range(1, 5):
-                jt[i, k, j] = n[k][0][0] * S[k][0][j] + n[k][1][0] * S[k][1][j] + n[k][2][0] * S[k][2][j]
+            row = j_row(S[k], n[k])
+            for j in range(4):
+                jt[i, k, j + 1] = row[j]
         if out >= OUT_LINKS:
             O2, O3, O4, O5 = vscalef(u2, b.r), vscalef(u3, b.r), vscalef(u4, b.r), vscalef(u5, b.r)
             O6f = flex(O6, P1, c, s)
@@ -411,55 +455,132 @@ def run(b: Block, q: np.ndarray, full: bool | int):
     return pts, ang, jt, reason
 
 
+@njit(cache=CACHE, inline="always")
+def forces_one(J, g, f10, cond_max):
+    """f = J^-T T^T t at one configuration, J = [[A, 0], [B, D]] (Eq. JJ) inverted by blocks (D lower
+    triangular); T's actuator row g = -actuator_sign dd0/dq, t = (f10, 0, 0, 0).
+
+    J: the 16 entries row by row (m); returns (f1, f2, f3, f4) (N; 0 where J is singular),
+    cond_1(J) and the SINGULAR_* bits.
+    """
+    a, b, _, _, c, d, _, _, j31, j32, j33, _, j41, j42, j43, j44 = J
+    g0, g1, g2, g3 = g
+    det_a = a * d - b * c
+    ok = det_a != 0.0 and j33 != 0.0 and j44 != 0.0
+    cj = math.inf
+    f = (0.0, 0.0, 0.0, 0.0)
+    if ok:
+        # J^-1 by blocks: [[A^-1, 0], [-D^-1 B A^-1, D^-1]]
+        ia, ib, ic, id_ = d / det_a, -b / det_a, -c / det_a, a / det_a
+        d11, d21, d22 = 1.0 / j33, -j43 / (j33 * j44), 1.0 / j44
+        m11, m12 = j31 * ia + j32 * ic, j31 * ib + j32 * id_
+        m21, m22 = j41 * ia + j42 * ic, j41 * ib + j42 * id_
+        l11, l12 = -(d11 * m11), -(d11 * m12)
+        l21, l22 = -(d21 * m11 + d22 * m21), -(d21 * m12 + d22 * m22)
+        # 1-norms (max column sums) of J and J^-1
+        nj = max(abs(a) + abs(c) + abs(j31) + abs(j41), abs(b) + abs(d) + abs(j32) + abs(j42),
+                 abs(j33) + abs(j43), abs(j44))
+        ni = max(abs(ia) + abs(ic) + abs(l11) + abs(l21), abs(ib) + abs(id_) + abs(l12) + abs(l22),
+                 abs(d11) + abs(d21), abs(d22))
+        cj = nj * ni
+        # f = J^-T tau, tau = f10 g: f_k = sum_j Jinv[j, k] tau_j
+        t0, t1, t2, t3 = f10 * g0, f10 * g1, f10 * g2, f10 * g3
+        f = (ia * t0 + ic * t1 + l11 * t2 + l21 * t3, ib * t0 + id_ * t1 + l12 * t2 + l22 * t3,
+             d11 * t2 + d21 * t3, d22 * t3)
+    bits = 0
+    if not (cj < cond_max):
+        bits |= SINGULAR_J
+    # T = [[g], e2, e3, e4]: cond_1(T) in closed form (T^-1 has entries -g_j / g_0)
+    n_t = max(abs(g0), abs(g1) + 1.0, abs(g2) + 1.0, abs(g3) + 1.0)
+    ct = math.inf if g0 == 0.0 else n_t * max(1.0, (1.0 + abs(g1) + abs(g2) + abs(g3)) / abs(g0))
+    if not (ct < cond_max):
+        bits |= SINGULAR_T
+    return f, cj, bits
+
+
 @njit(cache=CACHE)
 def criterion(jt, ang, f10, actuator_sign, cond_max, f, cond_j, reason):
-    """f = J^-T T^T t per configuration, J = [[A, 0], [B, D]] inverted by blocks (D lower triangular).
+    """:func:`forces_one` per configuration of the kernel's outputs jt (N, 4, 5), ang (N, len(Ang), 5).
 
-    T's actuator row is g = -actuator_sign dd0/dq. Writes f (N, 4) (NaN where a reason is set),
-    cond_j (N,) = cond_1(J), and the SINGULAR_* bits.
+    Writes f (N, 4) (NaN where a reason is set), cond_j (N,) = cond_1(J), and the SINGULAR_* bits.
     """
     for i in range(jt.shape[0]):
-        a, b, c, d = jt[i, 0, 1], jt[i, 0, 2], jt[i, 1, 1], jt[i, 1, 2]
-        j31, j32, j33 = jt[i, 2, 1], jt[i, 2, 2], jt[i, 2, 3]
-        j41, j42, j43, j44 = jt[i, 3, 1], jt[i, 3, 2], jt[i, 3, 3], jt[i, 3, 4]
-        g0 = -actuator_sign * ang[i, Ang.d0, 1]
-        g1 = -actuator_sign * ang[i, Ang.d0, 2]
-        g2 = -actuator_sign * ang[i, Ang.d0, 3]
-        g3 = -actuator_sign * ang[i, Ang.d0, 4]
-        det_a = a * d - b * c
-        ok = det_a != 0.0 and j33 != 0.0 and j44 != 0.0
-        cj = math.inf
-        if ok:
-            # J^-1 by blocks: [[A^-1, 0], [-D^-1 B A^-1, D^-1]]
-            ia, ib, ic, id_ = d / det_a, -b / det_a, -c / det_a, a / det_a
-            d11, d21, d22 = 1.0 / j33, -j43 / (j33 * j44), 1.0 / j44
-            m11, m12 = j31 * ia + j32 * ic, j31 * ib + j32 * id_
-            m21, m22 = j41 * ia + j42 * ic, j41 * ib + j42 * id_
-            l11, l12 = -(d11 * m11), -(d11 * m12)
-            l21, l22 = -(d21 * m11 + d22 * m21), -(d21 * m12 + d22 * m22)
-            # 1-norms (max column sums) of J and J^-1
-            nj = max(abs(a) + abs(c) + abs(j31) + abs(j41), abs(b) + abs(d) + abs(j32) + abs(j42),
-                     abs(j33) + abs(j43), abs(j44))
-            ni = max(abs(ia) + abs(ic) + abs(l11) + abs(l21), abs(ib) + abs(id_) + abs(l12) + abs(l22),
-                     abs(d11) + abs(d21), abs(d22))
-            cj = nj * ni
-            # f = J^-T tau, tau = f10 g: f_k = sum_j Jinv[j, k] tau_j
-            t0, t1, t2, t3 = f10[i] * g0, f10[i] * g1, f10[i] * g2, f10[i] * g3
-            f[i, 0] = ia * t0 + ic * t1 + l11 * t2 + l21 * t3
-            f[i, 1] = ib * t0 + id_ * t1 + l12 * t2 + l22 * t3
-            f[i, 2] = d11 * t2 + d21 * t3
-            f[i, 3] = d22 * t3
-        if not (cj < cond_max):
-            reason[i] |= SINGULAR_J
-        # T = [[g], e2, e3, e4]: cond_1(T) in closed form (T^-1 has entries -g_j / g_0)
-        n_t = max(abs(g0), abs(g1) + 1.0, abs(g2) + 1.0, abs(g3) + 1.0)
-        ct = math.inf if g0 == 0.0 else n_t * max(1.0, (1.0 + abs(g1) + abs(g2) + abs(g3)) / abs(g0))
-        if not (ct < cond_max):
-            reason[i] |= SINGULAR_T
+        J = (jt[i, 0, 1], jt[i, 0, 2], jt[i, 0, 3], jt[i, 0, 4], jt[i, 1, 1], jt[i, 1, 2], jt[i, 1, 3], jt[i, 1, 4],
+             jt[i, 2, 1], jt[i, 2, 2], jt[i, 2, 3], jt[i, 2, 4], jt[i, 3, 1], jt[i, 3, 2], jt[i, 3, 3], jt[i, 3, 4])
+        g = (-actuator_sign * ang[i, Ang.d0, 1], -actuator_sign * ang[i, Ang.d0, 2],
+             -actuator_sign * ang[i, Ang.d0, 3], -actuator_sign * ang[i, Ang.d0, 4])
+        fi, cj, bits = forces_one(J, g, f10[i], cond_max)
+        reason[i] |= bits
         cond_j[i] = cj
-        if reason[i] != 0:
-            for k in range(4):
-                f[i, k] = math.nan
+        for k in range(4):
+            f[i, k] = fi[k] if reason[i] == 0 else math.nan
+
+
+NOT_FINITE, BAD_F10 = 128, 256      # reasons.Reason
+
+
+@njit(cache=CACHE)
+def forces(b, q, f10, actuator_sign, cond_max, f, J, g, d0, cond_j, reason):
+    """evaluate()'s pass: :func:`pose` and :func:`forces_one` per configuration, nothing stored between.
+
+    q (N, 4) rad, f10 (N,) N. Writes f (N, 4) N (NaN where a reason is set), J (N, 4, 4) m, g (N, 4) =
+    -actuator_sign dd0/dq, d0 (N,) m (NaN where a reason is set), cond_j (N,) and reason (N,). A
+    configuration with a non-finite angle is NOT_FINITE (its J, g are those of q = 0); an f10 that is not
+    a finite number >= 0 is BAD_F10.
+    """
+    fixed = fixed_points(b)
+    for i in range(q.shape[0]):
+        q0, q1, q2, q3 = q[i, 0], q[i, 1], q[i, 2], q[i, 3]
+        code = 0
+        if not (math.isfinite(q0) and math.isfinite(q1) and math.isfinite(q2) and math.isfinite(q3)):
+            code = NOT_FINITE
+            q0 = q1 = q2 = q3 = 0.0
+        fa = f10[i]
+        if not (math.isfinite(fa) and fa >= 0.0):
+            code |= BAD_F10
+            fa = 0.0
+        code_p, d0i, S, n, _, _, _ = pose(b, fixed, q0, q1, q2, q3)
+        r0, r1, r2, r3 = j_row(S[0], n[0]), j_row(S[1], n[1]), j_row(S[2], n[2]), j_row(S[3], n[3])
+        Ji = (r0[0], r0[1], r0[2], r0[3], r1[0], r1[1], r1[2], r1[3],
+              r2[0], r2[1], r2[2], r2[3], r3[0], r3[1], r3[2], r3[3])
+        gi = (-actuator_sign * d0i[1], -actuator_sign * d0i[2], -actuator_sign * d0i[3], -actuator_sign * d0i[4])
+        fi, cj, bits = forces_one(Ji, gi, fa, cond_max)
+        code |= code_p | bits
+        reason[i] = code
+        cond_j[i] = cj
+        d0[i] = d0i[0] if code == 0 else math.nan
+        for k in range(4):
+            f[i, k] = fi[k] if code == 0 else math.nan
+            g[i, k] = gi[k]
+        for k in range(16):
+            J[i, k // 4, k % 4] = Ji[k]
+
+
+@njit(cache=CACHE, parallel=True)
+def forces_blocks(b, q, f10, actuator_sign, cond_max, f, J, g, d0, cond_j, reason, n_blocks):
+    """:func:`forces` on n_blocks contiguous slices in parallel (numba prange): the same numbers."""
+    n = q.shape[0]
+    for j in prange(n_blocks):
+        lo, hi = j * n // n_blocks, (j + 1) * n // n_blocks
+        forces(b, q[lo:hi], f10[lo:hi], actuator_sign, cond_max, f[lo:hi], J[lo:hi], g[lo:hi], d0[lo:hi],
+               cond_j[lo:hi], reason[lo:hi])
+
+
+def run_forces(b: Block, q: np.ndarray, f10: np.ndarray, actuator_sign: float, cond_max: float):
+    """(f, J, g, d0, cond_j, reason) of :func:`forces` for q (N, 4), f10 (N,); N >= PARALLEL_MIN runs on all
+    of numba's threads."""
+    n = q.shape[0]
+    f, J, g = np.empty((n, 4)), np.empty((n, 4, 4)), np.empty((n, 4))
+    d0, cond_j, reason = np.empty(n), np.empty(n), np.empty(n, dtype=np.uint16)
+    args = (b, np.ascontiguousarray(q, dtype=float), np.ascontiguousarray(f10, dtype=float), float(actuator_sign),
+            float(cond_max), f, J, g, d0, cond_j, reason)
+    threads = _threads() if n >= PARALLEL_MIN else 1
+    if threads > 1:
+        with _PARALLEL_LOCK:
+            forces_blocks(*args, 4 * threads)
+    else:
+        forces(*args)
+    return f, J, g, d0, cond_j, reason
 
 
 STOP_LOADED = 512      # reasons.Reason.STOP_LOADED
