@@ -3,7 +3,8 @@
 Prints: configurations/s of evaluate() on 10^6 configurations (best of three runs, and the first), of a plain Python loop over the same
 function on 10^4 single configurations, their ratio, the peak memory of the vectorized run
 (tracemalloc, numpy allocations, in an untimed second run), and the time of a 200 x 200 stability map with its PNG.
-Targets (issue 3): >= 1e6 configurations/s on one core, ratio >= 100, map + PNG < 2 s.
+Targets (issues 3, 10): >= 1e6 configurations/s (on numba's threads: all cores), ratio >= 100, map + PNG < 2 s.
+The vectorized figure is evaluate()'s whole call: the compiled pass and the allocation of its results.
 """
 from __future__ import annotations
 
@@ -31,7 +32,8 @@ def main() -> None:
     ap.add_argument('--n-loop', type=int, default=10_000)
     a = ap.parse_args()
     p = FingerParams()
-    evaluate(p, configurations(p, 10))  # warm-up (layout cache)
+    evaluate(p, configurations(p, 10))  # warm-up (layout cache, compiled code)
+    evaluate(p, configurations(p, 1)[0])  # and the single-configuration call of the loop below
 
     q = configurations(p, a.n)
     times = []

@@ -324,3 +324,32 @@ def test_the_parallel_sweep_gives_the_serial_numbers_bitwise():
         kernel.finger(block(p), q, out, *ser)
         for a, b in zip(par, ser):
             np.testing.assert_array_equal(a, b)
+
+
+def test_the_fused_pass_equals_the_kernel_then_the_criterion_bitwise():
+    """evaluate()'s one pass (kernel.forces, serial and on numba's threads) gives the numbers of the two
+    passes that evaluate_at and the monitor use (kernel.run, then kernel.criterion), bitwise, invalid
+    configurations, non-finite angles and bad forces included."""
+    from hand_grasp.model import kernel
+    from hand_grasp.model.criterion import COND_MAX
+    from hand_grasp.model.geometry import block, layout
+    p = FingerParams()
+    rng = np.random.default_rng(11)
+    n = kernel.PARALLEL_MIN + 77
+    q = home(p).q + rng.uniform([-1.5, -2.0, -1.0, -1.0], [1.5, 2.0, 3.0, 3.0], size=(n, 4))
+    q[3, 1], q[4, 3] = np.nan, -np.inf
+    f10 = rng.uniform(0.0, 5.0, n)
+    f10[5], f10[6] = -1.0, np.nan
+    sign = layout(p).actuator_sign
+    finite = np.all(np.isfinite(q), axis=1)
+    _, ang, jt, reason = kernel.run(block(p), np.where(finite[:, None], q, 0.0), False)   # as evaluate_at
+    reason |= np.where(~finite, kernel.NOT_FINITE, 0).astype(np.uint16)
+    reason |= np.where(~(f10 >= 0.0), kernel.BAD_F10, 0).astype(np.uint16)
+    f, cond = np.zeros((n, 4)), np.zeros(n)
+    kernel.criterion(jt, ang, np.where(f10 >= 0.0, f10, 0.0), sign, COND_MAX, f, cond, reason)
+    assert 0 < np.count_nonzero(reason) < n // 4
+    for m in (n, 1000):                                 # parallel, serial
+        got = kernel.run_forces(block(p), q[:m], f10[:m], sign, COND_MAX)
+        for a, b in zip(got, (f[:m], jt[:m, :, 1:], -sign * ang[:m, kernel.Ang.d0, 1:],
+                              np.where(reason[:m] == 0, ang[:m, kernel.Ang.d0, 0], np.nan), cond[:m], reason[:m])):
+            np.testing.assert_array_equal(a, b)

@@ -122,6 +122,27 @@ def atan2_(y, x):
             y[4] * a - x[4] * b)
 
 
+# --- angles carried by their cosine and sine ------------------------------------------------------
+@dual_op
+def cs_acos(c):
+    """(cos, sin) of acos(c): c and sqrt(1 - c^2), c clipped to [-1, 1] (as :func:`acos_`; the caller
+    records a reason when |c| > 1)."""
+    cc = (min(1.0, max(-1.0, c[0])), c[1], c[2], c[3], c[4])
+    return cc, sqrt_(sub(const(1.0), mul(cc, cc)))
+
+
+@dual_op
+def cs_add(a, b):
+    """(cos, sin) of the angle a + b, from those of a and b."""
+    return sub(mul(a[0], b[0]), mul(a[1], b[1])), add(mul(a[1], b[0]), mul(a[0], b[1]))
+
+
+@dual_op
+def cs_sub(a, b):
+    """(cos, sin) of the angle a - b, from those of a and b."""
+    return add(mul(a[0], b[0]), mul(a[1], b[1])), sub(mul(a[1], b[0]), mul(a[0], b[1]))
+
+
 # --- vectors --------------------------------------------------------------------------------------
 @dual_op
 def vconst(x, y, z):
@@ -190,9 +211,10 @@ def signed_angle(a, b, axis):
 
 
 @dual_op
-def turn(v, axis, angle):
-    """v (normal to the unit axis) turned by the dual angle about it: v cos + (axis x v) sin."""
-    return vcomb(v, cos_(angle), vcross(axis, v), sin_(angle))
+def turn(v, axis, cs):
+    """v (normal to the unit axis) turned about it by the angle of (cosine, sine) cs (dual scalars):
+    v cos + (axis x v) sin."""
+    return vcomb(v, cs[0], vcross(axis, v), cs[1])
 
 
 @dual_op

@@ -22,9 +22,9 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .dualmath import (CACHE, acos_, prange, add, addf, atan2_, const, cos_, div, mul, mulf, neg, njit, signed_angle,
-                       sin_, sqrt_, sub, turn, turn_y, vadd, vcomb, vconst, vcross, vdot, vneg, vnorm, vscale,
-                       vscalef, vsub, vunit)
+from .dualmath import (CACHE, acos_, add, addf, atan2_, const, cos_, cs_acos, cs_add, cs_sub, div, mul, mulf, neg,
+                       njit, prange, signed_angle, sin_, sqrt_, sub, turn, turn_y, vadd, vcomb, vconst, vcross, vdot, vneg,
+                       vnorm, vscale, vscalef, vsub, vunit)
 
 
 class Pt(enum.IntEnum):
@@ -182,9 +182,9 @@ def phalanges(b, u3, u4, th6, th7):
     n3 = vcross(y6, d6)
     O7 = vadd(O6, vscalef(d6, b.l2))
     # the crank and the distal phalanx, turned from O7 -> O6 = -d6 about y6 (y6 x n3 = -d6)
-    P8 = vsub(O7, vscalef(vcomb(d6, cos_(th7), n3, sin_(th7)), b.c2))
-    a7 = addf(th7, b.delta7)
-    c7, s7 = cos_(a7), sin_(a7)
+    t7 = (cos_(th7), sin_(th7))
+    P8 = vsub(O7, vscalef(vcomb(d6, t7[0], n3, t7[1]), b.c2))
+    c7, s7 = cs_add(t7, (const(math.cos(b.delta7)), const(math.sin(b.delta7))))   # theta7 + delta7
     d7 = vneg(vcomb(d6, c7, n3, s7))
     n4 = vsub(vscale(d6, s7), vscale(n3, c7))
     return O6, y6, x6, d6, n3, O7, P8, d7, n4
@@ -193,14 +193,18 @@ def phalanges(b, u3, u4, th6, th7):
 # --- Loop 1: the virtual mechanism (P1, V1, P6) ------------------------------------------------------
 @njit(cache=CACHE, inline="always")
 def loop1(p1, x6):
-    """n_pi and nu1 (Eq. nu1) from p1 = unit C -> P1 and x6 = unit P6 -> C.
+    """n_pi, cos nu1 (Eq. nu1) and the cosine and sine of nu1 / 2, from p1 = unit C -> P1 and
+    x6 = unit P6 -> C.
 
     n_pi = unit(p1 x C P6) is the axis of V1 and of the revolute P2; the P5 revolute is turned the
-    other way (-n_pi), as M_O75 with psi6 = -pi at home has it.
+    other way (-n_pi), as M_O75 with psi6 = -pi at home has it. nu1 = acos(p1 . x6) (pi - angle
+    P1-C-P6) is in [0, pi], so its half angle has cos = sqrt((1 + cos nu1) / 2), sin = sqrt((1 - cos nu1) / 2);
+    the loops below use these (the angle itself, :func:`loop_angles`, only for the output).
     """
     n_pi = vunit(vcross(x6, p1))
-    nu1 = acos_(vdot(p1, x6))                                 # pi - angle P1-C-P6
-    return n_pi, nu1
+    cos_nu1 = vdot(p1, x6)
+    half = (sqrt_(mulf(addf(cos_nu1, 1.0), 0.5)), sqrt_(mulf(addf(neg(cos_nu1), 1.0), 0.5)))
+    return n_pi, cos_nu1, half
 
 
 @njit(cache=CACHE, inline="always")
@@ -220,11 +224,14 @@ def loop1_turns(u2, u5, p1, n_pi, x6, y6):
 # --- Loop 2: RSSR (O7, P8, P7, P5) ---------------------------------------------------------------------
 @njit(cache=CACHE, inline="always")
 def loop2(b, O6, x6, n_pi, P8):
-    """psi5 (Eq. psi5) and the rocker direction e5 = unit P5 -> P7; the reason bits.
+    """Eq. psi5: the printed d, e, f, the cosine and sine of psi5, and the rocker direction
+    e5 = unit P5 -> P7; the reason bits.
 
     In the rocker frame of M_O75 (s1 = P5 -> C, s3 = -n_pi, s2 = s3 x s1, origin P5 = O6) the ball P8
     is D = P8 - P5, and |P8 - P7| = b2 reads d cos psi5 + e sin psi5 = f with the printed
-    d = -2 a2 D.s1, e = -2 a2 D.s2, f = b2^2 - a2^2 - |D|^2.
+    d = -2 a2 D.s1, e = -2 a2 D.s2, f = b2^2 - a2^2 - |D|^2, so psi5 = atan2(e, d) - acos(f / rho),
+    rho = sqrt(d^2 + e^2): cos and sine of that difference, from cos atan2 = d / rho, sin atan2 = e / rho,
+    cos acos = f / rho, sin acos = sqrt(1 - (f / rho)^2) (no inverse trigonometric function).
     """
     s1 = x6
     s3 = vneg(n_pi)
@@ -233,35 +240,52 @@ def loop2(b, O6, x6, n_pi, P8):
     d = mulf(vdot(D, s1), -2.0 * b.a2)
     e = mulf(vdot(D, s2), -2.0 * b.a2)
     f = sub(const(b.b2 * b.b2 - b.a2 * b.a2), vdot(D, D))
-    ratio = div(f, sqrt_(add(mul(d, d), mul(e, e))))
+    rho = sqrt_(add(mul(d, d), mul(e, e)))
+    ratio = div(f, rho)
     code = CLOSURE_LOOP2 if abs(ratio[0]) > 1.0 else 0
-    psi5 = sub(atan2_(e, d), acos_(ratio))
-    e5 = vcomb(s1, cos_(psi5), s2, sin_(psi5))
-    return psi5, e5, code
+    psi5 = cs_sub((div(d, rho), div(e, rho)), cs_acos(ratio))
+    e5 = vcomb(s1, psi5[0], s2, psi5[1])
+    return (d, e, ratio), psi5, e5, code
 
 
 # --- Loop 3: the planar five-bar (P2, P3, P4, P5, V1) ----------------------------------------------------
 @njit(cache=CACHE, inline="always")
-def loop3(b, p1, n_pi, nu1, psi5):
-    """l'1, psi'5, psi'2, psi2 (Eqs. moneq5, moneq6, moneq9, psi2) and the lever direction; the reason.
+def loop3(b, p1, n_pi, half, psi5):
+    """Eqs. moneq5, moneq6, moneq9, psi2: l'1, the printed A, B and C / sqrt(A^2 + B^2), and the lever
+    direction; the reason. half, psi5: (cos, sin) of nu1 / 2 and of psi5.
 
     The 4R (P5, P4, P3, P2): ground P5P2 = l'1, crank P5P4 = c1 on the rocker at psi'5 from P5P2,
     rod b1, lever P2P3 = a1. Eq. moneq9 is printed with l1 for the ground; the loop's ground is l'1
-    (equal at home). atan(B/A) is taken as atan2(-B, -A), which equals it for A < 0 (l'1 > c1).
+    (equal at home). atan(B/A) is taken as atan2(-B, -A), which equals it for A < 0 (l'1 > c1). As in
+    :func:`loop2`, the angles psi'5 = -nu1/2 - psi5, psi'2 = atan2(-B, -A) - acos(C / sqrt(A^2 + B^2)) and
+    psi2 = psi'2 - nu1/2 are carried by their cosine and sine.
     """
-    half = mulf(nu1, 0.5)
-    l1p = mulf(cos_(half), 2.0 * b.z1)                        # Eq. moneq5
-    psi5p = sub(neg(half), psi5)                              # Eq. moneq6
-    c5, s5 = cos_(psi5p), sin_(psi5p)
+    l1p = mulf(half[0], 2.0 * b.z1)                           # Eq. moneq5
+    c5, s5 = cs_add(half, psi5)                               # Eq. moneq6: psi'5 = -(nu1/2 + psi5)
+    s5 = neg(s5)
     A = sub(mulf(c5, 2.0 * b.a1 * b.c1), mulf(l1p, 2.0 * b.a1))
     B = mulf(s5, 2.0 * b.a1 * b.c1)
     C = add(sub(const(b.a1 * b.a1 - b.b1 * b.b1 + b.c1 * b.c1), mulf(mul(l1p, c5), 2.0 * b.c1)), mul(l1p, l1p))
-    ratio = div(C, sqrt_(add(mul(A, A), mul(B, B))))
+    rho = sqrt_(add(mul(A, A), mul(B, B)))
+    ratio = div(C, rho)
     code = CLOSURE_LOOP3 if abs(ratio[0]) > 1.0 else 0
-    psi2p = sub(atan2_(neg(B), neg(A)), acos_(ratio))        # Eq. moneq9
-    psi2 = sub(psi2p, half)
+    psi2p = cs_sub((div(neg(A), rho), div(neg(B), rho)), cs_acos(ratio))   # Eq. moneq9
+    psi2 = cs_sub(psi2p, half)
     lever = turn(vneg(p1), n_pi, psi2)                        # P2 -> P3, from P2 -> C by psi2 about n_pi
-    return l1p, psi5p, psi2p, psi2, lever, code
+    return l1p, (A, B, ratio), lever, code
+
+
+@njit(cache=CACHE, inline="always")
+def loop_angles(cos_nu1, des, abr):
+    """The loops' angles for the output: nu1 (Eq. nu1), psi5 (Eq. psi5), psi'5 (Eq. moneq6), psi'2
+    (Eq. moneq9) and psi2, from what :func:`loop1`, :func:`loop2` and :func:`loop3` return."""
+    d, e, ratio2 = des
+    A, B, ratio3 = abr
+    nu1 = acos_(cos_nu1)
+    half = mulf(nu1, 0.5)
+    psi5 = sub(atan2_(e, d), acos_(ratio2))
+    psi2p = sub(atan2_(neg(B), neg(A)), acos_(ratio3))
+    return nu1, psi5, sub(neg(half), psi5), psi2p, sub(psi2p, half)
 
 
 # --- contacts -------------------------------------------------------------------------------------------
@@ -321,9 +345,9 @@ def pose(b, fixed, q0, q1, q2, q3):
     th7 = (q3, 0.0, 0.0, 0.0, 1.0)
     u3, u4, code = spherical(b, u2, u5, t25, w25, th2)
     O6, y6, x6, d6, n3, O7, P8, d7, n4 = phalanges(b, u3, u4, th6, th7)
-    n_pi, nu1 = loop1(p1, x6)
-    psi5, e5, code2 = loop2(b, O6, x6, n_pi, P8)
-    l1p, psi5p, psi2p, psi2, lever, code3 = loop3(b, p1, n_pi, nu1, psi5)
+    n_pi, cos_nu1, half = loop1(p1, x6)
+    des, psi5, e5, code2 = loop2(b, O6, x6, n_pi, P8)
+    l1p, abr, lever, code3 = loop3(b, p1, n_pi, half, psi5)
     code |= code2 | code3
     P11 = vadd(P1, vscalef(lever, b.c0))                      # Loop 4: the lever P2P11 along P2P3
     S1, n1 = contact_on_arc(b, u2, u3, b.k1, b.q1, b.m1)
@@ -337,7 +361,7 @@ def pose(b, fixed, q0, q1, q2, q3):
     n = (turn_y(n1, c, s), turn_y(n2, c, s), turn_y(n3, c, s), turn_y(n4, c, s))
     P11f = flex(P11, P1, c, s)
     d0 = vnorm(vsub(P11f, P9))                                # Loop 4: d0 = |P9 P11|
-    inner = (u3, u4, O6, y6, x6, d6, O7, P8, d7, n_pi, nu1, psi5, e5, l1p, psi5p, psi2p, psi2, lever, P11f)
+    inner = (u3, u4, O6, y6, x6, d6, O7, P8, d7, n_pi, cos_nu1, des, e5, l1p, abr, lever, P11f)
     return code, d0, S, n, c, s, inner
 
 
@@ -348,19 +372,6 @@ def j_row(S, n):
             (n[0][0] * S[0][2] + n[1][0] * S[1][2] + n[2][0] * S[2][2]),
             (n[0][0] * S[0][3] + n[1][0] * S[1][3] + n[2][0] * S[2][3]),
             (n[0][0] * S[0][4] + n[1][0] * S[1][4] + n[2][0] * S[2][4]))
-
-
-@njit(cache=CACHE)
-def _store_vec(out, i, k, v):
-    for a in range(3):
-        for j in range(5):
-            out[i, k, a, j] = v[a][j]
-
-
-@njit(cache=CACHE)
-def _store(out, i, k, s):
-    for j in range(5):
-        out[i, k, j] = s[j]
 
 
 @njit(cache=CACHE)
@@ -375,7 +386,7 @@ def finger(b, q, out, pts, ang, jt, reason):
     u2, u5, _, _, p1, P1, P9 = fixed
     for i in range(q.shape[0]):
         code, d0, S, n, c, s, inner = pose(b, fixed, q[i, 0], q[i, 1], q[i, 2], q[i, 3])
-        u3, u4, O6, y6, x6, d6, O7, P8, d7, n_pi, nu1, psi5, e5, l1p, psi5p, psi2p, psi2, lever, P11f = inner
+        u3, u4, O6, y6, x6, d6, O7, P8, d7, n_pi, cos_nu1, des, e5, l1p, abr, lever, P11f = inner
         _store(ang, i, Ang.d0, d0)
         reason[i] = code
         for k in range(4):
@@ -399,6 +410,7 @@ def finger(b, q, out, pts, ang, jt, reason):
                          (Pt.P9, P9), (Pt.P11, P11f), (Pt.n_pi, turn_y(n_pi, c, s)), (Pt.y6, turn_y(y6, c, s))):
                 _store_vec(pts, i, k, v)
             psi1, psi6 = loop1_turns(u2, u5, p1, n_pi, x6, y6)
+            nu1, psi5, psi5p, psi2p, psi2 = loop_angles(cos_nu1, des, abr)
             ca, ce = math.cos(b.alpha), math.cos(b.eta)
             t32 = vunit(vsub(u2, vscalef(u3, ca)))
             t34 = vunit(vsub(u4, vscalef(u3, ce)))
