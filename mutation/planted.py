@@ -52,16 +52,16 @@ BUGS = {
         'now - self.last_js > 4 * self.monitor.config.stale_timeout:',
         MONITOR_NODE),
     'e_singular_j_never_set': (
-        "criterion.py's evaluate_closed never sets SINGULAR_J (a singular J_c judged valid)",
-        'hand_grasp/model/criterion.py',
-        'reason[rows] |= np.where(bad, Reason.SINGULAR_J, 0).astype(np.uint16)',
-        'reason[rows] |= np.where(bad, 0, 0).astype(np.uint16)',
+        "evaluate_closed never sets SINGULAR_J (kernel.closed_contacts: a singular J_c judged valid)",
+        'hand_grasp/model/kernel.py',
+        '            reason[i] |= SINGULAR_J\n',
+        '            reason[i] |= 0\n',
         MODEL + MONITOR),
     'e2_singular_j_never_set_kernel': (
         "the kernel never sets SINGULAR_J (evaluate's singular J judged valid)",
         'hand_grasp/model/kernel.py',
-        '            reason[i] |= SINGULAR_J\n',
-        '            reason[i] |= 0\n',
+        '        bits |= SINGULAR_J\n',
+        '        bits |= 0\n',
         MODEL + MONITOR),
     'f_criterion_stable_inverted': (
         'Criterion.stable inverted',

@@ -9,11 +9,13 @@ plain Python, slower but with the same numbers.
 """
 from __future__ import annotations
 
+import hashlib
 import math
 import os
+from pathlib import Path
 
 try:  # numba is the fast path; without it the same code runs in Python
-    from numba import njit as _njit, prange
+    from numba import config as numba_config, njit as _njit, prange
 
     def njit(*args, **kwargs):
         """numba.njit with numpy's error model: a division by zero gives inf or NaN, which the
@@ -28,9 +30,38 @@ except ImportError:  # pragma: no cover - exercised only where numba is missing
         return lambda f: f
 
     prange = range
+    numba_config = None
 
 #: cache compiled code on disk (HAND_GRASP_NUMBA_CACHE=0 turns it off)
 CACHE = os.environ.get('HAND_GRASP_NUMBA_CACHE', '1') != '0'
+
+#: the modules whose compiled functions call one another (numba inlines across them)
+COMPILED_SOURCES = ('model/dualmath.py', 'model/kernel.py', 'sim/engine.py', 'sim/workpiece.py')
+
+
+def sources_digest() -> str:
+    """A short hash of :data:`COMPILED_SOURCES` (their bytes)."""
+    root = Path(__file__).resolve().parents[1]
+    h = hashlib.sha256()
+    for rel in COMPILED_SOURCES:
+        try:
+            h.update((root / rel).read_bytes())
+        except OSError:
+            h.update(b'absent ' + rel.encode())
+    return h.hexdigest()[:16]
+
+
+def _versioned_cache_dir() -> None:
+    """Numba keys a cached function on its own file only, so a kernel of engine.py that inlines
+    kernel.finger would load stale machine code from its cache after kernel.py changed (two
+    processes then give different last digits). With NUMBA_CACHE_DIR set, the cache goes to a
+    subdirectory named by :func:`sources_digest`: a change to any compiled module compiles afresh."""
+    base = os.environ.get('NUMBA_CACHE_DIR')
+    if CACHE and base and numba_config is not None:
+        numba_config.CACHE_DIR = os.path.join(base, f'hand_grasp-{sources_digest()}')
+
+
+_versioned_cache_dir()
 
 DUAL_FLAGS = {'nnan', 'ninf', 'nsz'}
 dual_op = njit(cache=CACHE, fastmath=DUAL_FLAGS)

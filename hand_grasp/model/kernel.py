@@ -12,6 +12,11 @@ B1 by theta1 - theta1_home about the flexion axis O1 (through P1, along y_F) int
 
 Outputs per configuration: the points and directions of :class:`Pt` (value and d/dq), the angles
 and lengths of :class:`Ang`, J's rows n_k . dS_k/dq and the reason bit mask (reasons.py).
+
+Two passes share :func:`pose`: :func:`finger` stores what the geometry asks for, :func:`forces`
+(evaluate's) goes on to f without storing anything between. The stage functions are inlined
+(``inline="always"``) so that each pass is one body in which the derivatives that are zero by
+construction fold away (docs/model.md §2, Implementation).
 """
 from __future__ import annotations
 

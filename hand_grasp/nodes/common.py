@@ -243,9 +243,11 @@ def warm_up_model() -> None:
     """
     import numpy as np
 
-    from hand_grasp.model import FingerParams, evaluate, home
+    from hand_grasp.model import FingerParams, evaluate_closed, home
     p = FingerParams()
-    evaluate(p, np.tile(home(p).q, (3, 1)), np.full(3, p.f10))
+    # the monitor's call (kernel.finger, criterion, closed_contacts); no node calls evaluate()
+    evaluate_closed(p, np.tile(home(p).q, (3, 1)), np.ones((3, 4), bool), np.full(3, p.f10),
+                    np.tile([p.k1, p.k2, p.k3, p.k4], (3, 1)), np.zeros((3, 4)), np.ones((3, 4), bool))
 
 
 def run(prog: str, summary: str, specs: Sequence[Param], topics: str, make_node: Callable[[], Any],

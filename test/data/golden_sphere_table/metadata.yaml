@@ -2,10 +2,10 @@ rosbag2_bagfile_information:
   version: 9
   storage_identifier: mcap
   duration:
-    nanoseconds: 1849852102
+    nanoseconds: 1904216359
   starting_time:
-    nanoseconds_since_epoch: 1797449865815982758
-  message_count: 233
+    nanoseconds_since_epoch: 1797451113555258717
+  message_count: 235
   topics_with_message_count:
   - topic_metadata:
       name: /actuator_force
@@ -50,7 +50,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: RIHS01_4fa66b5043cf222f6af09ef181920f5d6d11132e9c89370e7e59cf6396f9a095
-    message_count: 74
+    message_count: 77
   - topic_metadata:
       name: /joint_states
       type: sensor_msgs/msg/JointState
@@ -116,7 +116,7 @@ rosbag2_bagfile_information:
           nsec: 4294967295
         avoid_ros_namespace_conventions: false
       type_description_hash: RIHS01_5a8a36efb05fb25070fa0fb3810290c0e6cd4862b54a8fb975a1ee8dc55a333e
-    message_count: 5
+    message_count: 4
   compression_format: ''
   compression_mode: ''
   relative_file_paths:
@@ -124,9 +124,9 @@ rosbag2_bagfile_information:
   files:
   - path: golden_sphere_table_0.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797449865815982758
+      nanoseconds_since_epoch: 1797451113555258717
     duration:
-      nanoseconds: 1849852102
-    message_count: 233
+      nanoseconds: 1904216359
+    message_count: 235
   custom_data: null
   ros_distro: jazzy
