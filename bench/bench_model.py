@@ -18,6 +18,7 @@ import numpy as np
 
 from hand_grasp.cli.stability_map import write_png
 from hand_grasp.model import FingerParams, evaluate, home
+from hand_grasp.model.kernel import PARALLEL_MIN
 from hand_grasp.model.maps import stability_map
 
 
@@ -32,12 +33,13 @@ def main() -> None:
     ap.add_argument('--n-loop', type=int, default=10_000)
     a = ap.parse_args()
     p = FingerParams()
-    evaluate(p, configurations(p, 10))  # warm-up (layout cache, compiled code)
-    evaluate(p, configurations(p, 1)[0])  # and the single-configuration call of the loop below
+    # warm-up: layout cache and compiled code, serial (the loop's single configurations) and threaded
+    evaluate(p, configurations(p, 1)[0])
+    evaluate(p, configurations(p, 2 * PARALLEL_MIN))
 
     q = configurations(p, a.n)
     times = []
-    for _ in range(3):   # the first run also pays the first touch of ~0.3 GB of output pages
+    for _ in range(3):   # the first run also pays the first touch of ~0.2 GB of output pages
         t0 = time.perf_counter()
         c = evaluate(p, q)
         times.append(time.perf_counter() - t0)
