@@ -309,6 +309,7 @@ def test_saved_design_grasps_a_part_of_the_family_in_hand_sim_over_ros(optimised
                       domain_id=domain) as c:
         pub = c.publisher(Float64MultiArray, 'actuator_force')
         assert c.wait_for_subscribers(pub, 2, timeout=30), sim.output() + mon.output()
+        assert c.wait_for_publishers('grasp_stability', timeout=30), mon.output()
         for f in np.linspace(0.1, 2.0, 20):                       # the study's ramp, 0.2 s
             pub.publish(Float64MultiArray(data=[float(f)]))
             c.spin(0.01)
@@ -320,6 +321,9 @@ def test_saved_design_grasps_a_part_of_the_family_in_hand_sim_over_ros(optimised
             return all(abs(v) < 1e-3 for n, v in zip(m[-1].name, m[-1].velocity) if not n.endswith('actuator'))
         assert c.wait(at_rest, 90), sim.output()
         c.spin(1.0)
+        # the monitor's verdict at rest (on a loaded machine it can come after the collector's 1 s)
+        n_judged = c.count('grasp_stability')
+        assert c.wait(lambda: c.count('grasp_stability') > n_judged, 30), mon.output()
         cf = c.messages['contact_forces'][-1]
         holding = sum(1 for i in (1, 2, 3) if any(x.in_contact for x in cf.contacts if x.finger == i))
         gs = c.messages['grasp_stability'][-1]

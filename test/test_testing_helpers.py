@@ -81,8 +81,11 @@ HOLD = ('import fcntl, sys, time\n'
 # a process that is not ours: the child forks, the grandchild (re-parented when the child exits)
 # holds the locks and prints its pid
 HOLD_ORPHAN = ('import fcntl, os, sys, time\n'
+               'parent = os.getpid()\n'
                'if os.fork():\n'
                '    os._exit(0)\n'
+               'while os.getppid() == parent:\n'      # an orphan only once its parent has exited
+               '    time.sleep(0.005)\n'
                'fds = [open(f, "ab") for f in sys.argv[1:]]\n'
                'for fd in fds: fcntl.flock(fd, fcntl.LOCK_EX)\n'
                'print(os.getpid(), flush=True)\n'
