@@ -63,6 +63,9 @@ def _versioned_cache_dir() -> None:
 
 _versioned_cache_dir()
 
+#: LLVM flags of the dual-number operations only: they let x * 0.0 and x + 0.0 fold, so the
+#: derivatives that are zero by construction (theta1's before the flexion, ...) cost nothing. No
+#: reassociation or contraction: no rounding changes (docs/model.md §2, Implementation).
 DUAL_FLAGS = {'nnan', 'ninf', 'nsz'}
 dual_op = njit(cache=CACHE, fastmath=DUAL_FLAGS)
 

@@ -126,7 +126,7 @@ OUT_JT, OUT_LINKS, OUT_ALL = 0, 1, 2
 
 # reason bits (equal to reasons.Reason)
 CLOSURE_SPHERICAL, ASSEMBLY_MODE, CLOSURE_LOOP2, CLOSURE_LOOP3 = 1, 2, 4, 8
-SINGULAR_J, SINGULAR_T = 32, 64
+SINGULAR_J, SINGULAR_T, NOT_FINITE, BAD_F10, STOP_LOADED = 32, 64, 128, 256, 512
 ASSEMBLY_TOL = 1e-6   # 1 - (u3.u5)^2 or the out-of-plane term below its square: assembly-mode change
 TWO_PI = 2.0 * math.pi
 
@@ -443,6 +443,17 @@ def _threads() -> int:
         return 1
 
 
+def _dispatch(serial, blocks, n: int, args: tuple) -> None:
+    """serial(*args); or, for n >= PARALLEL_MIN configurations, blocks(*args, n_blocks) (its prange
+    twin) on all of numba's threads, four slices per thread."""
+    threads = _threads() if n >= PARALLEL_MIN else 1
+    if threads > 1:
+        with _PARALLEL_LOCK:
+            blocks(*args, 4 * threads)
+    else:
+        serial(*args)
+
+
 @njit(cache=CACHE, parallel=True)
 def finger_blocks(b, q, out, pts, ang, jt, reason, n_blocks):
     """:func:`finger` on n_blocks contiguous slices of q in parallel (numba prange): the same numbers."""
@@ -462,13 +473,7 @@ def run(b: Block, q: np.ndarray, full: bool | int):
     ang = np.zeros((n, len(Ang), 5))
     jt = np.zeros((n, 4, 5))
     reason = np.zeros(n, dtype=np.uint16)
-    qc = np.ascontiguousarray(q, dtype=float)
-    threads = _threads() if n >= PARALLEL_MIN else 1
-    if threads > 1:
-        with _PARALLEL_LOCK:
-            finger_blocks(b, qc, out, pts, ang, jt, reason, 4 * threads)
-    else:
-        finger(b, qc, out, pts, ang, jt, reason)
+    _dispatch(finger, finger_blocks, n, (b, np.ascontiguousarray(q, dtype=float), out, pts, ang, jt, reason))
     return pts, ang, jt, reason
 
 
@@ -477,10 +482,10 @@ def forces_one(J, g, f10, cond_max):
     """f = J^-T T^T t at one configuration, J = [[A, 0], [B, D]] (Eq. JJ) inverted by blocks (D lower
     triangular); T's actuator row g = -actuator_sign dd0/dq, t = (f10, 0, 0, 0).
 
-    J: the 16 entries row by row (m); returns (f1, f2, f3, f4) (N; 0 where J is singular),
-    cond_1(J) and the SINGULAR_* bits.
+    J: its four rows (m), as :func:`j_row` gives them; returns (f1, f2, f3, f4) (N; 0 where J is
+    singular), cond_1(J) and the SINGULAR_* bits.
     """
-    a, b, _, _, c, d, _, _, j31, j32, j33, _, j41, j42, j43, j44 = J
+    (a, b, _, _), (c, d, _, _), (j31, j32, j33, _), (j41, j42, j43, j44) = J
     g0, g1, g2, g3 = g
     det_a = a * d - b * c
     ok = det_a != 0.0 and j33 != 0.0 and j44 != 0.0
@@ -522,8 +527,8 @@ def criterion(jt, ang, f10, actuator_sign, cond_max, f, cond_j, reason):
     Writes f (N, 4) (NaN where a reason is set), cond_j (N,) = cond_1(J), and the SINGULAR_* bits.
     """
     for i in range(jt.shape[0]):
-        J = (jt[i, 0, 1], jt[i, 0, 2], jt[i, 0, 3], jt[i, 0, 4], jt[i, 1, 1], jt[i, 1, 2], jt[i, 1, 3], jt[i, 1, 4],
-             jt[i, 2, 1], jt[i, 2, 2], jt[i, 2, 3], jt[i, 2, 4], jt[i, 3, 1], jt[i, 3, 2], jt[i, 3, 3], jt[i, 3, 4])
+        J = ((jt[i, 0, 1], jt[i, 0, 2], jt[i, 0, 3], jt[i, 0, 4]), (jt[i, 1, 1], jt[i, 1, 2], jt[i, 1, 3], jt[i, 1, 4]),
+             (jt[i, 2, 1], jt[i, 2, 2], jt[i, 2, 3], jt[i, 2, 4]), (jt[i, 3, 1], jt[i, 3, 2], jt[i, 3, 3], jt[i, 3, 4]))
         g = (-actuator_sign * ang[i, Ang.d0, 1], -actuator_sign * ang[i, Ang.d0, 2],
              -actuator_sign * ang[i, Ang.d0, 3], -actuator_sign * ang[i, Ang.d0, 4])
         fi, cj, bits = forces_one(J, g, f10[i], cond_max)
@@ -531,9 +536,6 @@ def criterion(jt, ang, f10, actuator_sign, cond_max, f, cond_j, reason):
         cond_j[i] = cj
         for k in range(4):
             f[i, k] = fi[k] if reason[i] == 0 else math.nan
-
-
-NOT_FINITE, BAD_F10 = 128, 256      # reasons.Reason
 
 
 @njit(cache=CACHE)
@@ -557,9 +559,7 @@ def forces(b, q, f10, actuator_sign, cond_max, f, J, g, d0, cond_j, reason):
             code |= BAD_F10
             fa = 0.0
         code_p, d0i, S, n, _, _, _ = pose(b, fixed, q0, q1, q2, q3)
-        r0, r1, r2, r3 = j_row(S[0], n[0]), j_row(S[1], n[1]), j_row(S[2], n[2]), j_row(S[3], n[3])
-        Ji = (r0[0], r0[1], r0[2], r0[3], r1[0], r1[1], r1[2], r1[3],
-              r2[0], r2[1], r2[2], r2[3], r3[0], r3[1], r3[2], r3[3])
+        Ji = (j_row(S[0], n[0]), j_row(S[1], n[1]), j_row(S[2], n[2]), j_row(S[3], n[3]))
         gi = (-actuator_sign * d0i[1], -actuator_sign * d0i[2], -actuator_sign * d0i[3], -actuator_sign * d0i[4])
         fi, cj, bits = forces_one(Ji, gi, fa, cond_max)
         code |= code_p | bits
@@ -569,8 +569,8 @@ def forces(b, q, f10, actuator_sign, cond_max, f, J, g, d0, cond_j, reason):
         for k in range(4):
             f[i, k] = fi[k] if code == 0 else math.nan
             g[i, k] = gi[k]
-        for k in range(16):
-            J[i, k // 4, k % 4] = Ji[k]
+            for j in range(4):
+                J[i, k, j] = Ji[k][j]
 
 
 @njit(cache=CACHE, parallel=True)
@@ -589,18 +589,9 @@ def run_forces(b: Block, q: np.ndarray, f10: np.ndarray, actuator_sign: float, c
     n = q.shape[0]
     f, J, g = np.empty((n, 4)), np.empty((n, 4, 4)), np.empty((n, 4))
     d0, cond_j, reason = np.empty(n), np.empty(n), np.empty(n, dtype=np.uint16)
-    args = (b, np.ascontiguousarray(q, dtype=float), np.ascontiguousarray(f10, dtype=float), float(actuator_sign),
-            float(cond_max), f, J, g, d0, cond_j, reason)
-    threads = _threads() if n >= PARALLEL_MIN else 1
-    if threads > 1:
-        with _PARALLEL_LOCK:
-            forces_blocks(*args, 4 * threads)
-    else:
-        forces(*args)
+    _dispatch(forces, forces_blocks, n, (b, np.ascontiguousarray(q, dtype=float), np.ascontiguousarray(f10, dtype=float),
+                                         float(actuator_sign), float(cond_max), f, J, g, d0, cond_j, reason))
     return f, J, g, d0, cond_j, reason
-
-
-STOP_LOADED = 512      # reasons.Reason.STOP_LOADED
 
 
 @njit(cache=CACHE)
