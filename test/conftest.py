@@ -23,10 +23,7 @@ from hand_grasp.testing.shm import ShmTracker
 
 # run from outside the source tree, so that hand_grasp is imported from where the nodes import it
 # (numba keys its cache by the source file's path)
-WARM_UP = ('from hand_grasp.nodes.common import warm_up_model; warm_up_model(); '
-           'from hand_grasp.model import FingerParams; from hand_grasp.sim.quasistatic import HandSim; '
-           'from hand_grasp.sim.workpiece import Workpiece; '
-           'HandSim(FingerParams(), workpiece=Workpiece.make("cylinder")).step(1.0, 1e-3)')
+WARM_UP = 'from hand_grasp.nodes import warmup; warmup.all_paths()'   # every node's kernels
 
 
 def _warm_kernels() -> None:

@@ -113,7 +113,9 @@ def test_demo_writes_its_files_and_records_the_ros_session_to_a_bag(demo_run):
     tmp_path, r = demo_run
     for name in ('map_hand', 'map_hand_stable', 'design_sweep'):
         assert (tmp_path / f'{name}.csv').stat().st_size > 0 and (tmp_path / f'{name}.png').stat().st_size > 0
-    assert 'lost 0' in r.stdout and 'lost 1' not in r.stdout
+    session = r.stdout[r.stdout.index('== ROS 2: '):]          # what the demo printed of the ROS session
+    recorded = re.findall(r'^(/\S+): received (\d+), written (\d+), lost (\d+)', session, re.M)
+    assert len(recorded) == 7 and all(lost == '0' for *_, lost in recorded), session
     bag = open_bag(tmp_path / 'demo_bag')
     assert set(bag.topics) == {'/actuator_force', '/joint_states', '/contact_forces', '/grasp_stability',
                                '/diagnostics', '/markers', '/stability_markers'}
@@ -129,7 +131,8 @@ def test_demo_writes_its_files_and_records_the_ros_session_to_a_bag(demo_run):
     both = [s for s in st if vs[0] <= s <= vs[-1]]
     answered = set(vs) & set(both)
     assert set(v for v in vs if st[0] <= v <= st[-1]) <= set(st)        # no verdict on an unknown state
-    assert len(answered) >= 0.9 * len(both), (len(answered), len(both))
+    assert len(answered) >= 0.9 * len(both), (len(answered), len(both), session)
+    assert f'stability_monitor answered {len(answered)} of the {len(both)} joint states' in session, session
     assert f'{len(verdicts)} grasp_stability verdicts recorded' in r.stdout
     # how it went: open and stable before the command, then contacts closing on the cylinder
     assert 'actuator_force: scenario cylinder, f10 up to 4 N, from' in r.stdout

@@ -87,3 +87,22 @@ def test_max_actuator_force_is_one_constant_for_both_nodes():
         assert s.default == MAX_ACTUATOR_FORCE and s.lo == 0.0 and s.description.startswith('N, ')
     sim = next(x for x in hand_sim.SPECS if x.name == 'max_actuator_force')
     assert sim.hi == MAX_ACTUATOR_FORCE            # the simulator accepts no more than it handles
+
+
+@pytest.mark.parametrize('name', NODES)
+def test_the_warm_up_compiles_every_kernel_the_node_calls(name):
+    """A node compiles its kernels before it subscribes (hand_grasp.nodes.warmup): afterwards its callbacks,
+    in every branch (for the monitor: joint states without contact_forces, with closed contacts at measured
+    points, bad input, STALE; for hand_sim: every workpiece type, commands, reset), compile nothing more. A
+    kernel compiled at the first message costs 10 to 30 s on a cold cache, and the monitor lost the joint
+    states that came meanwhile."""
+    import json
+    import sys
+    from pathlib import Path
+    pytest.importorskip('numba')
+    r = subprocess.run([sys.executable, str(Path(__file__).with_name('ros_warmup_probe.py')), name],
+                       env=ros_env(domain()), capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr[-3000:]
+    out = json.loads(r.stdout.strip().splitlines()[-1])
+    assert out['dispatchers'] > 10 and out['calls'] > 20, out           # it saw the kernels and drove the node
+    assert out['compiled_after_warm_up'] == {}, out

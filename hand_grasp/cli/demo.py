@@ -117,6 +117,7 @@ def ros_session(scn, bag: Path) -> None:
 
     from rclpy.serialization import deserialize_message
     from rclpy.time import Time
+    from sensor_msgs.msg import JointState
     from std_msgs.msg import Float64MultiArray
 
     from hand_grasp.bag import open_bag
@@ -193,6 +194,13 @@ def ros_session(scn, bag: Path) -> None:
                           for x in last.fingers)
         print(f'{len(verdicts)} grasp_stability verdicts recorded, {sum(v.stable for v in verdicts)} stable; '
               f'last: {"stable" if last.stable else "NOT stable"}, mode {last.grasp_mode}; {fingers}')
+        # the monitor answers each joint state with a verdict stamped as it: of the states recorded while
+        # it published, how many it answered (fewer: it fell behind and its queue dropped some)
+        stamps = sorted(Time.from_msg(v.header.stamp).nanoseconds for v in verdicts)
+        states = [s for s in sorted(Time.from_msg(deserialize_message(m.data, JointState).header.stamp).nanoseconds
+                                    for m in b.messages(['/joint_states'])) if stamps[0] <= s <= stamps[-1]]
+        print(f'stability_monitor answered {len(set(stamps) & set(states))} of the {len(states)} joint states '
+              'recorded while it published')
         # how the verdict went: runs of the same (stable, contacts considered per finger); the count
         # before the command depends on how fast the processes came up
         t0 = Time.from_msg(verdicts[0].header.stamp).nanoseconds

@@ -232,28 +232,10 @@ class StopSignals:
         signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
-def warm_up_model() -> None:
-    """Compile the model's kernels (or load them from numba's cache) before a node exists.
-
-    numba compiles a kernel at its first call: about 20 s here with a cold cache, 0.5 s from the
-    cache. A node that did it on its first message would have subscribed long before it could
-    answer, and stability_monitor, whose timers cannot run meanwhile, then judged the silence
-    STALE. Done here, the node's topics appear only once it is ready. Shapes and dtypes are those
-    of the nodes' calls (three fingers, float64), so no later call compiles again.
-    """
-    import numpy as np
-
-    from hand_grasp.model import FingerParams, evaluate_closed, home
-    p = FingerParams()
-    # the monitor's call (kernel.finger, criterion, closed_contacts); no node calls evaluate()
-    evaluate_closed(p, np.tile(home(p).q, (3, 1)), np.ones((3, 4), bool), np.full(3, p.f10),
-                    np.tile([p.k1, p.k2, p.k3, p.k4], (3, 1)), np.zeros((3, 4)), np.ones((3, 4), bool))
-
-
 def run(prog: str, summary: str, specs: Sequence[Param], topics: str, make_node: Callable[[], Any],
-        argv: list[str] | None = None) -> int:
-    """Entry point: --help without ROS, else warm the model up, init, build the node, spin until
-    SIGINT/SIGTERM (exit 0).
+        argv: list[str] | None = None, *, warm_up: Callable[[], None] | None = None) -> int:
+    """Entry point: --help without ROS, else ``warm_up()`` (hand_grasp.nodes.warmup: the node's
+    kernels compiled before it subscribes), init, build the node, spin until SIGINT/SIGTERM (exit 0).
 
     An invalid parameter or parameter file stops the node at start-up with one line (exit 2).
     """
@@ -269,7 +251,8 @@ def run(prog: str, summary: str, specs: Sequence[Param], topics: str, make_node:
     problem = params_file_problem(argv)
     if problem:
         return fatal(problem)
-    warm_up_model()
+    if warm_up is not None:
+        warm_up()
     stop = StopSignals()            # before init: a signal during start-up stops the node too
     import rclpy
     from rclpy.executors import SingleThreadedExecutor

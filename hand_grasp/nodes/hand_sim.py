@@ -22,6 +22,7 @@ from hand_grasp_msgs.msg import ContactForces, FingerContact
 
 from .common import (Param, StartupError, declare, finger_params, finger_params_spec, run, watch_parameters,
                      with_namespace)
+from . import warmup
 from .markers import marker_array
 
 SUMMARY = __doc__
@@ -257,7 +258,7 @@ class HandSimNode(Node):
 
 
 def main(argv: list[str] | None = None) -> int:
-    return run('hand_sim', SUMMARY, SPECS, TOPICS, HandSimNode, argv)
+    return run('hand_sim', SUMMARY, SPECS, TOPICS, HandSimNode, argv, warm_up=warmup.sim_paths)
 
 
 if __name__ == '__main__':

@@ -21,6 +21,7 @@ from hand_grasp_msgs.msg import ContactForces, FingerStability, GraspStability
 
 from .common import (Param, StartupError, declare, finger_params, finger_params_spec, run, watch_parameters,
                      with_namespace)
+from . import warmup
 from .markers import marker_array
 
 SUMMARY = __doc__
@@ -286,7 +287,8 @@ def diagnostics_msg(res: GraspResult, hardware_id: str, stamp, prefix: str = 'ha
 
 
 def main(argv: list[str] | None = None) -> int:
-    return run('stability_monitor', SUMMARY, SPECS, TOPICS, StabilityMonitorNode, argv)
+    return run('stability_monitor', SUMMARY, SPECS, TOPICS, StabilityMonitorNode, argv,
+               warm_up=warmup.monitor_paths)
 
 
 if __name__ == '__main__':

@@ -1,0 +1,67 @@
+"""Compile (or load from numba's cache) every kernel a node calls, before the node exists.
+
+numba compiles a kernel at its first call: 10 to 30 s here with a cold cache, well under 1 s from
+the cache. A node that did it on its first message would have subscribed long before it could
+answer: stability_monitor lost the joint states that came meanwhile (its queue keeps the last 100)
+and, with its timers blocked, judged the silence STALE. Done here, a node's topics appear only once
+it is ready.
+
+Each function runs the node's own calls into the core, every branch the node can take, with the
+shapes and dtypes of its messages (three fingers, float64), so that no later call compiles again.
+test_node_startup checks this by counting each dispatcher's compiled signatures after a warm-up
+and after a session that takes the node's other branches. No rclpy here: it runs before rclpy.init.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from hand_grasp.hand import N_FINGERS, HandLayout
+from hand_grasp.model import FingerParams, home
+
+
+def monitor_paths(p: FingerParams | None = None) -> None:
+    """stability_monitor's calls: Monitor.evaluate without contacts (model.evaluate, the paper's
+    criterion), with closed contacts at nominal and at measured points, with and without return
+    springs; stale(); stability_markers of each."""
+    from hand_grasp.monitor.core import JOINT_NAMES, Monitor, MonitorConfig, joint_name, parse_joint_state
+    from hand_grasp.viz.stability_markers import stability_markers
+
+    p = FingerParams() if p is None else p
+    hand = HandLayout()
+    q = np.tile(home(p).q, (N_FINGERS, 1))
+    names = [joint_name(i + 1, j) for i in range(N_FINGERS) for j in JOINT_NAMES]
+    state = parse_joint_state(names, q.ravel().tolist(), [0.0] * len(names), [], actuator_force=[p.f10],
+                              nominal_f10=p.f10)
+    closed = np.ones((N_FINGERS, 4), bool)
+    positions = np.zeros((N_FINGERS, 4, 3))
+    for springs in (None, (0.01, 0.01, 0.01, 0.01)):
+        mon = Monitor(p, MonitorConfig(spring_stiffness=springs), hand=hand)
+        for contacts, points in ((None, None), (closed, None), (closed, positions)):
+            res = mon.evaluate(state, contacts, points)
+            stability_markers(p, hand, res.fingers, points)
+        mon.stale(1.0)
+
+
+def sim_paths(p: FingerParams | None = None) -> None:
+    """hand_sim's calls: HandSim on every workpiece type, stepped, reset; hand_markers of a state."""
+    from hand_grasp.sim.quasistatic import HandSim, SimConfig
+    from hand_grasp.sim.workpiece import TYPES, Workpiece
+    from hand_grasp.viz.markers import hand_markers
+
+    p = FingerParams() if p is None else p
+    cfg, hand = SimConfig(), HandLayout()
+    sim = HandSim(p, cfg, hand, Workpiece.make('none'))
+    for type_ in TYPES:
+        wp = Workpiece.make(type_)
+        sim.set_workpiece(wp)
+        for _ in range(2):
+            st = sim.step(np.full(N_FINGERS, p.f10), 1e-3)
+        hand_markers(p, hand, st.q, st.force, st.in_contact, st.position, st.normal, (wp.type, wp.size, wp.pose),
+                     link_thickness=cfg.link_thickness)
+        sim.reset()
+
+
+def all_paths() -> None:
+    """Every node's calls (the test suite warms numba's cache with this once)."""
+    monitor_paths()
+    sim_paths()
