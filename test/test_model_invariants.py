@@ -283,6 +283,32 @@ def test_pure_python_fallback_gives_the_same_numbers():
     np.testing.assert_allclose(json.loads(out), evaluate(P, H.q + 0.1).f, rtol=1e-12)
 
 
+def test_one_numba_cache_whichever_path_imports_hand_grasp(tmp_path):
+    """The nodes import hand_grasp through colcon's build/ symlink, a process in the repository imports
+    the sources: compiled through one path, a kernel loads from the cache through the other."""
+    import os
+    import subprocess
+    import sys
+    from pathlib import Path
+    pytest.importorskip('numba')
+    from hand_grasp.model import dualmath
+    if not dualmath.CACHE:
+        pytest.skip('HAND_GRASP_NUMBA_CACHE=0')
+    pkg = Path(dualmath.__file__).resolve().parents[1]
+    site = tmp_path / 'site'
+    site.mkdir()
+    (site / 'hand_grasp').symlink_to(pkg, target_is_directory=True)
+    code = ('import sys; sys.path.insert(0, sys.argv[1]); from hand_grasp.model import dualmath as d; '
+            'd.vcross(((1.0,) * 5,) * 3, ((2.0,) * 5,) * 3); s = d.vcross.stats; '
+            'print(d.__file__, sum(s.cache_hits.values()), sum(s.cache_misses.values()))')
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / 'numba'))
+    runs = [subprocess.run([sys.executable, '-c', code, str(where)], env=env, cwd=tmp_path, capture_output=True,
+                           text=True, timeout=300, check=True).stdout.split() for where in (site, pkg.parent)]
+    (linked, hits1, misses1), (real, hits2, misses2) = runs
+    assert linked.startswith(str(site)) and real.startswith(str(pkg))      # imported by the two paths
+    assert (hits1, misses1) == ('0', '1') and (hits2, misses2) == ('1', '0'), runs
+
+
 def test_evaluate_at_nominal_locations_equals_evaluate_and_locations_matter():
     from hand_grasp.model import evaluate_at
     q = grid(3).reshape(-1, 4)

@@ -61,7 +61,29 @@ def _versioned_cache_dir() -> None:
         numba_config.CACHE_DIR = os.path.join(base, f'hand_grasp-{sources_digest()}')
 
 
+def _one_cache_per_file() -> None:
+    """numba names a cache directory after the path a module was imported by. The nodes import
+    hand_grasp through colcon's build/hand_grasp/hand_grasp (a symlink to the sources), a process
+    started in the repository imports the sources themselves: each compiled everything again, about
+    70 s on a fresh machine. Keyed by the real path, both use one cache (the same file, the same
+    stamp). numba has no public hook for this: a locator of its own kind goes first in its list."""
+    try:
+        from numba.core.caching import CacheImpl, UserProvidedCacheLocator
+    except ImportError:  # pragma: no cover - another numba layout: two caches, slower only
+        return
+
+    class RealPathCacheLocator(UserProvidedCacheLocator):
+        @classmethod
+        def from_function(cls, py_func, py_file):
+            return super().from_function(py_func, os.path.realpath(py_file))
+
+    if not any(c.__name__ == 'RealPathCacheLocator' for c in CacheImpl._locator_classes):
+        CacheImpl._locator_classes.insert(0, RealPathCacheLocator)
+
+
 _versioned_cache_dir()
+if CACHE and numba_config is not None:
+    _one_cache_per_file()
 
 #: LLVM flags of the dual-number operations only: they let x * 0.0 and x + 0.0 fold, so the
 #: derivatives that are zero by construction (theta1's before the flexion, ...) cost nothing. No
