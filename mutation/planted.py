@@ -69,6 +69,19 @@ BUGS = {
         "return self.valid & np.all(self.f >= 0.0, axis=-1)",
         "return ~(self.valid & np.all(self.f >= 0.0, axis=-1))",
         MODEL + MONITOR + ['test/test_sim.py', 'test/test_grasping.py']),
+    'g_monitor_warm_up_skips_the_paper_criterion': (
+        "stability_monitor's warm-up skips Monitor.evaluate without contacts (kernel.forces compiled at the "
+        'first joint state: the failure of CI at e259892)',
+        'hand_grasp/nodes/warmup.py',
+        'for contacts, points in ((None, None), (closed, None), (closed, positions)):',
+        'for contacts, points in ((closed, None), (closed, positions)):',
+        ['test/test_node_startup.py']),
+    'h_sim_warm_up_steps_no_workpiece': (
+        "hand_sim's warm-up steps no workpiece (the simulator's kernels compiled at the first command)",
+        'hand_grasp/nodes/warmup.py',
+        '    for type_ in TYPES:\n',
+        '    for type_ in TYPES[:0]:\n',
+        ['test/test_node_startup.py']),
 }
 
 
