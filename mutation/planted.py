@@ -82,6 +82,12 @@ BUGS = {
         '    for type_ in TYPES:\n',
         '    for type_ in TYPES[:0]:\n',
         ['test/test_node_startup.py']),
+    'i_signal_while_compiling_ignored': (
+        'a node ignores Ctrl-C while it compiles its kernels (it stops only once compiled)',
+        'hand_grasp/nodes/common.py',
+        '            stop.interrupting = True\n',
+        '            stop.interrupting = False\n',
+        ['test/test_node_shutdown.py']),
 }
 
 

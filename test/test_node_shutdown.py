@@ -73,3 +73,33 @@ def test_two_quick_sigints_exit_cleanly():
                 stop_process(p.proc)
                 p.log.close()
     assert not failures, f'{len(failures)} of {2 * len(GAPS)} exits: ' + '\n'.join(map(str, failures))
+
+
+def test_a_signal_while_compiling_stops_the_node_with_exit_0(tmp_path):
+    """On a cold numba cache a node compiles for up to a minute before it subscribes: it says so after
+    WARM_UP_NOTICE s, and Ctrl-C then stops it at once with exit 0 (it used to end in a KeyboardInterrupt
+    traceback inside numba, exit -2)."""
+    import pytest
+    pytest.importorskip('numba')
+    from hand_grasp.nodes.common import WARM_UP_NOTICE
+    log = tempfile.TemporaryFile(mode='a+')
+    proc = subprocess.Popen([executable('stability_monitor')], stdout=log, stderr=subprocess.STDOUT,
+                            env=dict(ros_env(suite_domain(3)), NUMBA_CACHE_DIR=str(tmp_path / 'cold')))
+
+    def text() -> str:
+        log.flush()
+        log.seek(0)
+        return log.read()
+    try:
+        end = time.monotonic() + WARM_UP_NOTICE + 60
+        while 'compiling the model' not in text() and proc.poll() is None and time.monotonic() < end:
+            time.sleep(0.1)
+        out = text()
+        assert 'compiling the model' in out and READY['stability_monitor'] not in out, out
+        proc.send_signal(signal.SIGINT)
+        rc = proc.wait(timeout=60)
+    finally:
+        stop_process(proc)
+    out = text()
+    assert rc == 0, out
+    assert '[stability_monitor] stopped while compiling its kernels' in out and 'Traceback' not in out, out

@@ -208,6 +208,33 @@ def params_file_problem(argv: Sequence[str]) -> str:
     return ''
 
 
+class StartupInterrupted(Exception):
+    """SIGINT or SIGTERM while the node was still compiling its kernels."""
+
+
+#: s of warm-up after which a node says it is compiling (a warm cache takes well under this)
+WARM_UP_NOTICE = 5.0
+
+
+def warm_up_with_notice(prog: str, warm_up: Callable[[], None], notice_after: float = WARM_UP_NOTICE) -> None:
+    """``warm_up()``; if it takes longer than ``notice_after`` s (numba compiling on a cold cache, up
+    to a minute), say so on stdout then, and how long it took at the end."""
+    import threading
+    import time
+    t0 = time.monotonic()
+    note = threading.Timer(notice_after, lambda: print(
+        f'[{prog}] compiling the model\'s kernels (numba): up to a minute on a first start, then they load '
+        'from the cache', flush=True))
+    note.daemon = True
+    note.start()
+    try:
+        warm_up()
+    finally:
+        note.cancel()
+    if time.monotonic() - t0 > notice_after:
+        print(f'[{prog}] kernels ready after {time.monotonic() - t0:.1f} s', flush=True)
+
+
 class StopSignals:
     """SIGINT and SIGTERM only set a flag, however often they come: the node finishes the callback it
     is in, leaves its loop, and shuts down with a valid context (ros2 launch sends SIGINT twice on
@@ -217,11 +244,15 @@ class StopSignals:
     def __init__(self) -> None:
         import signal
         self.requested = False
+        self.interrupting = False       # True: a signal also raises StartupInterrupted (the warm-up)
         for s in (signal.SIGINT, signal.SIGTERM):
             signal.signal(s, self._handle)
 
     def _handle(self, _signum, _frame) -> None:
         self.requested = True
+        if self.interrupting:
+            self.interrupting = False
+            raise StartupInterrupted
 
     @staticmethod
     def ignore_sigint() -> None:
@@ -251,9 +282,15 @@ def run(prog: str, summary: str, specs: Sequence[Param], topics: str, make_node:
     problem = params_file_problem(argv)
     if problem:
         return fatal(problem)
+    stop = StopSignals()            # before the warm-up: a signal during start-up stops the node too
     if warm_up is not None:
-        warm_up()
-    stop = StopSignals()            # before init: a signal during start-up stops the node too
+        try:                        # a compilation cannot look at a flag: the signal stops it
+            stop.interrupting = True
+            warm_up_with_notice(prog, warm_up)
+            stop.interrupting = False
+        except StartupInterrupted:
+            print(f'[{prog}] stopped while compiling its kernels', file=sys.stderr, flush=True)
+            return 0
     import rclpy
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.signals import SignalHandlerOptions
