@@ -22,21 +22,12 @@ def signatures() -> dict[str, int]:
 
 
 def joint_state(q, velocity=True, effort=True):
+    """A JointState of the three fingers at q (3, 4) rad, with or without velocities and actuator efforts."""
+    from monitor_cases import joint_state_arrays      # this script's directory is on sys.path
     from sensor_msgs.msg import JointState
-    msg = JointState()
+    names, pos, vel, eff = joint_state_arrays(q, f10=2.0)
+    msg = JointState(name=names, position=pos, velocity=vel if velocity else [], effort=eff if effort else [])
     msg.header.stamp.sec = int(time.time())
-    for i in range(3):
-        for j, name in enumerate(('theta1', 'theta2', 'theta6', 'theta7')):
-            msg.name.append(f'finger_{i + 1}_{name}')
-            msg.position.append(float(q[i][j]))
-    if velocity:
-        msg.velocity = [0.0] * len(msg.name)
-    if effort:
-        msg.name = list(msg.name) + [f'finger_{i + 1}_actuator' for i in range(3)]
-        msg.position = list(msg.position) + [0.05] * 3
-        if velocity:
-            msg.velocity = list(msg.velocity) + [0.0] * 3
-        msg.effort = [0.0] * 12 + [2.0] * 3
     return msg
 
 

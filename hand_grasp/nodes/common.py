@@ -231,8 +231,9 @@ def warm_up_with_notice(prog: str, warm_up: Callable[[], None], notice_after: fl
         warm_up()
     finally:
         note.cancel()
-    if time.monotonic() - t0 > notice_after:
-        print(f'[{prog}] kernels ready after {time.monotonic() - t0:.1f} s', flush=True)
+    took = time.monotonic() - t0
+    if took > notice_after:
+        print(f'[{prog}] kernels ready after {took:.1f} s', flush=True)
 
 
 class StopSignals:
