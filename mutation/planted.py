@@ -85,8 +85,8 @@ BUGS = {
     'i_signal_while_compiling_ignored': (
         'a node ignores Ctrl-C while it compiles its kernels (it stops only once compiled)',
         'hand_grasp/nodes/common.py',
-        '            stop.interrupting = True\n',
-        '            stop.interrupting = False\n',
+        "        stop.exit_now = f'[{prog}] stopped while compiling its kernels'\n",
+        '        stop.exit_now = None\n',
         ['test/test_node_shutdown.py']),
 }
 

@@ -208,10 +208,6 @@ def params_file_problem(argv: Sequence[str]) -> str:
     return ''
 
 
-class StartupInterrupted(Exception):
-    """SIGINT or SIGTERM while the node was still compiling its kernels."""
-
-
 #: s of warm-up after which a node says it is compiling (a warm cache takes well under this)
 WARM_UP_NOTICE = 5.0
 
@@ -245,15 +241,20 @@ class StopSignals:
     def __init__(self) -> None:
         import signal
         self.requested = False
-        self.interrupting = False       # True: a signal also raises StartupInterrupted (the warm-up)
+        # set while nothing needs shutting down (the warm-up, before rclpy.init): a signal then prints
+        # this and ends the process at once, exit 0. An exception raised from the handler instead can
+        # land in one of llvmlite's ctypes callbacks, which swallows it and leaves numba broken.
+        self.exit_now: str | None = None
         for s in (signal.SIGINT, signal.SIGTERM):
             signal.signal(s, self._handle)
 
     def _handle(self, _signum, _frame) -> None:
         self.requested = True
-        if self.interrupting:
-            self.interrupting = False
-            raise StartupInterrupted
+        if self.exit_now is not None:
+            import os
+            sys.stdout.flush()
+            print(self.exit_now, file=sys.stderr, flush=True)
+            os._exit(0)
 
     @staticmethod
     def ignore_sigint() -> None:
@@ -284,14 +285,10 @@ def run(prog: str, summary: str, specs: Sequence[Param], topics: str, make_node:
     if problem:
         return fatal(problem)
     stop = StopSignals()            # before the warm-up: a signal during start-up stops the node too
-    if warm_up is not None:
-        try:                        # a compilation cannot look at a flag: the signal stops it
-            stop.interrupting = True
-            warm_up_with_notice(prog, warm_up)
-            stop.interrupting = False
-        except StartupInterrupted:
-            print(f'[{prog}] stopped while compiling its kernels', file=sys.stderr, flush=True)
-            return 0
+    if warm_up is not None:         # a compilation cannot look at a flag: a signal ends the process
+        stop.exit_now = f'[{prog}] stopped while compiling its kernels'
+        warm_up_with_notice(prog, warm_up)
+        stop.exit_now = None
     import rclpy
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.signals import SignalHandlerOptions
