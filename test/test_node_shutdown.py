@@ -6,7 +6,10 @@ import signal
 import subprocess
 import tempfile
 import time
+import warnings
+from datetime import timedelta
 
+from hand_grasp.nodes.teardown import TEARDOWN_TIMEOUT
 from hand_grasp.testing.ros import executable, ros_env, stop_process, suite_domain
 
 # s between the two SIGINTs, and s of running before the first: varied, so that the second signal
@@ -39,7 +42,7 @@ class Proc:
 def test_two_quick_sigints_exit_cleanly():
     """hand_sim and stability_monitor together, ten times: two SIGINTs to each, 0-50 ms apart."""
     domain = suite_domain(3)
-    failures = []
+    failures, hangs = [], []
     for gap, running in zip(GAPS, RUNNING):
         procs = [Proc('hand_sim', domain), Proc('stability_monitor', domain)]
         try:
@@ -66,13 +69,66 @@ def test_two_quick_sigints_exit_cleanly():
                     except subprocess.TimeoutExpired:
                         pass
                 out = p.text()
-                if rc != 0 or 'Traceback' in out or 'Error' in out:
+                if rc == 1 and f'Timeout ({timedelta(seconds=TEARDOWN_TIMEOUT)})!' in out:
+                    hangs.append((p.name, gap, running, out[-3000:]))       # bound_teardown ended it
+                elif rc != 0 or 'Traceback' in out or 'Error' in out:
                     failures.append((p.name, gap, running, rc, out[-6000:]))
         finally:
             for p in procs:
                 stop_process(p.proc)
                 p.log.close()
     assert not failures, f'{len(failures)} of {2 * len(GAPS)} exits: ' + '\n'.join(map(str, failures))
+    # rclpy's destroy_node hangs in rmw about once in 200 exits under load, whatever the signals (CI
+    # at 8a2f7a0); bound_teardown ends the node then (exit 1, its stack on stderr). One is reported,
+    # more fail: the rate would have risen.
+    if hangs:
+        warnings.warn(f'{len(hangs)} of {2 * len(GAPS)} exits hung in ROS teardown and ended by '
+                      f'bound_teardown: {hangs}')
+    assert len(hangs) <= 1, hangs
+
+
+# a node whose destroy_node never returns and holds the GIL meanwhile, as rclpy's did in CI (in
+# rmw_destroy_node): libc's sleep called through ctypes.PyDLL keeps the GIL, like a pybind11 call
+HANGING_TEARDOWN = """
+import ctypes, sys
+import rclpy.node
+import hand_grasp.nodes.teardown as teardown
+teardown.TEARDOWN_TIMEOUT = {timeout}
+def destroy_node_that_hangs(self):
+    ctypes.PyDLL(None).sleep(600)
+rclpy.node.Node.destroy_node = destroy_node_that_hangs
+from hand_grasp.nodes.{name} import main
+sys.exit(main(['{name}', '--ros-args', '-p', 'publish_rate:=1000.0']))
+"""
+
+
+def test_a_teardown_that_hangs_in_rclpy_ends_the_node_within_the_bound():
+    """A hang in ROS teardown that holds the GIL (no Python thread or handler can run then) still
+    ends the node: after TEARDOWN_TIMEOUT s faulthandler writes where it hangs and exits with 1."""
+    import sys
+    log = tempfile.TemporaryFile(mode='a+')
+    proc = subprocess.Popen([sys.executable, '-c', HANGING_TEARDOWN.format(timeout=1.0, name='hand_sim')],
+                            env=ros_env(suite_domain(3)), stdout=log, stderr=subprocess.STDOUT)
+
+    def text() -> str:
+        log.flush()
+        log.seek(0)
+        return log.read()
+    try:
+        end = time.monotonic() + 120
+        while READY['hand_sim'] not in text() and proc.poll() is None and time.monotonic() < end:
+            time.sleep(0.05)
+        assert READY['hand_sim'] in text(), text()
+        proc.send_signal(signal.SIGINT)
+        try:
+            rc = proc.wait(timeout=30)               # without the bound: 600 s
+        except subprocess.TimeoutExpired:
+            rc = 'no exit within 30 s'
+    finally:
+        stop_process(proc, timeout=1.0)
+    out = text()
+    assert rc == 1, (rc, out[-3000:])
+    assert 'Timeout (0:00:01)!' in out and 'destroy_node_that_hangs' in out and 'common.py' in out, out[-3000:]
 
 
 def test_a_signal_while_compiling_stops_the_node_with_exit_0(tmp_path):

@@ -35,6 +35,7 @@ from hand_grasp.bag import BagError, BagWriter, repair
 from hand_grasp.bag.msgtypes import message_class
 from hand_grasp.bag.qos import profile_dict
 from hand_grasp.bag.simclock import SimClock
+from hand_grasp.nodes.teardown import bound_teardown
 
 DEFAULT_TOPICS = ['actuator_force', 'joint_states', 'contact_forces', 'grasp_stability', '/diagnostics', 'markers',
                   'stability_markers']
@@ -310,6 +311,7 @@ def main(argv: list[str] | None = None) -> int:
         except BagError as exc:
             failure.append(str(exc))
             meta = None
+        bound_teardown()
         node.destroy_node()
         rclpy.try_shutdown()
     for t in sorted(rec.topics.values(), key=lambda t: t.name):
