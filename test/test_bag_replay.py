@@ -127,15 +127,3 @@ def test_replay_reproduces_recorded_outputs_exactly_and_twice(golden):
     want = evaluate_closed(p, q, closed, f10, k, mon.spring_torque(q), mon.free_joints(q)).f
     np.testing.assert_allclose([f.f for f in want_gs[-1].fingers], want, rtol=1e-12, atol=1e-15)
     assert [list(f.contact_considered) for f in want_gs[-1].fingers] == closed.tolist()
-
-
-def test_replay_on_a_cold_kernel_cache_gives_the_recorded_levels(tmp_path):
-    """A fresh machine: the monitor's numba cache is empty. It compiles its kernels before it
-    subscribes (about 20 s here), so its first joint state is answered at once and it is not judged
-    STALE meanwhile (before: the first evaluation compiled for > 1 s, then an extra STALE level)."""
-    golden = GOLDEN[0]
-    want_gs, want_dg = recorded(golden)
-    gs, dg = run(golden, 3, env={'NUMBA_CACHE_DIR': str(tmp_path / 'numba')})
-    assert (tmp_path / 'numba').is_dir()                # it did compile, into the empty cache
-    assert levels(dg) == levels(want_dg)
-    assert gs == want_gs

@@ -34,7 +34,7 @@ import numpy as np
 from hand_grasp.bag import BagError, open_bag
 from hand_grasp.bag.msgtypes import message_class
 from hand_grasp.bag.qos import is_reliable, is_transient_local
-from hand_grasp.nodes.teardown import bound_teardown
+from hand_grasp.nodes.teardown import bounded_teardown
 
 
 DISCOVERY = 3.0          # s: Fast DDS's participant announcement period (leaseDuration_announcementperiod)
@@ -256,9 +256,9 @@ def main(argv: list[str] | None = None) -> int:
                 p.wait_for_all_acked(Duration(nanoseconds=max(0, int((acked_by - time.monotonic()) * 1e9))))
             except Exception:  # noqa: BLE001 - the context is already shut down (Ctrl-C): nothing to wait for
                 break
-        bound_teardown()
-        node.destroy_node()
-        rclpy.try_shutdown()
+        with bounded_teardown():
+            node.destroy_node()
+            rclpy.try_shutdown()
     e = np.array(errors) * 1e3
     if len(e):
         print(f'played {count} messages of {len(pubs)} topic(s) from {a.bag}; timing error median '

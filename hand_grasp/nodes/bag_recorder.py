@@ -35,7 +35,7 @@ from hand_grasp.bag import BagError, BagWriter, repair
 from hand_grasp.bag.msgtypes import message_class
 from hand_grasp.bag.qos import profile_dict
 from hand_grasp.bag.simclock import SimClock
-from hand_grasp.nodes.teardown import bound_teardown
+from hand_grasp.nodes.teardown import bounded_teardown
 
 DEFAULT_TOPICS = ['actuator_force', 'joint_states', 'contact_forces', 'grasp_stability', '/diagnostics', 'markers',
                   'stability_markers']
@@ -311,9 +311,9 @@ def main(argv: list[str] | None = None) -> int:
         except BagError as exc:
             failure.append(str(exc))
             meta = None
-        bound_teardown()
-        node.destroy_node()
-        rclpy.try_shutdown()
+        with bounded_teardown():
+            node.destroy_node()
+            rclpy.try_shutdown()
     for t in sorted(rec.topics.values(), key=lambda t: t.name):
         print(f'{t.name}: received {t.received}, written {t.written}, lost {t.lost} '
               f'(dropped in transport: {t.gaps if t.single else "unknown, several publishers"})')

@@ -2,21 +2,36 @@
 from __future__ import annotations
 
 import sys
+from contextlib import contextmanager
+from typing import Iterator
 
-#: s that a node's ROS teardown (executor, destroy_node, rclpy shutdown, interpreter exit) may take
-TEARDOWN_TIMEOUT = 10.0
+#: s that a node's ROS teardown (executor, destroy_node, rclpy shutdown) may take;
+#: under ros2 launch a node that hangs would get SIGTERM after 5 s (which cannot stop it) and SIGKILL after 10 s
+TEARDOWN_TIMEOUT = 5.0
 
 
-def bound_teardown(timeout: float | None = None) -> None:
-    """From here on the process ends within ``timeout`` s (default TEARDOWN_TIMEOUT), whatever rcl
-    and rmw do.
+@contextmanager
+def bounded_teardown(timeout: float | None = None) -> Iterator[None]:
+    """Within this block the process ends after ``timeout`` s (default TEARDOWN_TIMEOUT), whatever rcl
+    and rmw do; leaving it disarms the watchdog (so ``main()`` may be called in-process).
 
-    Rarely (1 exit in about 200 under load, in CI), rclpy's ``destroy_node`` never returns: it waits
-    inside rcl_node_fini / rmw_destroy_node (Fast DDS). rclpy holds the GIL there, so no Python
-    thread or signal handler can run; faulthandler's watchdog is a C thread that can. It writes
-    "Timeout (0:00:10)!" and where the process hangs to stderr, and ends it with exit status 1.
-    Never cancelled: it also covers the interpreter's exit, where rclpy's last handles are collected.
+    Rarely, rclpy's ``destroy_node`` never returns. Caught with gdb (after a sequence of hand_sim +
+    stability_monitor pairs stopped together, 1 exit in 120): Fast DDS 2.14 deadlocks in
+    rmw_destroy_node -> destroy_participant -> ``DomainParticipant::set_listener(nullptr)``, which waits
+    for the participant's listener to be free while a receive thread, inside that listener
+    (``onReaderDiscovery``: the other node's readers going away), waits for a mutex the main thread
+    holds. rclpy keeps the GIL in that call, so no Python thread or signal handler can run;
+    faulthandler's watchdog is a C thread that can. It writes "Timeout (0:00:05)!" and where the
+    process hangs to stderr, and ends it with exit status 1 (as a SIGKILL would, the participant's
+    files stay in /dev/shm: ``fastdds shm clean``, or testing.remove_zombie_shm). The participant goes
+    with the last node (the stack above), so the block need not cover the interpreter's exit. One
+    such watchdog per process: an earlier ``faulthandler.dump_traceback_later`` is replaced.
     """
     import faulthandler
     sys.stderr.flush()
-    faulthandler.dump_traceback_later(TEARDOWN_TIMEOUT if timeout is None else timeout, exit=True, file=sys.stderr)
+    faulthandler.dump_traceback_later(TEARDOWN_TIMEOUT if timeout is None else timeout, exit=True,
+                                      file=sys.stderr)
+    try:
+        yield
+    finally:
+        faulthandler.cancel_dump_traceback_later()
