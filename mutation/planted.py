@@ -88,6 +88,12 @@ BUGS = {
         "        stop.exit_now = f'[{prog}] stopped while compiling its kernels'\n",
         '        stop.exit_now = None\n',
         ['test/test_node_shutdown.py']),
+    'j_teardown_unbounded': (
+        "a node's ROS teardown has no bound: Fast DDS's deadlock in destroy_node hangs it until SIGKILL",
+        'hand_grasp/nodes/common.py',
+        '        with bounded_teardown():\n',
+        '        with bounded_teardown(1e9):\n',
+        ['test/test_node_shutdown.py']),
 }
 
 

@@ -23,13 +23,19 @@ from hand_grasp.testing.shm import ShmTracker
 
 # run from outside the source tree, so that hand_grasp is imported from where the nodes import it
 # (numba keys its cache by the source file's path)
-WARM_UP = 'from hand_grasp.nodes import warmup; warmup.all_paths()'   # every node's kernels
+# every node's kernels (warmup.all_paths), in two processes side by side: on a cold cache 65 s
+# instead of 77 s on two cores (numba writes each cache file by an atomic rename)
+WARM_UP = ['from hand_grasp.nodes import warmup; warmup.sim_paths()',
+           'from hand_grasp.nodes import warmup; warmup.monitor_paths()']
 
 
 def _warm_kernels() -> None:
-    r = subprocess.run([sys.executable, '-c', WARM_UP], cwd='/', capture_output=True, text=True, timeout=900)
-    if r.returncode != 0:            # the tests of the model will say what is wrong
-        print(f'conftest: kernel warm-up failed: {r.stderr[-2000:]}', file=sys.stderr)
+    procs = [subprocess.Popen([sys.executable, '-c', code], cwd='/', stdout=subprocess.DEVNULL,
+                              stderr=subprocess.PIPE, text=True) for code in WARM_UP]
+    for p in procs:
+        _, err = p.communicate(timeout=900)
+        if p.returncode != 0:        # the tests of the model will say what is wrong
+            print(f'conftest: kernel warm-up failed: {err[-2000:]}', file=sys.stderr)
 
 
 @pytest.fixture(scope='session', autouse=True)

@@ -62,6 +62,6 @@ def sim_paths(p: FingerParams | None = None) -> None:
 
 
 def all_paths() -> None:
-    """Every node's calls (the test suite warms numba's cache with this once)."""
+    """Every node's calls (the test suite warms numba's cache with its two halves side by side)."""
     monitor_paths()
     sim_paths()
