@@ -19,9 +19,9 @@ def bounded_teardown(timeout: float | None = None) -> Iterator[None]:
     stability_monitor pairs stopped together, 1 exit in 120): Fast DDS 2.14 deadlocks in
     rmw_destroy_node -> destroy_participant -> ``DomainParticipant::set_listener(nullptr)``, which waits
     for the participant's listener to be free while a receive thread, inside that listener
-    (``onReaderDiscovery``: the other node's readers going away), waits for a mutex the main thread
-    holds. rclpy keeps the GIL in that call, so no Python thread or signal handler can run;
-    faulthandler's watchdog is a C thread that can. It writes "Timeout (0:00:05)!" and where the
+    (``onReaderDiscovery``: the other node's readers going away), waits for a mutex (gdb at 8 s);
+    in CI and here the node was still there after 20 s. rclpy keeps the GIL in that call, so no
+    Python thread or signal handler can run; faulthandler's watchdog is a C thread that can. It writes "Timeout (0:00:05)!" and where the
     process hangs to stderr, and ends it with exit status 1 (as a SIGKILL would, the participant's
     files stay in /dev/shm: ``fastdds shm clean``, or testing.remove_zombie_shm). The participant goes
     with the last node (the stack above), so the block need not cover the interpreter's exit. One
