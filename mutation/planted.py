@@ -90,9 +90,9 @@ BUGS = {
         ['test/test_node_shutdown.py']),
     'j_teardown_unbounded': (
         "a node's ROS teardown has no bound: Fast DDS's deadlock in destroy_node hangs it until SIGKILL",
-        'hand_grasp/nodes/common.py',
-        '        with bounded_teardown():\n',
-        '        with bounded_teardown(1e9):\n',
+        'hand_grasp/nodes/teardown.py',
+        '    with bounded_teardown():\n',
+        '    with bounded_teardown(1e9):\n',
         ['test/test_node_shutdown.py']),
 }
 

@@ -34,7 +34,7 @@ import numpy as np
 from hand_grasp.bag import BagError, open_bag
 from hand_grasp.bag.msgtypes import message_class
 from hand_grasp.bag.qos import is_reliable, is_transient_local
-from hand_grasp.nodes.teardown import bounded_teardown
+from hand_grasp.nodes.teardown import shut_down
 
 
 DISCOVERY = 3.0          # s: Fast DDS's participant announcement period (leaseDuration_announcementperiod)
@@ -174,8 +174,7 @@ def main(argv: list[str] | None = None) -> int:
         except (ImportError, AttributeError, ValueError) as exc:
             print(f'bag_player: error: {bag.directory}: topic {topic} has type {msgtype!r} that this '
                   f'installation cannot publish ({exc})', file=sys.stderr)
-            node.destroy_node()
-            rclpy.try_shutdown()
+            shut_down(node)
             return 1
     clock_pub = node.create_publisher(Clock, '/clock', 10) if a.clock > 0 else None
     errors: list[float] = []
@@ -256,9 +255,7 @@ def main(argv: list[str] | None = None) -> int:
                 p.wait_for_all_acked(Duration(nanoseconds=max(0, int((acked_by - time.monotonic()) * 1e9))))
             except Exception:  # noqa: BLE001 - the context is already shut down (Ctrl-C): nothing to wait for
                 break
-        with bounded_teardown():
-            node.destroy_node()
-            rclpy.try_shutdown()
+        shut_down(node)
     e = np.array(errors) * 1e3
     if len(e):
         print(f'played {count} messages of {len(pubs)} topic(s) from {a.bag}; timing error median '

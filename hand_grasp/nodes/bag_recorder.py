@@ -35,7 +35,7 @@ from hand_grasp.bag import BagError, BagWriter, repair
 from hand_grasp.bag.msgtypes import message_class
 from hand_grasp.bag.qos import profile_dict
 from hand_grasp.bag.simclock import SimClock
-from hand_grasp.nodes.teardown import bounded_teardown
+from hand_grasp.nodes.teardown import shut_down
 
 DEFAULT_TOPICS = ['actuator_force', 'joint_states', 'contact_forces', 'grasp_stability', '/diagnostics', 'markers',
                   'stability_markers']
@@ -289,8 +289,7 @@ def main(argv: list[str] | None = None) -> int:
                            flush_interval=a.flush_interval)
     except (BagError, ValueError) as exc:
         print(f'bag_recorder: error: {exc}', file=sys.stderr)
-        node.destroy_node()
-        rclpy.try_shutdown()
+        shut_down(node)
         return 1
     # --use-sim-time, or the ROS way: --ros-args -p use_sim_time:=true
     sim = a.use_sim_time or bool(node.get_parameter('use_sim_time').value)
@@ -311,9 +310,7 @@ def main(argv: list[str] | None = None) -> int:
         except BagError as exc:
             failure.append(str(exc))
             meta = None
-        with bounded_teardown():
-            node.destroy_node()
-            rclpy.try_shutdown()
+        shut_down(node)
     for t in sorted(rec.topics.values(), key=lambda t: t.name):
         print(f'{t.name}: received {t.received}, written {t.written}, lost {t.lost} '
               f'(dropped in transport: {t.gaps if t.single else "unknown, several publishers"})')

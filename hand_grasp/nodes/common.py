@@ -7,7 +7,7 @@ from typing import Any, Callable, Sequence
 
 from hand_grasp.model import FingerParams, ParameterError, params_from_mapping
 from hand_grasp.model.params import KEYS
-from hand_grasp.nodes.teardown import bounded_teardown
+from hand_grasp.nodes.teardown import shut_down
 
 FINGER_DOC = {
     'l1': 'm, chord O2O3 = O4O5 of the spherical mechanism', 'l2': 'm, intermediate phalanx',
@@ -261,7 +261,7 @@ class StopSignals:
     def ignore_sigint() -> None:
         """From the end of the loop on: Python's exit restores the default action of signals it
         handles (a SIGINT in the interpreter's finalization would kill the process, exit -2), not of
-        ignored ones. A teardown that hangs in rcl or rmw ends by bounded_teardown."""
+        ignored ones. A teardown that hangs in rcl or rmw ends by teardown.bounded_teardown."""
         import signal
         signal.signal(signal.SIGINT, signal.SIG_IGN)
 
@@ -309,10 +309,5 @@ def run(prog: str, summary: str, specs: Sequence[Param], topics: str, make_node:
         return fatal(str(exc))
     finally:
         stop.ignore_sigint()
-        with bounded_teardown():
-            if executor is not None:
-                executor.shutdown(timeout_sec=1.0)
-            if node is not None:
-                node.destroy_node()
-            rclpy.try_shutdown()
+        shut_down(node, executor)
     return 0
