@@ -18,15 +18,15 @@ import sys
 
 import pytest
 
+from hand_grasp.nodes import warmup
 from hand_grasp.testing.ros import SUITE_DOMAINS_VAR, release_domain_ids, suite_domain_ids
 from hand_grasp.testing.shm import ShmTracker
 
 # run from outside the source tree, so that hand_grasp is imported from where the nodes import it
 # (numba keys its cache by the source file's path)
-# every node's kernels (warmup.all_paths), in two processes side by side: on a cold cache 65 s
+# every node's kernels (warmup.all_paths), its parts in processes side by side: on a cold cache 65 s
 # instead of 77 s on two cores (numba writes each cache file by an atomic rename)
-WARM_UP = ['from hand_grasp.nodes import warmup; warmup.sim_paths()',
-           'from hand_grasp.nodes import warmup; warmup.monitor_paths()']
+WARM_UP = [f'from hand_grasp.nodes import warmup; warmup.{part.__name__}()' for part in warmup.PARTS]
 
 
 def _warm_kernels() -> None:

@@ -61,7 +61,11 @@ def sim_paths(p: FingerParams | None = None) -> None:
         sim.reset()
 
 
+#: one warm-up per node; the test suite runs them side by side, each in a process of its own
+PARTS = (monitor_paths, sim_paths)
+
+
 def all_paths() -> None:
-    """Every node's calls (the test suite warms numba's cache with its two halves side by side)."""
-    monitor_paths()
-    sim_paths()
+    """Every node's calls."""
+    for part in PARTS:
+        part()
