@@ -23,11 +23,13 @@ ARGS = {'hand_sim': ['-p', 'publish_rate:=1000.0', '-p', 'workpiece.type:=cylind
 
 
 class Proc:
-    def __init__(self, name: str, domain: int) -> None:
+    """The node ``name`` (its executable with ARGS, or ``argv``), output to a log that text() reads."""
+
+    def __init__(self, name: str, domain: int, argv: list[str] | None = None, **env: str) -> None:
         self.name = name
         self.log = tempfile.TemporaryFile(mode='a+')   # append: the child shares the offset text() rewinds
-        self.proc = subprocess.Popen([executable(name), '--ros-args', *ARGS[name]],
-                                     env=dict(ros_env(domain), PYTHONFAULTHANDLER='1'),
+        self.proc = subprocess.Popen(argv or [executable(name), '--ros-args', *ARGS[name]],
+                                     env=dict(ros_env(domain), PYTHONFAULTHANDLER='1', **env),
                                      stdout=self.log, stderr=subprocess.STDOUT)
 
     def text(self) -> str:
@@ -69,7 +71,8 @@ def test_two_quick_sigints_exit_cleanly():
                     except subprocess.TimeoutExpired:
                         pass
                 out = p.text()
-                if rc == 1 and f'Timeout ({timedelta(seconds=TEARDOWN_TIMEOUT)})!' in out and ' in destroy_node' in out:
+                bounded = f'Timeout ({timedelta(seconds=TEARDOWN_TIMEOUT)})!' in out and ' in destroy_node' in out
+                if rc == 1 and bounded:
                     hangs.append((p.name, gap, running, out[-3000:]))       # bounded_teardown ended it
                 elif rc != 0 or 'Traceback' in out or 'Error' in out:
                     failures.append((p.name, gap, running, rc, out[-6000:]))
@@ -106,27 +109,22 @@ def test_a_teardown_that_hangs_in_rclpy_ends_the_node_within_the_bound():
     """A hang in ROS teardown that holds the GIL (no Python thread or handler can run then) still
     ends the node: after TEARDOWN_TIMEOUT s faulthandler writes where it hangs and exits with 1."""
     import sys
-    log = tempfile.TemporaryFile(mode='a+')
-    proc = subprocess.Popen([sys.executable, '-c', HANGING_TEARDOWN.format(timeout=1.0, name='hand_sim')],
-                            env=ros_env(suite_domain(3)), stdout=log, stderr=subprocess.STDOUT)
-
-    def text() -> str:
-        log.flush()
-        log.seek(0)
-        return log.read()
+    p = Proc('hand_sim', suite_domain(3),
+             [sys.executable, '-c', HANGING_TEARDOWN.format(timeout=1.0, name='hand_sim')])
     try:
         end = time.monotonic() + 120
-        while READY['hand_sim'] not in text() and proc.poll() is None and time.monotonic() < end:
+        while not p.ready() and p.proc.poll() is None and time.monotonic() < end:
             time.sleep(0.05)
-        assert READY['hand_sim'] in text(), text()
-        proc.send_signal(signal.SIGINT)
+        assert p.ready(), p.text()
+        p.proc.send_signal(signal.SIGINT)
         try:
-            rc = proc.wait(timeout=30)               # without the bound: 600 s
+            rc = p.proc.wait(timeout=30)               # without the bound: 600 s
         except subprocess.TimeoutExpired:
             rc = 'no exit within 30 s'
     finally:
-        stop_process(proc, timeout=1.0)
-    out = text()
+        stop_process(p.proc, timeout=1.0)
+    out = p.text()
+    p.log.close()
     assert rc == 1, (rc, out[-3000:])
     assert 'Timeout (0:00:01)!' in out and 'destroy_node_that_hangs' in out and 'common.py' in out, out[-3000:]
 
@@ -147,24 +145,19 @@ def test_a_signal_while_compiling_stops_the_node_with_exit_0(tmp_path):
     import pytest
     pytest.importorskip('numba')
     from hand_grasp.nodes.common import WARM_UP_NOTICE
-    log = tempfile.TemporaryFile(mode='a+')
-    proc = subprocess.Popen([executable('stability_monitor')], stdout=log, stderr=subprocess.STDOUT,
-                            env=dict(ros_env(suite_domain(3)), NUMBA_CACHE_DIR=str(tmp_path / 'cold')))
-
-    def text() -> str:
-        log.flush()
-        log.seek(0)
-        return log.read()
+    p = Proc('stability_monitor', suite_domain(3), [executable('stability_monitor')],
+             NUMBA_CACHE_DIR=str(tmp_path / 'cold'))
     try:
         end = time.monotonic() + WARM_UP_NOTICE + 60
-        while 'compiling the model' not in text() and proc.poll() is None and time.monotonic() < end:
+        while 'compiling the model' not in p.text() and p.proc.poll() is None and time.monotonic() < end:
             time.sleep(0.1)
-        out = text()
-        assert 'compiling the model' in out and READY['stability_monitor'] not in out, out
-        proc.send_signal(signal.SIGINT)
-        rc = proc.wait(timeout=60)
+        out = p.text()
+        assert 'compiling the model' in out and not p.ready(), out
+        p.proc.send_signal(signal.SIGINT)
+        rc = p.proc.wait(timeout=60)
     finally:
-        stop_process(proc)
-    out = text()
+        stop_process(p.proc)
+    out = p.text()
+    p.log.close()
     assert rc == 0, out
     assert '[stability_monitor] stopped while compiling its kernels' in out and 'Traceback' not in out, out
