@@ -13,34 +13,41 @@ from hand_grasp.rosproc import (DOMAIN_ID_MAX, RESERVATION_PORT_BASE, Collector,
 SUITE_DOMAINS_VAR = 'HAND_GRASP_TEST_DOMAINS'
 
 
-def suite_domain_ids(env: dict | None = None, n: int = 4) -> tuple[list[int], bool]:
+def suite_domain_ids(env: dict | None = None, n: int = 4, slot: int = 0, slots: int = 1) -> tuple[list[int], bool]:
     """The ``n`` domain ids a test session uses, and whether they were given (not reserved by it).
 
-    In this order: HAND_GRASP_TEST_DOMAINS=a,b,... (an outer session's, e.g. around `colcon test`);
-    ROS_DOMAIN_ID=D: D, D+1, ..., D+n-1, which must fit in 0..DOMAIN_ID_MAX (ValueError otherwise;
-    reserved too where still free, so that other sessions keep off them); else n ids reserved
-    for this process.
+    ``slot`` of ``slots``: a session run as one of ``slots`` parallel workers (pytest-xdist's worker
+    ``slot``), which takes the ``slot``-th block of ``n`` of the ids given, so workers never share one.
+    In this order: HAND_GRASP_TEST_DOMAINS=a,b,... (an outer session's, e.g. around `colcon test`;
+    ``n * slots`` of them); ROS_DOMAIN_ID=D: D, D+1, ..., D+n*slots-1, which must fit in
+    0..DOMAIN_ID_MAX (ValueError otherwise; reserved too where still free, so that other sessions keep
+    off them); else n ids reserved for this process.
     """
     env = os.environ if env is None else env
+    if not 0 <= slot < slots:
+        raise ValueError(f'worker slot {slot} not in 0..{slots - 1}')
+    total = n * slots
     listed = env.get(SUITE_DOMAINS_VAR, '').strip()
     if listed:
         try:
             ids = [int(x) for x in listed.split(',')]
         except ValueError:
             raise ValueError(f'{SUITE_DOMAINS_VAR}={listed!r} is not a list of integers') from None
-        if len(ids) < n or len(set(ids)) != len(ids) or not all(0 <= d <= DOMAIN_ID_MAX for d in ids):
-            raise ValueError(f'{SUITE_DOMAINS_VAR}={listed!r}: {n} different ids in 0..{DOMAIN_ID_MAX} needed')
-        return ids, True
+        if len(ids) < total or len(set(ids)) != len(ids) or not all(0 <= d <= DOMAIN_ID_MAX for d in ids):
+            raise ValueError(f'{SUITE_DOMAINS_VAR}={listed!r}: {total} different ids in 0..{DOMAIN_ID_MAX} '
+                             f'needed ({n} for each of {slots} workers)')
+        return ids[slot * n:(slot + 1) * n], True
     given = env.get('ROS_DOMAIN_ID', '').strip()
     if given:
         try:
             d = int(given)
         except ValueError:
             raise ValueError(f'ROS_DOMAIN_ID={given!r} is not an integer') from None
-        if not 0 <= d <= DOMAIN_ID_MAX - (n - 1):
-            raise ValueError(f'ROS_DOMAIN_ID={d}: the test suite uses ids {d}..{d + n - 1}, which must lie in '
-                             f'0..{DOMAIN_ID_MAX}: set ROS_DOMAIN_ID to at most {DOMAIN_ID_MAX - (n - 1)}')
-        ids = [d + k for k in range(n)]
+        if not 0 <= d <= DOMAIN_ID_MAX - (total - 1):
+            raise ValueError(f'ROS_DOMAIN_ID={d}: the test suite uses ids {d}..{d + total - 1} ({n} for each of '
+                             f'{slots} workers), which must lie in 0..{DOMAIN_ID_MAX}: set ROS_DOMAIN_ID to at '
+                             f'most {DOMAIN_ID_MAX - (total - 1)}')
+        ids = [d + slot * n + k for k in range(n)]
         for x in ids:
             try_reserve_domain_id(x)
         return ids, True
