@@ -14,6 +14,10 @@ import socket
 DOMAIN_ID_MAX = 101
 RESERVATION_PORT_BASE = 32768          # domain_coordinator's: port 32768 + id held = id in use
 _reserved: dict[int, socket.socket] = {}
+# s: the default bound of Collector's waits, which end as soon as their condition holds. Generous: on a
+# loaded machine (two test workers and another user's process on two cores) a node's start, discovery
+# included, took over 15 s
+WAIT_TIMEOUT = 60.0
 
 
 def try_reserve_domain_id(domain: int) -> bool:
@@ -194,7 +198,7 @@ class Collector:
             if sum(len(v) for v in self.messages.values()) == before:
                 return
 
-    def wait(self, condition, timeout: float = 15.0) -> bool:
+    def wait(self, condition, timeout: float = WAIT_TIMEOUT) -> bool:
         """Spin until ``condition()`` holds or ``timeout`` s pass; returns whether it held."""
         import time
         end = time.monotonic() + timeout
@@ -205,23 +209,23 @@ class Collector:
             self._drain()
         return bool(condition())
 
-    def wait_for_subscribers(self, pub, n: int = 1, timeout: float = 15.0) -> bool:
+    def wait_for_subscribers(self, pub, n: int = 1, timeout: float = WAIT_TIMEOUT) -> bool:
         """Until ``pub`` is matched with n subscriptions (discovery can take a few seconds)."""
         return self.wait(lambda: pub.get_subscription_count() >= n, timeout)
 
-    def wait_for_publishers(self, topic: str, n: int = 1, timeout: float = 15.0) -> bool:
+    def wait_for_publishers(self, topic: str, n: int = 1, timeout: float = WAIT_TIMEOUT) -> bool:
         """Until the collector's subscription of ``topic`` is matched with n publishers."""
         sub = self.subscriptions[topic]
         return self.wait(lambda: sub.get_publisher_count() >= n, timeout)
 
-    def wait_for_node_subscriptions(self, node_name: str, topics, timeout: float = 15.0) -> bool:
+    def wait_for_node_subscriptions(self, node_name: str, topics, timeout: float = WAIT_TIMEOUT) -> bool:
         """Until the graph shows node ``node_name`` subscribed to every topic in ``topics``."""
         def subscribed() -> bool:
             return all(any(i.node_name == node_name for i in self.node.get_subscriptions_info_by_topic(t))
                        for t in topics)
         return self.wait(subscribed, timeout)
 
-    def call(self, srv_type, name: str, request, timeout: float = 10.0, ready_timeout: float = 15.0):
+    def call(self, srv_type, name: str, request, timeout: float = 30.0, ready_timeout: float = WAIT_TIMEOUT):
         """Call service ``name`` and return its response; TimeoutError if it is not available within
         ``ready_timeout`` s or does not answer within ``timeout`` s."""
         cli = self.node.create_client(srv_type, name)

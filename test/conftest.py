@@ -8,7 +8,8 @@ one worker) or in one process (`-n 0`); each worker is a session of its own with
   HAND_GRASP_TEST_DOMAINS (set for the processes of a session, e.g. a nested `colcon test`) names them
   outright (four a worker). Tests take theirs with testing.ros.suite_domain(k); ROS_DOMAIN_ID is the first.
 * The model's and simulator's numba kernels are compiled once, as the installed nodes import them,
-  before any worker starts (on a fresh machine about 65 s, once; then loaded from the cache).
+  before any worker starts (on a fresh machine about 65 s, once; then loaded from the cache); a session
+  nested in this one (HAND_GRASP_KERNELS_WARMED=1 in its environment) does not warm them again.
 * At the end, the Fast DDS files in /dev/shm that the session's own processes held and left behind
   (killed) are removed (testing.shm.ShmTracker); nobody else's.
 """
@@ -40,9 +41,15 @@ def _warm_kernels() -> None:
             print(f'conftest: kernel warm-up failed: {err[-2000:]}', file=sys.stderr)
 
 
+WARMED_VAR = 'HAND_GRASP_KERNELS_WARMED'     # set for the processes of a session that warmed the cache
+
+
 def pytest_sessionstart(session: pytest.Session) -> None:
-    if not hasattr(session.config, 'workerinput'):   # the controller (or a run without workers), once
+    # the controller (or a run without workers), once; not again in a session nested in it (colcon
+    # test, a session started by a test), which finds the kernels in the same cache
+    if not hasattr(session.config, 'workerinput') and os.environ.get(WARMED_VAR) != '1':
         _warm_kernels()
+        os.environ[WARMED_VAR] = '1'
 
 
 @pytest.hookimpl(optionalhook=True)

@@ -18,13 +18,13 @@ from std_srvs.srv import Trigger
 from hand_grasp.hand import MAX_ACTUATOR_FORCE
 from hand_grasp.model import FingerParams
 from hand_grasp.sim.quasistatic import HandSim
-from hand_grasp.testing.ros import Collector, NodeProcess, suite_domain
+from hand_grasp.testing.ros import WAIT_TIMEOUT, Collector, NodeProcess, suite_domain
 from hand_grasp_msgs.msg import ContactForces
 
 TOPICS = {'joint_states': JointState, 'contact_forces': ContactForces, '/diagnostics': DiagnosticArray}
 
 
-def command(c, pub, values, pred, timeout=15.0):
+def command(c, pub, values, pred, timeout=WAIT_TIMEOUT):
     def ok():
         pub.publish(Float64MultiArray(data=values))
         return pred()
@@ -122,8 +122,7 @@ def test_invalid_parameter_refused_valid_one_applied(sim):
     def set_param(name, value):
         v = ParameterValue(type=ParameterType.PARAMETER_STRING, string_value=value)
         return c.call(SetParameters, '/hand_sim/set_parameters',
-                      SetParameters.Request(parameters=[ParameterMsg(name=name, value=v)]),
-                      ready_timeout=10.0).results[0]
+                      SetParameters.Request(parameters=[ParameterMsg(name=name, value=v)])).results[0]
     r = set_param('workpiece.type', 'cone')
     assert not r.successful and 'workpiece.type' in r.reason
     r = set_param('workpiece.type', 'sphere')
@@ -146,7 +145,7 @@ def _set(c, **values):
         return ParameterMsg(name=name, value=ParameterValue(type=ParameterType.PARAMETER_DOUBLE_ARRAY,
                                                             double_array_value=x))
     req = SetParameters.Request(parameters=[msg(k.replace('__', '.'), v) for k, v in values.items()])
-    return c.call(SetParameters, '/hand_sim/set_parameters', req, ready_timeout=10.0).results
+    return c.call(SetParameters, '/hand_sim/set_parameters', req).results
 
 
 def _dump(c) -> dict:
@@ -191,7 +190,7 @@ def test_new_workpiece_type_resets_its_size_and_a_dump_loads_back(sim, tmp_path)
 
 def test_reset_opens_the_hand(sim):
     proc, c, pub = sim
-    res = c.call(Trigger, '/hand_sim/reset', Trigger.Request(), ready_timeout=10.0)
+    res = c.call(Trigger, '/hand_sim/reset', Trigger.Request())
     assert res.success
     rest = HandSim(FingerParams()).q_rest                            # the node runs the Table
     n = c.count('joint_states')

@@ -54,9 +54,9 @@ def test_launch_file_is_installed_and_declares_its_arguments():
 def test_launch_starts_both_nodes_in_a_namespace_and_ctrl_c_stops_them_cleanly(tmp_path):
     from diagnostic_msgs.msg import DiagnosticArray
 
-    from hand_grasp.testing.ros import Collector, ros_env
+    from hand_grasp.testing.ros import Collector, ros_env, suite_domain
     from hand_grasp_msgs.msg import GraspStability
-    domain = int(os.environ['ROS_DOMAIN_ID']) + 56
+    domain = suite_domain(3)
     for attempt in range(3):           # Ctrl-C three times, at different moments after start-up
         log = (tmp_path / f'launch{attempt}.log').open('a+')   # append: the child shares the offset we rewind
         proc = subprocess.Popen([sys.executable, '-c', RUNNER, str(installed()), 'namespace:=test_hand',

@@ -6,7 +6,6 @@ monitor its markers as the joint state it judged, like its grasp_stability.
 """
 from __future__ import annotations
 
-import os
 
 import numpy as np
 import pytest
@@ -22,7 +21,7 @@ from visualization_msgs.msg import MarkerArray
 from hand_grasp.model import load_params
 from hand_grasp.monitor.core import S_EJECTION_RISK, S_OK
 from hand_grasp.nodes.markers import marker_specs
-from hand_grasp.testing.ros import Collector, NodeProcess
+from hand_grasp.testing.ros import Collector, NodeProcess, suite_domain
 from hand_grasp.viz.links import LINK_NAMES
 from hand_grasp.viz.markers import contact_id
 from hand_grasp.viz.stability_markers import STATUS_NAMES, status_colour
@@ -52,7 +51,7 @@ def session():
     """The open hand, then hand_sim closing on the cylinder with 2 N, then the monitor's warn_margin raised to
     100 N (every considered contact an ejection risk), then f10 = 0 and ~/reset; every message of the five
     topics."""
-    domain = int(os.environ['ROS_DOMAIN_ID']) + 60
+    domain = suite_domain(1)
     common = {'marker_rate': MARKER_RATE, 'marker_force_scale': SCALE}
     with NodeProcess('hand_sim', domain_id=domain, params_file=str(STABLE_PARAMS),
                      params={'workpiece.type': 'cylinder', 'publish_rate': 50.0, **common}) as sim, \

@@ -7,6 +7,7 @@ import subprocess
 import tempfile
 import time
 import warnings
+from concurrent.futures import ThreadPoolExecutor
 from datetime import timedelta
 
 from hand_grasp.nodes.teardown import TEARDOWN_TIMEOUT
@@ -20,6 +21,7 @@ READY = {'hand_sim': 'hand_sim: workpiece', 'stability_monitor': 'monitoring joi
 # busy, as under launch: the sim publishes at 1 kHz to the monitor, which publishes diagnostics at 100 Hz
 ARGS = {'hand_sim': ['-p', 'publish_rate:=1000.0', '-p', 'workpiece.type:=cylinder'],
         'stability_monitor': ['-p', 'diagnostics_period:=0.01']}
+PAIRS_AT_ONCE = 3          # at most the session's four domains (testing.ros.suite_domain)
 
 
 class Proc:
@@ -41,45 +43,65 @@ class Proc:
         return READY[self.name] in self.text()
 
 
-def test_two_quick_sigints_exit_cleanly():
-    """hand_sim and stability_monitor together, ten times: two SIGINTs to each, 0-50 ms apart."""
-    domain = suite_domain(3)
+def _quick_sigints(gap: float, running: float, domain: int) -> tuple[list, list]:
+    """hand_sim and stability_monitor on ``domain``: ``running`` s after both are ready, a SIGINT to
+    each, another ``gap`` s later. Returns (failures, bounded hangs) of the two exits."""
     failures, hangs = [], []
-    for gap, running in zip(GAPS, RUNNING):
-        procs = [Proc('hand_sim', domain), Proc('stability_monitor', domain)]
-        try:
-            end = time.monotonic() + 120               # bounds the wait only (a loaded machine starts slowly)
-            while not all(p.ready() for p in procs) and all(p.proc.poll() is None for p in procs) \
-                    and time.monotonic() < end:
-                time.sleep(0.05)
-            ready = [p.ready() for p in procs]
-            assert all(ready), [(p.name, r, p.proc.poll(), p.text()[-600:]) for p, r in zip(procs, ready)]
-            time.sleep(running)
-            for p in procs:
-                p.proc.send_signal(signal.SIGINT)
-            time.sleep(gap)
-            for p in procs:
-                p.proc.send_signal(signal.SIGINT)
-            for p in procs:
+    procs = [Proc('hand_sim', domain), Proc('stability_monitor', domain)]
+    try:
+        end = time.monotonic() + 120               # bounds the wait only (a loaded machine starts slowly)
+        while not all(p.ready() for p in procs) and all(p.proc.poll() is None for p in procs) \
+                and time.monotonic() < end:
+            time.sleep(0.05)
+        ready = [p.ready() for p in procs]
+        if not all(ready):
+            return [('not ready', gap, running, [(p.name, r, p.proc.poll(), p.text()[-600:])
+                                                 for p, r in zip(procs, ready)])], []
+        time.sleep(running)
+        for p in procs:
+            p.proc.send_signal(signal.SIGINT)
+        time.sleep(gap)
+        for p in procs:
+            p.proc.send_signal(signal.SIGINT)
+        for p in procs:
+            try:
+                rc = p.proc.wait(timeout=20)
+            except subprocess.TimeoutExpired:
+                rc = 'no exit within 20 s'
+                p.proc.send_signal(signal.SIGABRT)      # faulthandler writes where it hangs to the log
                 try:
-                    rc = p.proc.wait(timeout=20)
+                    p.proc.wait(timeout=5)
                 except subprocess.TimeoutExpired:
-                    rc = 'no exit within 20 s'
-                    p.proc.send_signal(signal.SIGABRT)      # faulthandler writes where it hangs to the log
-                    try:
-                        p.proc.wait(timeout=5)
-                    except subprocess.TimeoutExpired:
-                        pass
-                out = p.text()
-                bounded = f'Timeout ({timedelta(seconds=TEARDOWN_TIMEOUT)})!' in out and ' in destroy_node' in out
-                if rc == 1 and bounded:
-                    hangs.append((p.name, gap, running, out[-3000:]))       # bounded_teardown ended it
-                elif rc != 0 or 'Traceback' in out or 'Error' in out:
-                    failures.append((p.name, gap, running, rc, out[-6000:]))
-        finally:
-            for p in procs:
-                stop_process(p.proc)
-                p.log.close()
+                    pass
+            out = p.text()
+            bounded = f'Timeout ({timedelta(seconds=TEARDOWN_TIMEOUT)})!' in out and ' in destroy_node' in out
+            if rc == 1 and bounded:
+                hangs.append((p.name, gap, running, out[-3000:]))       # bounded_teardown ended it
+            elif rc != 0 or 'Traceback' in out or 'Error' in out:
+                failures.append((p.name, gap, running, rc, out[-6000:]))
+    finally:
+        for p in procs:
+            stop_process(p.proc)
+            p.log.close()
+    return failures, hangs
+
+
+def test_two_quick_sigints_exit_cleanly():
+    """hand_sim and stability_monitor together, ten times: two SIGINTs to each, 0-50 ms apart. The ten
+    pairs run as PAIRS_AT_ONCE sequences side by side, each on a domain of its own (a pair meets only
+    its own partner, as under one launch)."""
+    def sequence(k: int) -> tuple[list, list]:
+        failures, hangs = [], []
+        for gap, running in list(zip(GAPS, RUNNING))[k::PAIRS_AT_ONCE]:
+            f, h = _quick_sigints(gap, running, suite_domain(k))
+            failures += f
+            hangs += h
+        return failures, hangs
+
+    with ThreadPoolExecutor(PAIRS_AT_ONCE) as pool:
+        results = list(pool.map(sequence, range(PAIRS_AT_ONCE)))
+    failures = [f for r in results for f in r[0]]
+    hangs = [h for r in results for h in r[1]]
     assert not failures, f'{len(failures)} of {2 * len(GAPS)} exits: ' + '\n'.join(map(str, failures))
     # Fast DDS's deadlock in destroy_node (nodes/teardown.py: 1 exit in 120 to 1 in 20, it comes more
     # often after the rest of the suite) is upstream: bounded_teardown ends the node then, exit 1 with

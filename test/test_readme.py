@@ -2,7 +2,6 @@
 against a running hand_sim."""
 from __future__ import annotations
 
-import os
 import re
 import subprocess
 import sys
@@ -13,7 +12,7 @@ from diagnostic_msgs.msg import DiagnosticArray
 from rcl_interfaces.srv import GetParameters
 from sensor_msgs.msg import JointState
 
-from hand_grasp.testing.ros import Collector, NodeProcess, ros_env
+from hand_grasp.testing.ros import Collector, NodeProcess, ros_env, suite_domain
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -28,7 +27,7 @@ def scripts() -> dict[str, str]:
 def test_readme_ros2_equivalents_work():
     s = scripts()
     assert {c.split()[1] + ' ' + c.split()[2] for c in s} == {'topic pub', 'param set', 'service call', 'topic echo'}
-    domain = int(os.environ['ROS_DOMAIN_ID']) + 58
+    domain = suite_domain(2)
     env = ros_env(domain)
 
     def run(cmd: str) -> str:

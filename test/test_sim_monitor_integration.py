@@ -14,7 +14,7 @@ from std_msgs.msg import Float64MultiArray
 
 from hand_grasp.model import evaluate, evaluate_closed, load_params
 from hand_grasp.monitor.core import Monitor, MonitorConfig
-from hand_grasp.testing.ros import Collector, NodeProcess, suite_domain
+from hand_grasp.testing.ros import WAIT_TIMEOUT, Collector, NodeProcess, suite_domain
 from hand_grasp_msgs.msg import ContactForces, FingerStability, GraspStability
 
 from monitor_cases import STABLE_PARAMS
@@ -22,7 +22,7 @@ from monitor_cases import STABLE_PARAMS
 TOPICS = {'joint_states': JointState, 'contact_forces': ContactForces, '/diagnostics': DiagnosticArray}
 
 
-def command(c, pub, values, pred, timeout=15.0):
+def command(c, pub, values, pred, timeout=WAIT_TIMEOUT):
     def ok():
         pub.publish(Float64MultiArray(data=values))
         return pred()

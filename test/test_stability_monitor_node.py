@@ -6,7 +6,7 @@ import pytest
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from sensor_msgs.msg import JointState
 
-from hand_grasp.testing.ros import Collector, NodeProcess, suite_domain
+from hand_grasp.testing.ros import WAIT_TIMEOUT, Collector, NodeProcess, suite_domain
 from hand_grasp_msgs.msg import FingerStability, GraspStability
 
 from monitor_cases import STABLE_PARAMS, cases, joint_state_arrays
@@ -46,7 +46,7 @@ def monitor():
     assert proc.proc.returncode == 0, proc.output()
 
 
-def send_until(c, pub, msg, pred, timeout=15.0):
+def send_until(c, pub, msg, pred, timeout=WAIT_TIMEOUT):
     """Publish msg until pred(reply, diagnostics) holds for a grasp_stability replying to it."""
     start_g = c.count('grasp_stability')
     start_d = [None]

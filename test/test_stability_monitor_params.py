@@ -15,7 +15,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
 from hand_grasp.model import evaluate, home
-from hand_grasp.testing.ros import Collector, NodeProcess, suite_domain
+from hand_grasp.testing.ros import WAIT_TIMEOUT, Collector, NodeProcess, suite_domain
 from hand_grasp_msgs.msg import ContactForces, FingerContact, GraspStability
 
 from monitor_cases import STABLE_PARAMS, cases, joint_state_arrays
@@ -85,7 +85,7 @@ def send(c, qs, names=None, f10=1.0) -> GraspStability:
     return reply()[0]
 
 
-def diag_after(c, pred, timeout=10.0) -> dict[str, DiagnosticStatus]:
+def diag_after(c, pred, timeout=WAIT_TIMEOUT) -> dict[str, DiagnosticStatus]:
     """The first /diagnostics from now on whose statuses (by name) satisfy pred."""
     start = c.count('/diagnostics')
     found = []

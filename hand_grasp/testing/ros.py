@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import os
 
-from hand_grasp.rosproc import (DOMAIN_ID_MAX, RESERVATION_PORT_BASE, Collector, NodeProcess,  # noqa: F401
+from hand_grasp.rosproc import (DOMAIN_ID_MAX, RESERVATION_PORT_BASE, WAIT_TIMEOUT, Collector, NodeProcess,  # noqa: F401
                                 executable, isolated_domain_id, release_domain_ids, reserve_domain_ids,
                                 ros_env, stop_process, try_reserve_domain_id)
 
