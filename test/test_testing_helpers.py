@@ -39,22 +39,53 @@ def test_this_session_runs_on_its_ids_and_every_one_is_in_range():
     assert {suite_domain(k) for k in range(100)} == set(ids)
 
 
-@pytest.mark.skipif(not os.environ.get('HAND_GRASP_DOMAIN_PROBE'), reason='run by the next test, in its own session')
+def test_parallel_workers_take_disjoint_blocks_of_the_given_ids():
+    assert suite_domain_ids({'ROS_DOMAIN_ID': '10'}, slot=0, slots=2) == ([10, 11, 12, 13], True)
+    assert suite_domain_ids({'ROS_DOMAIN_ID': '10'}, slot=1, slots=2) == ([14, 15, 16, 17], True)
+    assert suite_domain_ids({'ROS_DOMAIN_ID': '94'}, slot=1, slots=2)[0] == [98, 99, 100, 101]
+    with pytest.raises(ValueError, match='at most 94'):
+        suite_domain_ids({'ROS_DOMAIN_ID': '95'}, slot=0, slots=2)
+    listed = {SUITE_DOMAINS_VAR: '3,50,7,9,20,21,22,23'}
+    assert suite_domain_ids(listed, slot=1, slots=2) == ([20, 21, 22, 23], True)
+    with pytest.raises(ValueError, match='8 different ids'):
+        suite_domain_ids({SUITE_DOMAINS_VAR: '3,50,7,9'}, slot=1, slots=2)
+    with pytest.raises(ValueError, match='slot 2'):
+        suite_domain_ids({'ROS_DOMAIN_ID': '10'}, slot=2, slots=2)
+    release_domain_ids(range(10, 18))
+    release_domain_ids(range(94, 102))
+
+
+@pytest.mark.skipif(not os.environ.get('HAND_GRASP_DOMAIN_PROBE'), reason='run by the next tests, in their own session')
 def test_domain_probe():
-    Path(os.environ['HAND_GRASP_DOMAIN_PROBE']).write_text(
+    worker = os.environ.get('PYTEST_XDIST_WORKER', '')
+    Path(os.environ['HAND_GRASP_DOMAIN_PROBE'] + worker).write_text(
         f"{os.environ['ROS_DOMAIN_ID']} {' '.join(str(suite_domain(k)) for k in range(4))}")
 
 
 def test_a_session_started_with_ros_domain_id_uses_it(tmp_path):
     """A whole pytest session (this conftest) started with ROS_DOMAIN_ID=61 runs on 61..64."""
     probe = tmp_path / 'probe'
-    env = {k: v for k, v in os.environ.items() if k != SUITE_DOMAINS_VAR}
+    env = {k: v for k, v in os.environ.items() if k != SUITE_DOMAINS_VAR and not k.startswith('PYTEST_XDIST')}
     env.update(ROS_DOMAIN_ID='61', HAND_GRASP_DOMAIN_PROBE=str(probe))
     r = subprocess.run([sys.executable, '-m', 'pytest', '-q', '-p', 'no:cacheprovider',
                         f'{Path(__file__).name}::test_domain_probe'], cwd=HERE, env=env, capture_output=True,
                        text=True, timeout=600)
     assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
     assert probe.read_text() == '61 61 62 63 64'
+
+
+def test_a_session_on_two_workers_gives_each_its_own_block(tmp_path):
+    """The same session on two xdist workers (each runs the probe: --dist each): worker k on 61+4k.."""
+    probe = tmp_path / 'probe-'
+    env = {k: v for k, v in os.environ.items() if k != SUITE_DOMAINS_VAR and not k.startswith('PYTEST_XDIST')}
+    env.update(ROS_DOMAIN_ID='61', HAND_GRASP_DOMAIN_PROBE=str(probe))
+    r = subprocess.run([sys.executable, '-m', 'pytest', '-q', '-p', 'no:cacheprovider', '-n', '2', '--dist', 'each',
+                        f'{Path(__file__).name}::test_domain_probe'], cwd=HERE, env=env, capture_output=True,
+                       text=True, timeout=600)
+    assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ['probe-gw0', 'probe-gw1']
+    assert (tmp_path / 'probe-gw0').read_text() == '61 61 62 63 64'
+    assert (tmp_path / 'probe-gw1').read_text() == '65 65 66 67 68'
 
 
 def test_reserved_ids_are_not_given_to_another_process():
