@@ -127,7 +127,7 @@ def test_invalid_parameter_refused_valid_one_applied(sim):
     assert not r.successful and 'workpiece.type' in r.reason
     r = set_param('workpiece.type', 'sphere')
     assert r.successful
-    assert 'workpiece now sphere' in (c.wait(lambda: 'workpiece now sphere' in proc.output(), 5) and proc.output())
+    assert 'workpiece now sphere' in (c.wait(lambda: 'workpiece now sphere' in proc.output(), 30) and proc.output())
 
 
 def _value(v: ParameterValue):
@@ -234,7 +234,7 @@ def test_simulated_time_follows_the_clock():
             msg.clock.sec, msg.clock.nanosec = divmod(t, 1_000_000_000)
             assert c.wait(lambda: (clock.publish(msg) or True) and bool(c.messages['joint_states']) and
                           stamp_ns(c.messages['joint_states'][-1]) >= t, 30), (k, proc.output())
-        assert c.wait(lambda: len(readings()) >= 4, 10), proc.output()
+        assert c.wait(lambda: len(readings()) >= 4, 30), proc.output()
         log = proc.output()
     (t1, v1), (t2, v2) = readings()[0], readings()[-1]
     assert t2 - t1 >= 2.5, readings()

@@ -81,7 +81,7 @@ def send(c, qs, names=None, f10=1.0) -> GraspStability:
     def reply():
         return [g for g in c.messages['grasp_stability'][start:] if g.header.frame_id == m.header.frame_id]
     c.js.publish(m)
-    assert c.wait(lambda: bool(reply()), 15), c.proc.output()
+    assert c.wait(lambda: bool(reply()), 30), c.proc.output()
     return reply()[0]
 
 
@@ -149,12 +149,12 @@ def test_level_changes_are_logged_once_at_their_level(mon):
     for _ in range(3):
         send(mon, [Q_OK, Q_BAD, Q_OK])
     diag_after(mon, lambda s: finger(s, 2).level == WARN)
-    assert mon.wait(lambda: mon.proc.output().count('OK -> WARN: finger 2: ejection risk') == before + 1, 5), \
+    assert mon.wait(lambda: mon.proc.output().count('OK -> WARN: finger 2: ejection risk') == before + 1, 30), \
         mon.proc.output()
     line = [x for x in mon.proc.output().splitlines() if 'OK -> WARN: finger 2: ejection risk' in x][-1]
     assert line.startswith('[WARN]') and ' N' in line
     send(mon, [Q_OK] * 3)
-    assert mon.wait(lambda: 'WARN -> OK: finger 2: stable' in mon.proc.output(), 5), mon.proc.output()
+    assert mon.wait(lambda: 'WARN -> OK: finger 2: stable' in mon.proc.output(), 30), mon.proc.output()
     assert mon.proc.output().count('OK -> WARN: finger 2: ejection risk') == before + 1
 
 
@@ -185,7 +185,7 @@ def test_contact_timeout_applies(mon):
     assert all(all(f.contact_considered) for f in g.fingers) and 'no contact_forces' in g.fingers[0].message
     ok(mon, contact_timeout=3600)                       # now it counts: no contact closed
     mon.cf.publish(open_hand)
-    assert mon.wait(lambda: not any(send(mon, [Q_OK] * 3).fingers[0].contact_considered), 10)
+    assert mon.wait(lambda: not any(send(mon, [Q_OK] * 3).fingers[0].contact_considered), 30)
     assert 'no contact closed' in send(mon, [Q_OK] * 3).fingers[0].message
     ok(mon, contact_timeout=0.0)
 

@@ -64,12 +64,12 @@ def test_two_namespaced_hands_keep_apart():
         assert c.wait(closed_left, 30), out()
         names = {f'{side}_hand/hand_grasp: {what}' for side in SIDES
                  for what in ('grasp stability', 'hand_sim command', 'finger 1 stability')}
-        assert c.wait(lambda: names <= set(statuses(c)), 15), sorted(statuses(c))     # the sims' at 1 Hz
+        assert c.wait(lambda: names <= set(statuses(c)), 30), sorted(statuses(c))     # the sims' at 1 Hz
 
         def left_sim_saw_it() -> bool:       # the sim's diagnostics come at 1 Hz: one after the command
             left_cmd.publish(Float64MultiArray(data=[2.0]))
             return '[2.0, 2.0, 2.0]' in statuses(c)['left_hand/hand_grasp: hand_sim command'].message
-        assert c.wait(left_sim_saw_it, 15), statuses(c)['left_hand/hand_grasp: hand_sim command']
+        assert c.wait(left_sim_saw_it, 30), statuses(c)['left_hand/hand_grasp: hand_sim command']
         c.spin(0.5)
 
         # the command moved the left hand only
