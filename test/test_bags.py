@@ -332,6 +332,11 @@ def test_bag_written_by_rosbags_plays_with_bag_player(tmp_path):
         p = subprocess.Popen([executable('bag_player'), str(d), '--delay', '0.2', '--wait-for-subscribers', '1',
                               '--clock', '50'],
                              env=ros_env(dom), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        assert c.wait(lambda: c.count('/clock') > 0, 60), p.poll()      # its pre-roll has begun
+        # issue 18: the pre-roll with --clock took 18-32 s (it waited for two acknowledgements in a row
+        # of /clock messages published 10 ms apart, which Fast DDS acknowledges every 3 s); now it ends
+        # once the graph has settled for --delay (0.2 s) and the start time is acknowledged
+        assert c.wait(lambda: c.count('/joint_states') > 0, 10), c.count('/clock')
         assert c.wait(lambda: p.poll() is not None, 60)    # it exits once we acknowledged everything
         ran = time.monotonic() - t_start
         c.wait(lambda: c.count('/joint_states') >= n, 10)
@@ -461,10 +466,16 @@ def test_player_loops_until_interrupted(tmp_path):
         finally:
             p.send_signal(signal.SIGINT)
             out, err = p.communicate(timeout=30)
-    assert p.returncode == 0, err
+        assert p.returncode == 0, err
+        played = int(out.split('played ')[1].split()[0])
+        # it stopped between two publications and waited for our acknowledgements: every message it
+        # counted is in our queue, and no other (the count was one short when the signal landed
+        # between a publication and its count, issue 18)
+        assert c.wait(lambda: c.count('/joint_states') >= played, 10), (c.count('/joint_states'), played)
+        c.spin(0.1)
     got = _positions(c)
-    assert got[:500] == (list(range(200)) * 3)[:500]
-    assert int(out.split('played ')[1].split()[0]) >= 500
+    assert len(got) == played >= 500
+    assert got == (list(range(200)) * (played // 200 + 1))[:played]
 
 
 @pytest.mark.parametrize('how', [['--use-sim-time'], ['--ros-args', '-p', 'use_sim_time:=true']],
@@ -623,3 +634,121 @@ def test_recorder_answers_its_parameter_services(tmp_path):
         rec.send_signal(signal.SIGINT)
         text = rec.communicate(timeout=30)[0]
     assert rec.returncode == 0, text
+
+
+class _SimTime:
+    """Simulated monotonic time (s) for the player's loops: ``sleep`` advances it."""
+
+    def __init__(self, t: float = 100.0) -> None:
+        self.t = t
+
+    def now(self) -> float:
+        return self.t
+
+    def sleep(self, seconds: float) -> None:
+        self.t += seconds
+
+
+class _FakePub:
+    """A reliable publisher, keep last 1, matched with one subscription from ``matched_at`` (s) on,
+    which acknowledges a sample ``rtt`` s after it was published; a sample published before the match
+    is nobody's (volatile) and counts as acknowledged, as DDS counts it. ``on_publish(n)`` after the
+    n-th publication (e.g. a signal)."""
+
+    def __init__(self, clock: _SimTime, matched_at: float, rtt: float = 0.0, on_publish=None) -> None:
+        self.clock, self.matched_at, self.rtt, self.on_publish = clock, matched_at, rtt, on_publish
+        self.sent: list[tuple[float, object]] = []
+
+    def get_subscription_count(self) -> int:
+        return int(self.clock.t >= self.matched_at)
+
+    def publish(self, msg) -> None:
+        self.sent.append((self.clock.t, msg))
+        if self.on_publish is not None:
+            self.on_publish(len(self.sent))
+
+    def acked(self) -> bool:
+        if not self.sent or self.sent[-1][0] < self.matched_at:
+            return True
+        return self.clock.t >= self.sent[-1][0] + self.rtt
+
+    def wait_for_all_acked(self, timeout) -> bool:
+        if not self.acked():                       # blocks until acknowledged or the timeout
+            self.clock.t = min(self.sent[-1][0] + self.rtt, self.clock.t + timeout.nanoseconds * 1e-9)
+        return self.acked()
+
+
+class _FakeNode:
+    def get_subscriptions_info_by_topic(self, topic: str) -> list:
+        return []                                  # the graph shows nothing more than what is matched
+
+
+class _NoSignal:
+    signals = 0
+    requested = False
+
+
+def _fake_player(args: list[str], clock: _SimTime, *, matched_at: float, rtt: float, n: int = 200,
+                 stop=None, on_publish=None):
+    """A Player on fake publishers (``n`` joint_states 5 ms apart from bag time 1 s) and simulated time."""
+    from collections import namedtuple
+
+    from hand_grasp.nodes.bag_player import Player, parse
+    Msg = namedtuple('Msg', 'topic data log_time')
+    msgs = [Msg('/joint_states', i, 1_000_000_000 + i * 5_000_000) for i in range(n)]
+    a = parse(['bag', *args])
+    js = _FakePub(clock, matched_at, rtt, on_publish)
+    clk = _FakePub(clock, matched_at, rtt) if a.clock > 0 else None
+    player = Player(_FakeNode(), {'/joint_states': js}, {'/joint_states': 'sensor_msgs/msg/JointState'}, clk,
+                    msgs, msgs[0].log_time, a, stop or _NoSignal(), now=clock.now, sleep=clock.sleep)
+    return player, js, clk
+
+
+@pytest.mark.parametrize('rtt', [0.0, 0.005, 0.03, 0.2])
+def test_player_preroll_with_clock_ends_a_few_rounds_after_the_graph_settles(rtt):
+    """Issue 18: with --clock the pre-roll waited for the /clock publisher to be acknowledged twice in
+    a row while publishing a new start time every 10 ms; an acknowledgement slower than that (here
+    ``rtt`` s; over Fast DDS with depth 10, 3 s) never let it end before --wait-timeout (30 s). Now it
+    ends as soon as the graph has settled (--delay) and a start time published since is acknowledged."""
+    clock = _SimTime()
+    player, js, clk = _fake_player(['--delay', '0.2', '--wait-for-subscribers', '1', '--clock', '50'], clock,
+                                   matched_at=100.5, rtt=rtt)
+    assert player.preroll() is None
+    settled = 100.5 + 0.2
+    assert clock.t <= settled + 2 * (rtt + 0.02) + 0.02, clock.t - settled     # a few rounds, not 30 s
+    # ... and never before the subscriber has the start time: one published after the match, acknowledged
+    after_match = [t for t, _ in clk.sent if t >= 100.5]
+    assert after_match and clock.t >= after_match[-1] + rtt and clock.t >= settled
+    assert {(m.clock.sec, m.clock.nanosec) for _, m in clk.sent} == {(1, 0)}     # the bag's start time only
+    if rtt == 0.0:                                                              # at --clock Hz meanwhile
+        assert len(clk.sent) >= 0.7 * 50 * 0.7
+
+
+def test_player_preroll_without_clock_ends_once_the_graph_settles():
+    clock = _SimTime()
+    player, js, clk = _fake_player(['--delay', '0.2', '--wait-for-subscribers', '1'], clock, matched_at=100.5,
+                                   rtt=1.0)
+    assert clk is None and player.preroll() is None
+    assert 100.7 <= clock.t <= 100.7 + 0.02
+
+
+@pytest.mark.parametrize('sig', [signal.SIGINT, signal.SIGTERM], ids=['SIGINT', 'SIGTERM'])
+@pytest.mark.parametrize('at', [1, 137, 333])
+def test_player_counts_every_message_it_published_whenever_the_signal_lands(sig, at):
+    """Issue 18: a SIGINT between a publication and its count printed one message fewer than published
+    (`assert 499 >= 500`). Here the signal arrives inside the ``at``-th publication (the worst moment):
+    the pass stops after it, and the count is what was published."""
+    from hand_grasp.nodes.bag_player import StopSignals
+    old = {s: signal.getsignal(s) for s in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        stop = StopSignals()
+        clock = _SimTime()
+        player, js, _ = _fake_player(['--delay', '0', '--wait-for-subscribers', '1', '--loop', '--rate', '10'],
+                                     clock, matched_at=0.0, rtt=0.0, stop=stop,
+                                     on_publish=lambda n: n == at and signal.raise_signal(sig))
+        assert player.run() == 0
+    finally:
+        for s, h in old.items():
+            signal.signal(s, h)
+    assert player.count == len(js.sent) == at
+    assert f'played {at} messages' in player.report()

@@ -15,11 +15,15 @@ DDS's discovery, within which every participant already running makes itself kno
 0 with --wait-for-subscribers) and waits until every QoS-compatible subscription the graph shows on
 a played topic (and on /clock, with --clock) is matched, and at least N with --wait-for-subscribers
 N; it plays once that has held, with nothing newly matched, for --delay s (the subscribers' side of
-discovery settles) and every reliable /clock subscriber has received the start time.
+discovery settles) and every reliable /clock subscriber has acknowledged a start time published
+since (the start time goes out at --clock Hz, but not over one a reliable subscriber has yet to
+acknowledge; /clock is keep last 1, so Fast DDS asks for the acknowledgement with each sample).
 --wait-timeout bounds the pre-roll: N subscriptions missing then is an error (exit 1); a
 subscription the graph shows that never matches is a warning, and the player plays.
 
 A damaged bag is an error naming the file and the problem; --keep-going plays what can be read.
+SIGINT or SIGTERM stops it between two publications (exit 0): it waits for the acknowledgements as at
+the end (a second signal: it leaves at once) and prints the messages it published.
 """
 from __future__ import annotations
 
@@ -139,128 +143,242 @@ class Preroll:
         return [t for t, m in matched.items() if m < self.n]
 
 
-def main(argv: list[str] | None = None) -> int:
-    argv = sys.argv if argv is None else argv
-    ros_at = argv.index('--ros-args') if '--ros-args' in argv else len(argv)
-    a = parse(argv[1:ros_at])
+class StopSignals:
+    """SIGINT and SIGTERM only set a flag and count (no KeyboardInterrupt, rclpy's handlers off): the
+    player stops between two publications, so the count it prints is what it published. (common's
+    StopSignals imports the model, numba included: too slow a start for a player.)"""
+
+    def __init__(self) -> None:
+        import signal
+        self.signals = 0
+        for s in (signal.SIGINT, signal.SIGTERM):
+            signal.signal(s, self._handle)
+
+    @property
+    def requested(self) -> bool:
+        return self.signals > 0
+
+    def _handle(self, _signum, _frame) -> None:
+        self.signals += 1
+
+    @staticmethod
+    def ignore_sigint() -> None:
+        """For the teardown (bounded by teardown.bounded_teardown): a SIGINT in the interpreter's exit
+        would kill the process (exit -2)."""
+        import signal
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+class PlayError(Exception):
+    """A bag this installation cannot play (the message says why)."""
+
+
+def load(a: argparse.Namespace):
+    """(bag, messages to play, t0: bag time of the start in ns); PlayError if there is nothing to play."""
     try:
         bag = open_bag(a.bag, strict=not a.keep_going)
     except BagError as exc:
-        print(f'bag_player: error: {exc}', file=sys.stderr)
-        return 1
+        raise PlayError(str(exc)) from None
     for p in bag.problems:
         print(f'bag_player: warning: {p}; playing what was read', file=sys.stderr)
     topics = {t if t.startswith('/') else '/' + t for t in a.topics} if a.topics else None
     msgs = bag.messages(topics)
     if not msgs:
-        print(f'bag_player: nothing to play in {a.bag}', file=sys.stderr)
-        return 1
+        raise PlayError(f'nothing to play in {a.bag}')
     t0 = msgs[0].log_time + int(a.start_offset * 1e9)
-    msgs = [m for m in msgs if m.log_time >= t0]
+    return bag, [m for m in msgs if m.log_time >= t0], t0
 
-    import rclpy
-    from rclpy.duration import Duration
-    from rclpy.executors import ExternalShutdownException
+
+def make_publishers(node, bag, topics: set[str] | None, clock_hz: float):
+    """({topic: publisher}, {topic: type}, /clock publisher or None); PlayError for a type this
+    installation cannot publish. /clock is reliable, keep last 1: each sample then carries Fast DDS's
+    heartbeat, so a reliable subscriber acknowledges it at once (with a deeper history, only at the
+    writer's periodic heartbeat, every 3 s)."""
     from rosgraph_msgs.msg import Clock
-
-    rclpy.init(args=['bag_player', *argv[ros_at:]])
-    node = rclpy.create_node('bag_player')
-    pubs = {}
+    pubs, types = {}, {}
     for topic, (msgtype, offered) in bag.topics.items():
         if topics is not None and topic not in topics:
             continue
         try:
             pubs[topic] = node.create_publisher(message_class(msgtype), topic, qos_profile(offered))
         except (ImportError, AttributeError, ValueError) as exc:
-            print(f'bag_player: error: {bag.directory}: topic {topic} has type {msgtype!r} that this '
-                  f'installation cannot publish ({exc})', file=sys.stderr)
-            shut_down(node)
+            raise PlayError(f'{bag.directory}: topic {topic} has type {msgtype!r} that this installation '
+                            f'cannot publish ({exc})') from None
+        types[topic] = msgtype
+    clock_pub = node.create_publisher(Clock, '/clock', 1) if clock_hz > 0 else None
+    return pubs, types, clock_pub
+
+
+def _no_wait():
+    from rclpy.duration import Duration
+    return Duration(nanoseconds=0)
+
+
+class Player:
+    """One run of the player: the pre-roll, the playing (once or looped), the wait for acknowledgements.
+
+    ``stop.requested`` (StopSignals: SIGINT and SIGTERM only set it) ends the pre-roll or the
+    playing between two publications, so ``count`` is always the number of messages published.
+    ``now``/``sleep`` (s) are time.monotonic/time.sleep but for tests.
+    """
+
+    def __init__(self, node, pubs: dict, types: dict[str, str], clock_pub, msgs: list, t0: int,
+                 a: argparse.Namespace, stop, *, now=time.monotonic, sleep=time.sleep) -> None:
+        self.node, self.pubs, self.clock_pub = node, pubs, clock_pub
+        self.msgs, self.t0, self.a, self.stop, self.now, self.sleep = msgs, t0, a, stop, now, sleep
+        self.period = 1.0 / a.clock if clock_pub is not None else None      # s between two /clock
+        self.waited = dict(pubs, **({'/clock': clock_pub} if clock_pub is not None else {}))
+        self.types = dict(types, **{'/clock': 'rosgraph_msgs/msg/Clock'})
+        self.count = 0                      # messages published
+        self.errors: list[float] = []       # s: each publication's lateness against its recorded time
+        self.next_clock = 0.0               # monotonic s of the next /clock
+        self.start_time_sent: float | None = None   # monotonic s of the last start time on /clock (pre-roll)
+
+    def run(self) -> int:
+        """Pre-roll, play, wait for the acknowledgements; the exit status."""
+        rc = self.preroll()
+        if rc is not None:
+            return rc
+        self.play()
+        self.wait_for_acks()
+        return 0
+
+    # the pre-roll
+    def preroll(self) -> int | None:
+        """Until the subscribers are ready (None: play), or 1 when --wait-for-subscribers fails within
+        --wait-timeout, or 0 when stopped by a signal."""
+        pre = Preroll(self.a.wait_for_subscribers, self.a.discovery, self.a.delay, self.now())
+        while not self.stop.requested:
+            now = self.now()
+            matched = {t: p.get_subscription_count() for t, p in self.waited.items()}
+            shown = {t: compatible_subscriptions(self.node, t, p, self.types[t]) for t, p in self.waited.items()}
+            missing = pre.missing(shown, matched, now)
+            if pre.ready(missing, now) and self.start_time_received(pre.last_change):
+                return None
+            if now - pre.start >= self.a.wait_timeout:
+                return self.timed_out(pre, matched, missing)
+            self.idle()
+        return 0
+
+    def start_time_received(self, since: float) -> bool:
+        """Every reliable /clock subscription acknowledged a start time published after ``since`` (s):
+        it has matched us on its side too and has the bag's start time before the first message."""
+        if self.clock_pub is None:
+            return True
+        return self.start_time_sent is not None and self.start_time_sent >= since \
+            and self.clock_pub.wait_for_all_acked(_no_wait())
+
+    def idle(self) -> None:
+        """One pre-roll round (10 ms at most): the start time on /clock at --clock Hz, except while a
+        reliable subscription has yet to acknowledge the last one (a new one would replace it)."""
+        now = self.now()
+        if self.clock_pub is not None and now >= self.next_clock and \
+                (self.start_time_sent is None or self.clock_pub.wait_for_all_acked(_no_wait())):
+            self.publish_clock(self.t0)
+            self.start_time_sent = now
+            self.next_clock = next_tick(self.next_clock, self.period, now)
+        self.sleep(min(0.01, self.period) if self.period else 0.01)
+
+    def timed_out(self, pre: Preroll, matched: dict[str, int], missing: list[str]) -> int | None:
+        """--wait-timeout reached: 1 with an error if N subscriptions are missing, else a warning and play."""
+        if short := pre.short_of_n(matched):
+            print(f'bag_player: error: no {self.a.wait_for_subscribers} subscription(s) within '
+                  f'{self.a.wait_timeout:g} s on {", ".join(short)}', file=sys.stderr)
             return 1
-    clock_pub = node.create_publisher(Clock, '/clock', 10) if a.clock > 0 else None
-    errors: list[float] = []
-    count = 0
+        if missing:
+            print(f'bag_player: warning: after {self.a.wait_timeout:g} s, subscriptions the graph shows are '
+                  f'not matched on {", ".join(missing)}; playing', file=sys.stderr)
+        return None
 
-    def publish(pub, msg) -> None:
-        """pub.publish(msg); a SIGINT that shut the context down in between ends the playing."""
-        try:
-            pub.publish(msg)
-        except Exception:                  # RCLError: the publisher's context is invalid
-            if rclpy.ok():
-                raise
-            raise ExternalShutdownException() from None
+    # the playing
+    def play(self) -> None:
+        """The messages at their recorded times / --rate, once, or again and again with --loop."""
+        while self.play_once() and self.a.loop:
+            pass
 
-    def publish_clock(bag_ns: int) -> None:
+    def play_once(self) -> bool:
+        """One pass over the messages; False if stopped by a signal."""
+        start = self.next_clock = self.now()
+        for m in self.msgs:
+            due = start + (m.log_time - self.t0) * 1e-9 / self.a.rate
+            if not self.wait_until(due, start):
+                return False
+            self.pubs[m.topic].publish(m.data)
+            self.count += 1
+            self.errors.append(self.now() - due)
+        return not self.stop.requested
+
+    def wait_until(self, due: float, start: float) -> bool:
+        """Until monotonic time ``due`` (s), publishing /clock (the bag's time since ``start``) on its
+        grid; False if stopped by a signal first."""
+        while not self.stop.requested:
+            now = self.now()
+            if self.clock_pub is not None and now >= self.next_clock:
+                self.publish_clock(self.t0 + int((now - start) * self.a.rate * 1e9))
+                self.next_clock = next_tick(self.next_clock, self.period, now)
+            if now >= due:
+                return True
+            self.sleep(sleep_time(now, due, self.next_clock if self.clock_pub is not None else None))
+        return False
+
+    def publish_clock(self, bag_ns: int) -> None:
+        from rosgraph_msgs.msg import Clock
         c = Clock()
         c.clock.sec, c.clock.nanosec = divmod(bag_ns, 1_000_000_000)
-        publish(clock_pub, c)
+        self.clock_pub.publish(c)
 
-    def idle(seconds: float) -> None:
-        """Before the first message: sim-time subscribers get the bag's start time first."""
-        if clock_pub is not None:
-            publish_clock(t0)
-        time.sleep(min(seconds, 1.0 / a.clock if clock_pub is not None else 1.0))
+    # the end
+    def wait_for_acks(self, timeout: float = ACK_TIMEOUT) -> None:
+        """Until the subscribers have acknowledged every message, at most ``timeout`` s, or until one
+        more signal (a second Ctrl-C leaves at once)."""
+        from rclpy.duration import Duration
+        signals, end = self.stop.signals, self.now() + timeout
+        for p in self.waited.values():
+            while not p.wait_for_all_acked(Duration(nanoseconds=int(1e9 * max(0.0, min(0.1, end - self.now()))))):
+                if self.stop.signals > signals or self.now() >= end:
+                    return
 
+    def report(self) -> str | None:
+        """The closing line: messages played, timing error (ms); None if nothing was played."""
+        if not self.errors:
+            return None
+        e = np.array(self.errors) * 1e3
+        return (f'played {self.count} messages of {len(self.pubs)} topic(s) from {self.a.bag}; timing error '
+                f'median {np.median(e):.3f} ms, p99 {np.percentile(e, 99):.3f} ms')
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv if argv is None else argv
+    ros_at = argv.index('--ros-args') if '--ros-args' in argv else len(argv)
+    a = parse(argv[1:ros_at])
     try:
-        waited = dict(pubs, **({'/clock': clock_pub} if clock_pub is not None else {}))
-        types = {t: bag.topics[t][0] for t in pubs} | {'/clock': 'rosgraph_msgs/msg/Clock'}
-        pre = Preroll(a.wait_for_subscribers, a.discovery, a.delay, time.monotonic())
-        acked_before = False
-        while True:
-            now = time.monotonic()
-            shown = {t: compatible_subscriptions(node, t, p, types[t]) for t, p in waited.items()}
-            matched = {t: p.get_subscription_count() for t, p in waited.items()}
-            missing = pre.missing(shown, matched, now)
-            # a reliable /clock subscriber that acknowledged has matched us on its side too; acknowledged
-            # twice in a row, it has received the start time published in between
-            acked = clock_pub is None or clock_pub.wait_for_all_acked(Duration(seconds=0))
-            if pre.ready(missing, now) and acked and acked_before:
-                break
-            acked_before = acked
-            if now - pre.start >= a.wait_timeout:
-                if short := pre.short_of_n(matched):
-                    print(f'bag_player: error: no {a.wait_for_subscribers} subscription(s) within '
-                          f'{a.wait_timeout:g} s on {", ".join(short)}', file=sys.stderr)
-                    return 1
-                if missing:
-                    print(f'bag_player: warning: after {a.wait_timeout:g} s, subscriptions the graph shows are '
-                          f'not matched on {", ".join(missing)}; playing', file=sys.stderr)
-                break
-            idle(0.01)
-        while True:
-            start = time.monotonic()
-            next_clock = start
-            for m in msgs:
-                due = start + (m.log_time - t0) * 1e-9 / a.rate
-                while True:
-                    now = time.monotonic()
-                    if clock_pub is not None and now >= next_clock:
-                        publish_clock(t0 + int((now - start) * a.rate * 1e9))
-                        next_clock = next_tick(next_clock, 1.0 / a.clock, now)
-                    if now >= due:
-                        break
-                    time.sleep(sleep_time(now, due, next_clock if clock_pub else None))
-                publish(pubs[m.topic], m.data)
-                errors.append(time.monotonic() - due)
-                count += 1
-                if not rclpy.ok():
-                    raise ExternalShutdownException()
-            if not a.loop:
-                break
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
+        bag, msgs, t0 = load(a)
+    except PlayError as exc:
+        print(f'bag_player: error: {exc}', file=sys.stderr)
+        return 1
+    stop = StopSignals()
+    import rclpy
+    from rclpy.signals import SignalHandlerOptions
+    try:
+        rclpy.init(args=['bag_player', *argv[ros_at:]], signal_handler_options=SignalHandlerOptions.NO)
+    except Exception as exc:                 # rcl's argument parsing (RCLError): one line, not a traceback
+        print(f'bag_player: error: {str(exc).splitlines()[0]}', file=sys.stderr)
+        return 1
+    node = rclpy.create_node('bag_player')
+    player = None
+    try:
+        topics = {t if t.startswith('/') else '/' + t for t in a.topics} if a.topics else None
+        player = Player(node, *make_publishers(node, bag, topics, a.clock), msgs, t0, a, stop)
+        rc = player.run()
+    except PlayError as exc:
+        print(f'bag_player: error: {exc}', file=sys.stderr)
+        rc = 1
     finally:
-        acked_by = time.monotonic() + ACK_TIMEOUT    # the last messages reach the subscribers before we go
-        for p in [*pubs.values(), *([clock_pub] if clock_pub is not None else [])]:
-            try:
-                p.wait_for_all_acked(Duration(nanoseconds=max(0, int((acked_by - time.monotonic()) * 1e9))))
-            except Exception:  # noqa: BLE001 - the context is already shut down (Ctrl-C): nothing to wait for
-                break
+        stop.ignore_sigint()
         shut_down(node)
-    e = np.array(errors) * 1e3
-    if len(e):
-        print(f'played {count} messages of {len(pubs)} topic(s) from {a.bag}; timing error median '
-              f'{np.median(e):.3f} ms, p99 {np.percentile(e, 99):.3f} ms')
-    return 0
+    if player is not None and (line := player.report()):
+        print(line)
+    return rc
 
 
 if __name__ == '__main__':
