@@ -5,7 +5,8 @@
 Waits for MIN_SUBSCRIBERS (default 1) on both topics, publishes, waits until every matched
 subscription has acknowledged every message (reliable: they are in its queue), then prints
 'sent <joint_states> <contact_forces> <monotonic start> <monotonic end>'; keeps running (idle) until
-killed if the environment variable HOLD is set. The topic names are relative (--ros-args -r __ns:=/x).
+killed if the environment variable HOLD is set, else until its subscribers have gone (at most 10 s).
+The topic names are relative (--ros-args -r __ns:=/x).
 """
 from __future__ import annotations
 
@@ -36,7 +37,9 @@ def main() -> None:
         if time.monotonic() > deadline:
             sys.exit('load_publisher: no subscriber after 60 s')
         rclpy.spin_once(node, timeout_sec=0.05)
-    time.sleep(0.5)
+    # no settling time: the recorder subscribes once it has discovered these publishers, so its readers
+    # have matched them before they match its readers; a reader that matches later (a second publisher
+    # on the topic) gets what it missed resent from the history (reliable, depth 1000)
     js = JointState(name=[f'finger_{i}_theta{j}' for i in (1, 2, 3) for j in (1, 2, 6, 7)],
                     position=[0.1] * 12, velocity=[0.0] * 12, effort=[0.0] * 12)
     cf = ContactForces(actuator_force=[1.0] * 3, finger_status=[0] * 3,
@@ -59,9 +62,11 @@ def main() -> None:
         for p in (pj, pc):
             p.wait_for_all_acked(Duration(seconds=60))
     print(f'sent {nj} {nc} {t0} {t1}', flush=True)
-    while os.environ.get('HOLD'):
-        time.sleep(0.1)
-    time.sleep(1.0)
+    # until killed with HOLD, else until the subscribers have gone (the recorder stopped), at most 10 s
+    end = time.monotonic() + 10.0
+    while os.environ.get('HOLD') or (time.monotonic() < end and
+                                     (pj.get_subscription_count() or pc.get_subscription_count())):
+        time.sleep(0.05)
     node.destroy_node()
     rclpy.try_shutdown()
 

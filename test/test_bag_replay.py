@@ -95,8 +95,11 @@ def test_golden_actuator_velocity_is_the_rate_of_its_length(golden):
 def test_replay_reproduces_recorded_outputs_exactly_and_twice(golden):
     want_gs, want_dg = recorded(golden)
     assert len(want_gs) > 50
-    first = run(golden, 1)
-    second = run(golden, 2)
+    # the two replays side by side, each with its own node on its own domain (lock-step: the load of
+    # the other does not change what a node sees)
+    from concurrent.futures import ThreadPoolExecutor
+    with ThreadPoolExecutor(2) as pool:
+        first, second = pool.map(lambda k: run(golden, k), (1, 2))
     for got_gs, got_dg in (first, second):
         assert len(got_gs) == len(want_gs)
         for a, b in zip(got_gs, want_gs):

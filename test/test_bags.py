@@ -399,7 +399,7 @@ def test_player_start_offset_skips_the_first_seconds(tmp_path):
     dom = domain(9)
     with Collector({'/joint_states': JointState}, domain_id=dom) as c:
         p = subprocess.Popen([executable('bag_player'), str(bag), '--delay', '0.2', '--wait-for-subscribers', '1',
-                              '--start-offset', '0.5'],
+                              '--start-offset', '0.5', '--rate', '4'],
                              env=ros_env(dom), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         out, err = p.communicate(timeout=30)
         assert c.wait(lambda: c.count('/joint_states') >= 100, 10)
