@@ -173,6 +173,11 @@ class PlayError(Exception):
     """A bag this installation cannot play (the message says why)."""
 
 
+def wanted_topics(a: argparse.Namespace) -> set[str] | None:
+    """--topics as absolute names (None: every topic of the bag)."""
+    return {t if t.startswith('/') else '/' + t for t in a.topics} if a.topics else None
+
+
 def load(a: argparse.Namespace):
     """(bag, messages to play, t0: bag time of the start in ns); PlayError if there is nothing to play."""
     try:
@@ -181,8 +186,7 @@ def load(a: argparse.Namespace):
         raise PlayError(str(exc)) from None
     for p in bag.problems:
         print(f'bag_player: warning: {p}; playing what was read', file=sys.stderr)
-    topics = {t if t.startswith('/') else '/' + t for t in a.topics} if a.topics else None
-    msgs = bag.messages(topics)
+    msgs = bag.messages(wanted_topics(a))
     if not msgs:
         raise PlayError(f'nothing to play in {a.bag}')
     t0 = msgs[0].log_time + int(a.start_offset * 1e9)
@@ -367,8 +371,7 @@ def main(argv: list[str] | None = None) -> int:
     node = rclpy.create_node('bag_player')
     player = None
     try:
-        topics = {t if t.startswith('/') else '/' + t for t in a.topics} if a.topics else None
-        player = Player(node, *make_publishers(node, bag, topics, a.clock), msgs, t0, a, stop)
+        player = Player(node, *make_publishers(node, bag, wanted_topics(a), a.clock), msgs, t0, a, stop)
         rc = player.run()
     except PlayError as exc:
         print(f'bag_player: error: {exc}', file=sys.stderr)
