@@ -39,7 +39,7 @@ def first_message_after(bag: Path, clock: float, domain: int, timeout: float = 6
     from rosgraph_msgs.msg import Clock
     from sensor_msgs.msg import JointState
 
-    from hand_grasp.testing.ros import Collector, executable, ros_env, stop_process
+    from hand_grasp.rosproc import Collector, executable, ros_env, stop_process
     with Collector({'/joint_states': JointState, '/clock': Clock}, domain_id=domain) as c:
         t0 = time.monotonic()
         p = subprocess.Popen([executable('bag_player'), str(bag), '--delay', '0.2', '--wait-for-subscribers', '1',
@@ -56,7 +56,7 @@ def first_message_after(bag: Path, clock: float, domain: int, timeout: float = 6
 def main() -> None:
     import statistics
 
-    from hand_grasp.testing.ros import isolated_domain_id
+    from hand_grasp.rosproc import isolated_domain_id
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument('--runs', type=int, default=3)
     ap.add_argument('--clock', type=float, nargs='+', default=[0.0, 50.0, 400.0])
