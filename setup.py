@@ -17,6 +17,7 @@ CONSOLE_SCRIPTS = [
     'bag_player = hand_grasp.nodes.bag_player:main',
     'scenario_table = hand_grasp.cli.scenario_table:main',
     'grasp_figure = hand_grasp.cli.grasp_figure:main',
+    'physics_check = hand_grasp.cli.physics_check:main',
 ]
 
 setup(

@@ -162,14 +162,16 @@ class CheckRow:
     violation: float
 
 
-def check_configurations(p: FingerParams, q: np.ndarray, f10: np.ndarray, rig: FingerRig | None = None) -> list[CheckRow]:
-    """(a), (b), (c) over configurations q (N, 4) rad with f10 (N,) N; the invalid ones (criterion
-    undefined) are skipped (their f is NaN)."""
+def check_configurations(p: FingerParams, q: np.ndarray, f10: np.ndarray,
+                         rig: FingerRig | None = None) -> list[CheckRow | None]:
+    """(a), (b), (c) over configurations q (N, 4) rad with f10 (N,) N: one row per configuration,
+    None where the criterion is undefined (a reason is set, f is NaN)."""
     rig = rig or FingerRig(p)
     rows = []
     for qi, fi in zip(np.asarray(q, float), np.asarray(f10, float)):
         c = evaluate(p, qi, fi)
         if not bool(c.valid):
+            rows.append(None)
             continue
         eq = rig.equilibrium(qi, c.f, fi)
         mj_f, sep, _ = rig.run(qi, fi)
