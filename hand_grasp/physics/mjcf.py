@@ -27,11 +27,13 @@ import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from typing import Sequence
 
+import mujoco
 import numpy as np
 
 from hand_grasp.hand import N_FINGERS, SPRING_REST_OFFSET, SPRING_STIFFNESS, HandLayout
 from hand_grasp.model import FingerParams, geometry, home, layout
 from hand_grasp.model.limits import joint_limits
+from hand_grasp.sim.workpiece import rpy_matrix
 
 #: m, offset along n_pi of the second point that closes the rod P3P4 on the rocker as a revolute
 ROD3_AXIS_OFFSET = 0.01
@@ -287,13 +289,15 @@ def hand_mjcf(p: FingerParams, hand: HandLayout | None = None, opt: MjcfOptions 
 
 def _workpiece(world: ET.Element, wp, free: bool, mass: float, friction: float) -> None:
     """The workpiece as a geom of the world (fixed) or of a free body with ``mass`` (kg)."""
-    from hand_grasp.sim.workpiece import rpy_matrix
-    import mujoco
     x, y, z, roll, pitch, yaw = wp.pose
     quat = np.zeros(4)
     mujoco.mju_mat2Quat(quat, rpy_matrix(roll, pitch, yaw).ravel())
-    size = {'sphere': wp.size[:1], 'cylinder': (wp.size[0], wp.size[1] / 2),
-            'box': tuple(s / 2 for s in wp.size)}[wp.type]
+    if wp.type == 'sphere':
+        size = wp.size[:1]
+    elif wp.type == 'cylinder':
+        size = (wp.size[0], wp.size[1] / 2)                # MuJoCo: radius, half-length
+    else:
+        size = tuple(s / 2 for s in wp.size)               # MuJoCo: half-sizes
     attrs = {'name': 'workpiece', 'type': wp.type, 'size': _fmt(size), 'friction': f'{friction!r} 0.005 0.0001',
              'rgba': '0.8 0.5 0.2 0.8', 'condim': '3'}
     if free:
