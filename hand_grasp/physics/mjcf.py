@@ -282,6 +282,11 @@ def hand_mjcf(p: FingerParams, hand: HandLayout | None = None, opt: MjcfOptions 
         connects += _finger(palm, p, i, hand.base(i, p), opt)
     if workpiece is not None and workpiece.type != 'none':
         _workpiece(world, workpiece, free, mass, friction)
+    contact = ET.SubElement(root, 'contact')              # the palm carries the fingers: no contact with them
+    for i in range(1, N_FINGERS + 1):
+        for body in ('alpha_a', 'alpha_b', 'intermediate', 'distal'):
+            ET.SubElement(contact, 'exclude', {'body1': opt.joint_prefix + 'palm',
+                                               'body2': f'{opt.joint_prefix}finger_{i}_{body}'})
     _close(root, connects, p, range(1, N_FINGERS + 1), opt)
     ET.indent(root)
     return ET.tostring(root, encoding='unicode')
