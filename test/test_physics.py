@@ -43,6 +43,19 @@ def site_errors(rig: FingerRig, q: np.ndarray) -> tuple[float, float]:
     return float(max(err)), viol
 
 
+def test_the_physics_package_imports_no_rclpy_and_no_simulator_core():
+    import ast
+    for f in (ROOT / 'hand_grasp' / 'physics').glob('*.py'):
+        names = set()
+        for node in ast.walk(ast.parse(f.read_text())):
+            if isinstance(node, ast.Import):
+                names |= {a.name for a in node.names}
+            elif isinstance(node, ast.ImportFrom) and node.module:
+                names.add(node.module)
+        assert not {n for n in names if n.split('.')[0] == 'rclpy'}, f
+        assert not {n for n in names if n.startswith('hand_grasp.sim') and n != 'hand_grasp.sim.workpiece'}, f
+
+
 def test_the_mjcf_loads_with_the_names_of_the_topics():
     p = load_params(PARAMS['table'])
     for wp, free in ((Workpiece.make('sphere'), False), (Workpiece.make('cylinder'), True),
@@ -59,6 +72,10 @@ def test_the_mjcf_loads_with_the_names_of_the_topics():
         assert (m.nbody - 1 - 1 - (wp is not None and free)) == 3 * 14   # world, palm, the workpiece if free
         if free:
             assert m.joint('workpiece').type == mujoco.mjtJoint.mjJNT_FREE
+    d = mujoco.MjData(m)                        # the prefixed hand takes a configuration too
+    q = random_configurations(p, 1, seed=9)[0][0]
+    assert set_configuration(m, d, p, q, finger=2, hand=HandLayout(), prefix='left_') < 1e-12
+    assert d.joint('left_finger_2_theta6').qpos[0] == q[2]
 
 
 def test_sites_equal_the_model_points_with_every_loop_closed(params):

@@ -265,7 +265,7 @@ def finger_mjcf(p: FingerParams, opt: MjcfOptions | None = None, pins: Sequence[
     return ET.tostring(root, encoding='unicode')
 
 
-def hand_mjcf(p: FingerParams, hand: HandLayout | None = None, opt: MjcfOptions | None = None,
+def hand_mjcf(p: FingerParams, hand: HandLayout | None = None, opt: MjcfOptions | None = None, *,
               workpiece=None, free: bool = False, mass: float = 0.1, friction: float = 0.8) -> str:
     """MJCF (str) of the hand: the palm (hand frame = world) and three fingers, and a workpiece
     (``hand_grasp.sim.workpiece.Workpiece``: sphere, cylinder, box) fixed or free (kg, Coulomb mu)."""

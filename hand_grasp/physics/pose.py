@@ -69,7 +69,7 @@ def _hinge_angle(R_rel: np.ndarray, axis: np.ndarray) -> float:
     return float(np.arctan2(np.dot(w, axis), 0.5 * (np.trace(R_rel) - 1.0)))
 
 
-def set_configuration(model: mujoco.MjModel, data: mujoco.MjData, p: FingerParams, q: np.ndarray,
+def set_configuration(model: mujoco.MjModel, data: mujoco.MjData, p: FingerParams, q: np.ndarray, *,
                       finger: int = 1, hand: HandLayout | None = None, prefix: str = '') -> float:
     """Set every joint of finger ``finger`` for q = (theta1, theta2, theta6, theta7) (rad, paper's
     convention); ``hand`` None: the finger alone in its frame F (:func:`finger_mjcf`). Runs
