@@ -8,16 +8,20 @@ site error of the loops closed; the MuJoCo step rate of one finger and of the ha
 from __future__ import annotations
 
 import argparse
+import os
 import time
 from pathlib import Path
 
-import mujoco
-import numpy as np
+os.environ.setdefault('MUJOCO_GL', 'egl')            # off-screen rendering of --hand-png, no display needed
+import mujoco  # noqa: E402
+import numpy as np  # noqa: E402
 
-from hand_grasp.cli.physics_check import force_errors, summary
-from hand_grasp.model import geometry, load_params
-from hand_grasp.physics import hand_mjcf
-from hand_grasp.physics.check import FingerRig, check_configurations, random_configurations
+from hand_grasp.cli.physics_check import force_errors, summary  # noqa: E402
+from hand_grasp.hand import HandLayout  # noqa: E402
+from hand_grasp.model import FingerParams, geometry, home, load_params  # noqa: E402
+from hand_grasp.physics import hand_mjcf, set_configuration  # noqa: E402
+from hand_grasp.physics.check import FingerRig, check_configurations, random_configurations  # noqa: E402
+from hand_grasp.sim.workpiece import Workpiece  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -41,10 +45,47 @@ def steps_per_second(model: mujoco.MjModel, seconds: float = 2.0) -> float:
     return n / (time.perf_counter() - t0)
 
 
+def hand_png(p: FingerParams, path: Path, f10: float = 5.0, seconds: float = 0.5) -> None:
+    """The MJCF hand rendered by MuJoCo at home and after ``seconds`` of f10 (N) on a fixed cylinder."""
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    hand = HandLayout()
+    model = mujoco.MjModel.from_xml_string(hand_mjcf(p, hand, workpiece=Workpiece.make('cylinder')))
+    data = mujoco.MjData(model)
+    for i in (1, 2, 3):
+        set_configuration(model, data, p, home(p).q, finger=i, hand=hand)
+    opt = mujoco.MjvOption()
+    opt.geomgroup[:] = 1                              # the contact capsules (group 3) too
+    renderer = mujoco.Renderer(model, 480, 640)
+    images = []
+    for phase in ('home', f'f10 = {f10:g} N for {seconds:g} s'):
+        if phase != 'home':
+            data.ctrl[:] = f10
+            for _ in range(int(round(seconds / model.opt.timestep))):
+                mujoco.mj_step(model, data)
+        for azimuth, elevation in ((90, -10), (150, -35)):
+            cam = mujoco.MjvCamera()
+            cam.lookat[:], cam.distance, cam.azimuth, cam.elevation = (0, 0, 0.03), 0.35, azimuth, elevation
+            renderer.update_scene(data, cam, opt)
+            images.append((phase, renderer.render()))
+    fig, axs = plt.subplots(2, 2, figsize=(12, 9))
+    for ax, (title, im) in zip(axs.ravel(), images):
+        ax.imshow(im)
+        ax.set_title(f'{title}: {data.ncon if title != "home" else 0} contacts' if ax in axs[1] else title)
+        ax.axis('off')
+    fig.tight_layout()
+    fig.savefig(path, dpi=80)
+    plt.close(fig)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
     ap.add_argument('--n', type=int, default=1000, help='configurations per design and force (default 1000)')
+    ap.add_argument('--hand-png', help='also render the MJCF hand closing on a cylinder (EGL) to this PNG')
     a = ap.parse_args()
+    if a.hand_png:
+        hand_png(load_params(ROOT / 'config' / 'hand.yaml'), Path(a.hand_png))
     for name in ('hand.yaml', 'hand_stable.yaml'):
         p = load_params(ROOT / 'config' / name)
         rig = FingerRig(p)

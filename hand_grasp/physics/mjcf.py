@@ -70,8 +70,8 @@ GEOMS = {
     'rocker': (('visual', 'P5', 'P7'),),
     'rod_p3p4': (('visual', 'P3', 'P4'),),
     'rod_p7p8': (('visual', 'P7', 'P8'),),
-    'actuator_cylinder': (('visual', 'P9', 'mid'),),
-    'actuator_piston': (('visual', 'mid', 'P11'),),
+    'actuator_cylinder': (('visual', 'P9', 'cyl_end'),),
+    'actuator_piston': (('visual', 'rod_start', 'P11'),),
 }
 #: body -> the model's points it carries as sites (``<prefix>finger_<i>_<point>``; ``*_b``: the same
 #: point on the other side of a closure)
@@ -119,7 +119,8 @@ def _points(p: FingerParams) -> tuple[dict[str, np.ndarray], dict[str, np.ndarra
     pts['C'] = np.zeros(3)
     pts['tip'] = pts['O7'] + p.l3 * d7
     pts['P4n'] = pts['P4'] + ROD3_AXIS_OFFSET * n_pi
-    pts['mid'] = 0.5 * (pts['P9'] + pts['P11'])
+    pts['cyl_end'] = pts['P9'] + 0.75 * (pts['P11'] - pts['P9'])     # the cylinder and the piston overlap
+    pts['rod_start'] = pts['P9'] + 0.35 * (pts['P11'] - pts['P9'])   # over the actuator's stroke
     for k in ('O4', 'P4', 'P8', 'P11'):
         pts[k + '_b'] = pts[k]
     unit = lambda v: v / np.linalg.norm(v)  # noqa: E731
