@@ -94,6 +94,31 @@ BUGS = {
         '    with bounded_teardown():\n',
         '    with bounded_teardown(1e9):\n',
         ['test/test_node_shutdown.py']),
+    # issue 21: the MJCF and the physics check (test/test_physics.py)
+    'p21a_mjcf_theta6_axis_wrong': (
+        "the MJCF's theta6 hinge turns about n_pi instead of y6",
+        'hand_grasp/physics/mjcf.py',
+        "('intermediate', 'coupler', 'O6', 'theta6', 'hinge', 'y6'),",
+        "('intermediate', 'coupler', 'O6', 'theta6', 'hinge', 'minus_n_pi'),",
+        ['test/test_physics.py']),
+    'p21b_actuator_gear_10_percent_strong': (
+        "the MJCF's actuator pushes 10 % harder than f10",
+        'hand_grasp/physics/mjcf.py',
+        "'gear': repr(-layout(p).actuator_sign)",
+        "'gear': repr(-1.1 * layout(p).actuator_sign)",
+        ['test/test_physics.py']),
+    'p21c_loop3_closed_by_one_connect': (
+        'the rod P3P4 closed on the rocker by one connect (a ball, not a revolute): one dof too many',
+        'hand_grasp/physics/mjcf.py',
+        "    ('loop3_P4_axis', 'rod_p3p4', 'rocker', 'P4n'),\n",
+        '',
+        ['test/test_physics.py']),
+    'p21d_separation_never_seen': (
+        'the ejection run calls a contact separated only past 1 mm (it stops at 0.1 mm)',
+        'hand_grasp/physics/check.py',
+        'SEPARATION_GAP = 1e-5 ',
+        'SEPARATION_GAP = 1e-3 ',
+        ['test/test_physics.py']),
 }
 
 
