@@ -4,7 +4,8 @@ Writes under --out (default ./out): stability maps (CSV + PNG) of config/hand.ya
 Table, at home theta1, theta7) and of config/hand_stable.yaml (distal closed by 0.8 rad, where its
 stable region crosses the map); the scenarios of config/scenarios/*.yaml (or --scenario FILE ...)
 run in the simulation core and judged by the monitor's logic, with progress lines and their grasp
-figures in out/scenario_<name>/ (grasp_figure); a design sweep around the Table; then (unless
+figures in out/scenario_<name>/ (grasp_figure); a design sweep around the Table; the criterion against
+MuJoCo on 40 configurations of hand_stable.yaml (physics_check: out/physics_check.csv, .png); then (unless
 --no-ros) the cylinder scenario (or the first --scenario) over ROS 2: the hand_sim and
 stability_monitor nodes on an isolated domain, the force profile published as it runs, everything
 recorded by bag_recorder to out/demo_bag (markers included: it opens in Foxglove; play it again
@@ -21,7 +22,7 @@ from pathlib import Path
 from hand_grasp.model import default_params_path, home, load_params
 from hand_grasp.scenario import ScenarioError, load_scenario, scenarios_dir, shipped_scenarios
 
-from . import design_sweep, stability_map
+from . import design_sweep, physics_check, stability_map
 
 #: the shipped scenario that the demo runs over ROS 2 (without --scenario)
 ROS_SCENARIO = 'cylinder'
@@ -263,6 +264,11 @@ def main(argv: list[str] | None = None) -> int:
                        '--sweep', 'c2', '0.008', '0.024', '5', '--csv', str(a.out / 'design_sweep.csv'),
                        '--png', str(a.out / 'design_sweep.png'), '--quiet'])
     written += [(a.out / 'design_sweep.csv', 'design sweep (delta7 x c2)'), (a.out / 'design_sweep.png', 'its figure')]
+    print('== the criterion against MuJoCo (physics_check), hand_stable.yaml, 40 configurations ==')
+    physics_check.main(['--params', str(cfg / 'hand_stable.yaml'), '--n', '40', '--map-n', '8',
+                        '--out', str(a.out / 'physics_check.csv'), '--png', str(a.out / 'physics_check.png')])
+    written += [(a.out / 'physics_check.csv', 'the criterion against MuJoCo (residual, pin forces, ejection)'),
+                (a.out / 'physics_check.png', 'its figure: the stability map with the engine verdict')]
     if not a.no_ros:
         # the first --scenario, else the shipped cylinder
         scn = scenarios[0] if a.scenario else next((x for x in scenarios if x.name == ROS_SCENARIO), scenarios[0])
