@@ -14,8 +14,9 @@ import mujoco
 import numpy as np
 import pytest
 
-from hand_grasp.hand import HandLayout
-from hand_grasp.model import evaluate, geometry, load_params
+from hand_grasp.hand import SPRING_REST_OFFSET, SPRING_STIFFNESS, HandLayout
+from hand_grasp.model import evaluate, geometry, home, load_params
+from hand_grasp.model.limits import joint_limits
 from hand_grasp.physics import MjcfOptions, finger_mjcf, hand_mjcf, set_configuration
 from hand_grasp.physics.check import FingerRig, check_configurations, random_configurations
 from hand_grasp.sim.workpiece import Workpiece
@@ -72,6 +73,18 @@ def test_the_mjcf_loads_with_the_names_of_the_topics():
         assert (m.nbody - 1 - 1 - (wp is not None and free)) == 3 * 14   # world, palm, the workpiece if free
         if free:
             assert m.joint('workpiece').type == mujoco.mjtJoint.mjJNT_FREE
+    wp = Workpiece.make('cylinder')             # MuJoCo's cylinder: radius, half-length
+    m = mujoco.MjModel.from_xml_string(hand_mjcf(p, workpiece=wp, free=True, mass=0.2, friction=0.5))
+    np.testing.assert_allclose(m.geom('workpiece').size[:2], (wp.size[0], wp.size[1] / 2))
+    assert m.body('workpiece').mass[0] == pytest.approx(0.2) and m.geom('workpiece').friction[0] == 0.5
+    h, lim = home(p).q, joint_limits(p)
+    for j, name in enumerate(('theta1', 'theta2', 'theta6', 'theta7')):     # docs/sim.md's springs and stops
+        jnt = m.joint(f'finger_3_{name}')
+        assert jnt.stiffness[0] == SPRING_STIFFNESS[j]
+        assert m.qpos_spring[jnt.qposadr[0]] == pytest.approx(h[j] + SPRING_REST_OFFSET[j])
+        np.testing.assert_allclose(jnt.range, lim[j])
+        assert jnt.damping[0] == MjcfOptions().damping[j] and m.qpos0[jnt.qposadr[0]] == pytest.approx(h[j])
+    m = mujoco.MjModel.from_xml_string(hand_mjcf(p, opt=MjcfOptions(joint_prefix='left_')))
     d = mujoco.MjData(m)                        # the prefixed hand takes a configuration too
     q = random_configurations(p, 1, seed=9)[0][0]
     assert set_configuration(m, d, p, q, finger=2, hand=HandLayout(), prefix='left_') < 1e-12
