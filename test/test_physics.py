@@ -19,6 +19,7 @@ from hand_grasp.model import evaluate, geometry, home, load_params
 from hand_grasp.model.limits import joint_limits
 from hand_grasp.physics import MjcfOptions, finger_mjcf, hand_mjcf, set_configuration
 from hand_grasp.physics.check import FingerRig, check_configurations, random_configurations
+from hand_grasp.sim.quasistatic import SimConfig
 from hand_grasp.sim.workpiece import Workpiece
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -54,7 +55,9 @@ def test_the_physics_package_imports_no_rclpy_and_no_simulator_core():
             elif isinstance(node, ast.ImportFrom) and node.module:
                 names.add(node.module)
         assert not {n for n in names if n.split('.')[0] == 'rclpy'}, f
-        assert not {n for n in names if n.startswith('hand_grasp.sim') and n != 'hand_grasp.sim.workpiece'}, f
+        # of the simulator only its configuration and workpieces: no second contact model
+        assert not {n for n in names if n.startswith('hand_grasp.sim')} - {'hand_grasp.sim.workpiece',
+                                                                          'hand_grasp.sim.quasistatic'}, f
 
 
 def test_the_mjcf_loads_with_the_names_of_the_topics():
@@ -83,7 +86,7 @@ def test_the_mjcf_loads_with_the_names_of_the_topics():
         assert jnt.stiffness[0] == SPRING_STIFFNESS[j]
         assert m.qpos_spring[jnt.qposadr[0]] == pytest.approx(h[j] + SPRING_REST_OFFSET[j])
         np.testing.assert_allclose(jnt.range, lim[j])
-        assert jnt.damping[0] == MjcfOptions().damping[j] and m.qpos0[jnt.qposadr[0]] == pytest.approx(h[j])
+        assert jnt.damping[0] == SimConfig().damping[j] and m.qpos0[jnt.qposadr[0]] == pytest.approx(h[j])
     m = mujoco.MjModel.from_xml_string(hand_mjcf(p, opt=MjcfOptions(joint_prefix='left_')))
     d = mujoco.MjData(m)                        # the prefixed hand takes a configuration too
     q = random_configurations(p, 1, seed=9)[0][0]

@@ -29,7 +29,8 @@ EJECTION_TIME = 0.1         # s, the longest run from the pins
 REST_STEPS = 20             # steps run before the finger may be found at rest
 REST_SPEED = 1e-6           # rad/s (m/s on the slide): at rest below this on every joint
 NULL_RTOL = 1e-9            # singular values below this times the largest span the null space
-CHECK_OPTIONS = MjcfOptions(springs=False, limits=False, gravity=False, damping=(0.002, 0.002, 0.001, 0.0004))
+#: the paper's setting: no springs, no stops, no gravity; hand_sim's damping and link thickness kept
+CHECK_OPTIONS = MjcfOptions(springs=False, limits=False, gravity=False)
 
 
 def null_space(A: np.ndarray, rtol: float = NULL_RTOL) -> np.ndarray:
@@ -99,7 +100,7 @@ class FingerRig:
     def place_pins(self, q: np.ndarray) -> None:
         """Pin k touching contact capsule k at S_k, its centre along n_k (the configuration is set)."""
         g = geometry(self.p, np.asarray(q, float))
-        h = self.opt.link_thickness / 2
+        h = self.opt.sim.link_thickness / 2
         for k, gid in enumerate(self.pins):
             n = np.asarray(g.n[k].value(), float)
             self.model.geom_pos[gid] = np.asarray(g.S[k].value(), float) + (h + PIN_RADIUS - PIN_PRESS) * n

@@ -30,9 +30,10 @@ from typing import Sequence
 import mujoco
 import numpy as np
 
-from hand_grasp.hand import N_FINGERS, SPRING_REST_OFFSET, SPRING_STIFFNESS, HandLayout
+from hand_grasp.hand import N_FINGERS, HandLayout
 from hand_grasp.model import FingerParams, geometry, home, layout
 from hand_grasp.model.limits import joint_limits
+from hand_grasp.sim.quasistatic import SimConfig
 from hand_grasp.sim.workpiece import rpy_matrix
 
 #: m, offset along n_pi of the second point that closes the rod P3P4 on the rocker as a revolute
@@ -95,10 +96,9 @@ CONNECTS = (
 class MjcfOptions:
     """What the generated model includes (SI units)."""
 
-    link_thickness: float = 0.008     # m, diameter of the contact capsules (hand_sim's sim.link_thickness)
-    springs: bool = True              # the return springs of hand.py (stiffness, free angle)
+    sim: SimConfig = SimConfig()      # hand_sim's sim.*: springs (stiffness, rest_offset), damping, link_thickness
+    springs: bool = True              # the return springs of sim (off: the paper's criterion)
     limits: bool = True               # the joint stops of model/limits.py
-    damping: Sequence[float] = (0.002, 0.002, 0.001, 0.0004)   # N m s/rad of theta1, theta2, theta6, theta7
     passive_damping: float = 1e-4     # N m s/rad on the transmission's joints, N s/m on the slide
     gravity: bool = True
     timestep: float = 2e-4            # s
@@ -153,7 +153,7 @@ def _defaults(root: ET.Element, opt: MjcfOptions) -> None:
     vis = ET.SubElement(top, 'default', {'class': 'visual'})
     ET.SubElement(vis, 'geom', {'type': 'capsule', 'size': '0.002', 'rgba': '0.6 0.6 0.65 1', 'group': '2'})
     con = ET.SubElement(top, 'default', {'class': 'contact'})
-    ET.SubElement(con, 'geom', {'type': 'capsule', 'size': repr(opt.link_thickness / 2), 'contype': '1',
+    ET.SubElement(con, 'geom', {'type': 'capsule', 'size': repr(opt.sim.link_thickness / 2), 'contype': '1',
                                 'conaffinity': '1', 'condim': '3', 'rgba': '0.2 0.4 0.8 1', 'group': '3'})
     jnt = ET.SubElement(top, 'default', {'class': 'joint_body'})
     ET.SubElement(jnt, 'geom', {'type': 'sphere', 'size': '0.003', 'rgba': '0.3 0.3 0.3 1', 'group': '2'})
@@ -175,13 +175,13 @@ def _joint_attrs(p: FingerParams, name: str, jtype: str, axis: np.ndarray | None
         j = THETA_JOINTS.index(base)
         h = home(p).q[j]
         a['ref'] = repr(float(h))
-        a['damping'] = repr(float(opt.damping[j]))
+        a['damping'] = repr(float(opt.sim.damping[j]))
         if opt.limits:
             a['range'] = _fmt(joint_limits(p)[j])
             a['limited'] = 'true'
         if opt.springs:
-            a['stiffness'] = repr(SPRING_STIFFNESS[j])
-            a['springref'] = repr(float(h + SPRING_REST_OFFSET[j]))
+            a['stiffness'] = repr(float(opt.sim.stiffness[j]))
+            a['springref'] = repr(float(h + opt.sim.rest_offset[j]))
     return a
 
 
