@@ -305,7 +305,8 @@ def _workpiece(world: ET.Element, wp, free: bool, mass: float, friction: float) 
     else:
         size = tuple(s / 2 for s in wp.size)               # MuJoCo: half-sizes
     attrs = {'name': 'workpiece', 'type': wp.type, 'size': _fmt(size), 'friction': f'{friction!r} 0.005 0.0001',
-             'rgba': '0.8 0.5 0.2 0.8', 'condim': '3'}
+             'rgba': '0.8 0.5 0.2 0.8', 'condim': '3',
+             'priority': '1', 'solref': '0.002 1'}   # its friction and stiffness, not the max of both / MuJoCo's 20 ms
     if free:
         body = ET.SubElement(world, 'body', {'name': 'workpiece', 'pos': _fmt((x, y, z)), 'quat': _fmt(quat)})
         ET.SubElement(body, 'freejoint', {'name': 'workpiece'})

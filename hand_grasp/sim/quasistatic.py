@@ -160,6 +160,12 @@ class HandSim:
         self._refresh()
         return self.state
 
+    def steps(self, f10: np.ndarray, dt: float, n: int) -> HandState:
+        """n steps of dt (s) with actuator forces f10 (3,) N; the state after them (as the MuJoCo engine)."""
+        for _ in range(n):
+            self.step(f10, dt)
+        return self.state
+
     @property
     def spring_torque(self) -> np.ndarray:
         """N m, (3, 4): the return springs' torques on the joints, -K (q - q_free)."""
