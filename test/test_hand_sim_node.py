@@ -268,3 +268,47 @@ def test_publications_keep_to_publish_rate_under_a_command_flood():
             t = [m.header.stamp.sec + m.header.stamp.nanosec * 1e-9 for m in msgs]
             assert len(msgs) - 1 <= rate * (t[-1] - t[0]) + 2, (topic, len(msgs), t[-1] - t[0])
         assert proc.alive()
+
+
+def test_the_mujoco_engine_publishes_the_same_topics_and_fields():
+    """engine:=mujoco, a free cylinder: the topics, joint names, message fields and the diagnostic of the
+    quasi-static engine, MuJoCo's contact forces on the links, and the contacts the message has no place
+    for on /diagnostics."""
+    domain = suite_domain(2)    # not the module's hand_sim (0); the other tests on 2 have ended
+    with NodeProcess('hand_sim', domain_id=domain, params={
+            'engine': 'mujoco', 'workpiece.type': 'cylinder', 'workpiece.free': True, 'workpiece.mass': 0.05,
+            'publish_rate': 50.0, 'marker_rate': 0.0}) as proc, Collector(TOPICS, domain_id=domain) as c:
+        pub = c.publisher(Float64MultiArray, 'actuator_force')
+        assert c.wait_for_subscribers(pub), proc.output()
+        assert all(c.wait_for_publishers(t) for t in TOPICS), proc.output()
+        assert 'hand_sim: workpiece cylinder' in proc.output() and '(mujoco)' in proc.output(), proc.output()
+
+        def closed():
+            cf = c.messages['contact_forces']
+            return bool(cf) and cf[-1].actuator_force[0] == 5.0 and sum(x.in_contact for x in cf[-1].contacts) >= 4
+        assert command(c, pub, [5.0], closed, 60), proc.output()
+        js = c.messages['joint_states'][-1]
+        names = [f'finger_{i}_{j}' for i in (1, 2, 3) for j in ('theta1', 'theta2', 'theta6', 'theta7', 'actuator')]
+        assert js.name == names and len(js.position) == len(js.velocity) == len(js.effort) == 15
+        assert [js.effort[k] for k in (4, 9, 14)] == [5.0] * 3 and 0.05 < js.position[4] < 0.2
+        assert all(math.isfinite(x) for x in js.position + js.velocity + js.effort)
+        rest = HandSim(FingerParams()).q_rest                        # closed: the fingers left the open posture
+        assert np.max(np.abs(np.array(js.position[0:4]) - rest)) > 0.05
+        cf = c.messages['contact_forces'][-1]
+        assert len(cf.finger_status) == 3 and len(cf.contacts) == 12 and cf.header.frame_id == 'hand'
+        assert [(x.finger, x.contact) for x in cf.contacts] == [(i, k) for i in (1, 2, 3) for k in (1, 2, 3, 4)]
+        assert all(x.normal_force > 0 for x in cf.contacts if x.in_contact)
+        assert all(x.normal_force == 0 for x in cf.contacts if not x.in_contact)
+        assert all(abs(math.hypot(x.normal.x, x.normal.y, x.normal.z) - 1) < 1e-9 for x in cf.contacts)
+
+        def diag():
+            return [s for a in c.messages['/diagnostics'] for s in a.status if s.name == 'hand_grasp: hand_sim command']
+        assert c.wait(lambda: any(float(_kv(s)['sim_time']) > 0.1 for s in diag()), 30), proc.output()
+        kv = _kv(diag()[-1])
+        assert kv['engine'] == 'mujoco' and {'finger_finger_contacts', 'finger_palm_contacts',
+                                             'workpiece_palm_contacts', 'workpiece_position'} <= set(kv), kv
+        assert proc.alive(), proc.output()
+
+
+def _kv(status) -> dict[str, str]:
+    return {v.key: v.value for v in status.values}

@@ -1,4 +1,5 @@
-"""hand_sim: three under-actuated fingers closing quasi-statically on a workpiece (hand_grasp.sim)."""
+"""hand_sim: three under-actuated fingers closing on a workpiece: quasi-statically (hand_grasp.sim) or in MuJoCo
+(hand_grasp.physics.engine, parameter engine)."""
 from __future__ import annotations
 
 import sys
@@ -14,6 +15,7 @@ from std_srvs.srv import Trigger
 from visualization_msgs.msg import MarkerArray
 
 from hand_grasp.hand import MAX_ACTUATOR_FORCE, N_FINGERS, HandLayout, actuator_force_problem
+from hand_grasp.physics.engine import PhysicsConfig
 from hand_grasp.sim.pacing import StepPacer
 from hand_grasp.sim.quasistatic import HandSim, HandState, SimConfig
 from hand_grasp.sim.workpiece import TYPES, Workpiece, WorkpieceError
@@ -39,10 +41,13 @@ TOPICS = """topics:
              (under a namespace NS: 'NS/hand_grasp: hand_sim command'), hardware_id
 services:
   ~/reset (std_srvs/srv/Trigger): open the hand and clear the state (markers: a DELETEALL)
+engine:=mujoco: the same topics; contact_forces carries MuJoCo's normal forces of the four contact links on
+  the workpiece; finger-finger, finger-palm and workpiece-palm contacts are on /diagnostics (key-values)
 topics are relative: --ros-args -r __ns:=/left_hand puts them under /left_hand; /diagnostics stays global"""
 
 _DEF = SimConfig()
 _HAND = HandLayout()
+_PHYS = PhysicsConfig()
 SPECS = [
     Param('sim_rate', 1000.0, 'Hz, simulation steps per second of simulated time', 10.0, 20000.0, read_only=True),
     Param('publish_rate', 100.0, 'Hz, joint_states and contact_forces', 1.0, 1000.0, read_only=True),
@@ -70,7 +75,19 @@ SPECS = [
           'centre', 0.001, 1.0, read_only=True),
     Param('hand.finger_spacing', _HAND.finger_spacing, 'm, distance between the base points of fingers 2 and 3',
           0.001, 1.0, read_only=True),
+    Param('engine', 'quasistatic', "'quasistatic' (hand_grasp.sim: the paper's quasi-static hand, fast) or 'mujoco' "
+          '(hand_grasp.physics: every link a body, dynamics, friction, a free workpiece)', read_only=True),
+    Param('workpiece.free', False, 'mujoco: the workpiece on a free joint (mass, friction, gravity); false: fixed '
+          'in the hand frame', read_only=True),
+    Param('workpiece.mass', _PHYS.mass, 'kg, mass of a free workpiece (mujoco)', 1e-4, 10.0, read_only=True),
+    Param('workpiece.friction', _PHYS.friction, "Coulomb friction coefficient workpiece - links (mujoco; the "
+          "workpiece's wins)", 0.0, 5.0, read_only=True),
+    Param('hand.gravity', list(_PHYS.gravity), "m/s^2, gravity in the hand frame, i.e. the hand's orientation in "
+          'the world (mujoco): [0, 0, -9.81] palm up, [0, 0, 9.81] palm down; run time (turn or lift the hand)'),
+    Param('physics.timestep', _PHYS.timestep, "s, MuJoCo's step (mujoco); 1/sim_rate must be a whole number of "
+          'them', 1e-5, 1e-3, read_only=True),
 ] + finger_params_spec()
+ENGINES = ('quasistatic', 'mujoco')
 
 
 def workpiece_from(type_: str, size, pose) -> Workpiece:
@@ -81,6 +98,31 @@ def workpiece_from(type_: str, size, pose) -> Workpiece:
         raise WorkpieceError(f"parameter 'workpiece.size': {size} given, but workpiece.type is 'none' (no "
                              f"workpiece, no size); set workpiece.type ({', '.join(TYPES[1:])}) with it")
     return Workpiece.make(type_, size, pose)
+
+
+def physics_from(v: dict) -> PhysicsConfig:
+    """The MuJoCo engine's settings from hand_sim's parameters, validated (ValueError naming one)."""
+    phys = PhysicsConfig(free=v['workpiece.free'], mass=v['workpiece.mass'], friction=v['workpiece.friction'],
+                         gravity=tuple(v['hand.gravity']), timestep=v['physics.timestep'])
+    phys.validate()
+    if v['engine'] not in ENGINES:
+        raise ValueError(f"parameter 'engine': must be one of {', '.join(ENGINES)} (got {v['engine']!r})")
+    if v['engine'] != 'mujoco' and phys.free:
+        raise ValueError("parameter 'workpiece.free': true needs engine 'mujoco' (the quasi-static engine has no "
+                         'mass, friction or gravity)')
+    sub = 1.0 / (v['sim_rate'] * phys.timestep)
+    if v['engine'] == 'mujoco' and abs(sub - round(sub)) > 1e-6 * sub:
+        raise ValueError(f"parameter 'physics.timestep': 1/sim_rate = {1.0 / v['sim_rate']:g} s must be a whole "
+                         f'number of MuJoCo steps of {phys.timestep:g} s')
+    return phys
+
+
+def make_engine(v: dict, params, cfg: SimConfig, hand: HandLayout, wp: Workpiece):
+    """The simulator the parameter engine names: HandSim or MujocoHandSim (same step interface)."""
+    if v['engine'] == 'mujoco':
+        from hand_grasp.physics.engine import MujocoHandSim
+        return MujocoHandSim(params, cfg, hand, wp, physics_from(v), joint_prefix=v['joint_prefix'])
+    return HandSim(params, cfg, hand, wp)
 
 
 class HandSimNode(Node):
@@ -96,9 +138,10 @@ class HandSimNode(Node):
             hand = HandLayout(v['hand.palm_radius'], v['hand.finger_spacing'])
             hand.validate()
             wp = workpiece_from(v['workpiece.type'], v['workpiece.size'], v['workpiece.pose'])
+            physics_from(v)
         except (ValueError, WorkpieceError) as exc:
             raise StartupError(str(exc)) from None
-        self.sim = HandSim(params, cfg, hand, wp)
+        self.sim = make_engine(v, params, cfg, hand, wp)
         self.dt = 1.0 / v['sim_rate']
         self.command = np.zeros(N_FINGERS)
         self.command_problem = ''
@@ -120,7 +163,7 @@ class HandSimNode(Node):
         self.publish_timer = self.create_timer(self.period, self.on_timer)
         self.create_timer(1.0, self.publish_diagnostics)
         self.get_logger().info(f'hand_sim: workpiece {wp.type} {list(wp.size)} at {list(wp.pose)}, '
-                               f'{v["sim_rate"]:g} Hz simulation, {v["publish_rate"]:g} Hz publication')
+                               f'{v["sim_rate"]:g} Hz simulation ({v["engine"]}), {v["publish_rate"]:g} Hz publication')
 
     # -- inputs ----------------------------------------------------------------------------------
     def now(self) -> float:
@@ -173,7 +216,14 @@ class HandSimNode(Node):
                                     changes.get('workpiece.pose', self.v['workpiece.pose']))
             except WorkpieceError as exc:
                 return str(exc)
+        if 'hand.gravity' in changes:
+            try:
+                physics_from({**self.v, **changes})
+            except ValueError as exc:
+                return str(exc)
         self.v.update(changes)
+        if 'hand.gravity' in changes and hasattr(self.sim, 'set_gravity'):
+            self.sim.set_gravity(changes['hand.gravity'])
         if wp is not None:
             self.sim.set_workpiece(wp)
             self.get_logger().info(f'workpiece now {wp.type} {list(wp.size)} at {list(wp.pose)}')
@@ -182,8 +232,9 @@ class HandSimNode(Node):
     # -- stepping and outputs ------------------------------------------------------------------------
     def advance(self, lead: bool = False) -> None:
         """Take the steps due at the node's clock (StepPacer; a stall beyond 0.5 s is skipped)."""
-        for _ in range(self.pacer.due(self.now(), lead=lead)):
-            self.sim.step(self.command, self.dt)
+        n = self.pacer.due(self.now(), lead=lead)
+        if n:
+            self.sim.steps(self.command, self.dt, n)
 
     def on_timer(self) -> None:
         self.advance()
@@ -253,8 +304,20 @@ class HandSimNode(Node):
                                            hardware_id=self.v['hardware_id'], values=[
                                                KeyValue(key='rejected_commands', value=str(self.rejected)),
                                                KeyValue(key='sim_time', value=f'{self.sim.t:.3f}'),
-                                               KeyValue(key='skipped_time', value=f'{self.pacer.skipped:.3f}')]))
+                                               KeyValue(key='skipped_time', value=f'{self.pacer.skipped:.3f}'),
+                                               KeyValue(key='engine', value=self.v['engine']),
+                                               *self.physics_values()]))
         self.pub_diag.publish(arr)
+
+
+    def physics_values(self) -> list[KeyValue]:
+        """mujoco: the contacts contact_forces has no place for (number, N) and the workpiece's centre (m)."""
+        if not hasattr(self.sim, 'other_contacts'):
+            return []
+        out = [KeyValue(key=f'{k}_contacts', value=f'{n} ({f:.3f} N)')
+               for k, (n, f) in self.sim.other_contacts().items()]
+        x = self.sim.workpiece_position()
+        return out + [KeyValue(key='workpiece_position', value=' '.join(f'{c:.4f}' for c in x))]
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -127,9 +127,20 @@ class MujocoHandSim:
         self.set_workpiece(workpiece)
 
     # -- model and state -------------------------------------------------------------------------
+    @property
+    def workpiece(self) -> Workpiece:
+        """The workpiece at its current pose (a free one moves; hand frame, m, rad)."""
+        wp = self._workpiece
+        if not self.physics.free or self.ix.workpiece_body < 0:
+            return wp
+        b = self.ix.workpiece_body
+        R = self.data.xmat[b].reshape(3, 3)
+        rpy = (math.atan2(R[2, 1], R[2, 2]), -math.asin(max(-1.0, min(1.0, R[2, 0]))), math.atan2(R[1, 0], R[0, 0]))
+        return Workpiece(wp.type, wp.size, (*(float(x) for x in self.data.xpos[b]), *rpy))
+
     def set_workpiece(self, wp: Workpiece) -> None:
-        """Rebuild the model with workpiece ``wp`` and open the hand (a new model: s of MuJoCo's compile)."""
-        self.workpiece = wp
+        """Rebuild the model with workpiece ``wp`` and open the hand (a new model: tens of ms to compile)."""
+        self._workpiece = wp
         opt = MjcfOptions(sim=self.config, timestep=self.physics.timestep, joint_prefix=self.prefix)
         xml = hand_mjcf(self.params, self.hand, opt, workpiece=wp, free=self.physics.free,
                         mass=self.physics.mass, friction=self.physics.friction)
