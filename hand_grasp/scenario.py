@@ -14,7 +14,14 @@ A scenario file (SI units)::
       f10: 2.0                      # N, one value for every finger or three; > 0 closes
       ramp: 0.3                     # s, f10 rises linearly from 0
       hold: 2.0                     # s, f10 held: the grasp ends at the end of the hold
+      lift: 1.0                     # optional, s, f10 held, gravity on (the MuJoCo engine's lift, below)
       release: 0.5                  # s, f10 falls linearly to 0
+    lift:                           # optional: how the hand lifts the part (hand_grasp.physics.lift)
+      gravity: [0, -9.81, 0]        # m/s^2 in the hand frame during force.lift (default [0, 0, 9.81]:
+                                    # palm down); before it the part rests, gravity off
+    workpiece:
+      mass: 0.1                     # optional, kg, and friction (Coulomb): the free part of the lift
+      friction: 0.8
 
 Everything is checked by :func:`load_scenario` before anything runs: an unknown field, a wrong
 type, a negative duration, a force out of [0, MAX_ACTUATOR_FORCE] or an invalid workpiece raises a
@@ -36,9 +43,12 @@ from hand_grasp.model import FingerParams, ParameterError, default_params_path, 
 from hand_grasp.sim.workpiece import TYPES, Workpiece, WorkpieceError
 
 #: the phases of a force profile, in order
-PHASES = ('ramp', 'hold', 'release')
-_TOP = {'description', 'params', 'workpiece', 'force'}
-_WORKPIECE = {'type', 'size', 'pose'}
+PHASES = ('ramp', 'hold', 'lift', 'release')
+_TOP = {'description', 'params', 'workpiece', 'force', 'lift'}
+_WORKPIECE = {'type', 'size', 'pose', 'mass', 'friction'}
+_LIFT = {'gravity'}
+#: m/s^2, gravity in the hand frame during a lift: the palm down, the part hangs from the fingers
+LIFT_GRAVITY = (0.0, 0.0, 9.81)
 _FORCE = {'f10', *PHASES}
 #: the hand_sim parameters of a params file that the simulation core takes too (name -> SimConfig field)
 SIM_KEYS = ('stiffness', 'damping', 'rest_offset', 'link_thickness')
@@ -62,6 +72,9 @@ class Scenario:
     workpiece: Workpiece
     f10: tuple[float, float, float]             # N, per finger, during the hold
     durations: dict[str, float] = field(default_factory=dict)   # s, phase -> duration
+    lift_gravity: tuple[float, float, float] = LIFT_GRAVITY     # m/s^2, hand frame, during the lift
+    mass: float = 0.1                           # kg, the workpiece free in the lift
+    friction: float = 0.8                       # Coulomb coefficient workpiece - links
 
     @property
     def duration(self) -> float:
@@ -70,7 +83,7 @@ class Scenario:
 
     @property
     def hold_end(self) -> float:
-        """s, the end of the hold phase: where the grasp ends (before the release)."""
+        """s, the end of the hold phase: where the grasp ends (before the lift and the release)."""
         return self.durations['ramp'] + self.durations['hold']
 
     def phase_at(self, t: float) -> str:
@@ -83,8 +96,9 @@ class Scenario:
         return 'done'
 
     def f10_at(self, t: float) -> tuple[float, float, float]:
-        """N per finger at time t (s): linear ramp from 0, hold, linear release to 0, then 0."""
-        ramp, hold, release = (self.durations[p] for p in PHASES)
+        """N per finger at time t (s): linear ramp from 0, hold (and lift), linear release to 0, then 0."""
+        ramp, hold, lift, release = (self.durations[p] for p in PHASES)
+        hold += lift
         if t < 0:
             s = 0.0
         elif t < ramp:
@@ -187,7 +201,7 @@ def load_scenario(path: str | Path) -> Scenario:
         raise _fail(path, 'workpiece.type', 'missing')
     if not isinstance(wp['type'], str) or wp['type'] not in TYPES:
         raise _fail(path, 'workpiece.type', f'must be one of {", ".join(TYPES)} (got {wp["type"]!r})')
-    size = _numbers(path, 'workpiece.size', wp['size'], 'm') if 'size' in wp else None
+    size = _numbers(path, 'workpiece.size', wp['size'], 'm') if 'size' in wp else None   # mass, friction: below
     pose = _numbers(path, 'workpiece.pose', wp['pose'], 'm, rad') if 'pose' in wp else None
     try:
         workpiece = Workpiece.make(wp['type'], size, pose)
@@ -215,7 +229,22 @@ def load_scenario(path: str | Path) -> Scenario:
     return Scenario(name=path.stem, path=path, description=description, params_file=params_file, params=params,
                     hand=hand, sim=sim, workpiece=workpiece,
                     f10=tuple(values * N_FINGERS if len(values) == 1 else values),  # type: ignore[arg-type]
-                    durations=durations)
+                    durations=durations, **_lift_fields(path, top, wp))
+
+
+def _lift_fields(path: Path, top: Mapping[str, Any], wp: Mapping[str, Any]) -> dict[str, Any]:
+    """lift.gravity (m/s^2, 3 values), workpiece.mass (kg, > 0), workpiece.friction (>= 0), validated."""
+    lift = _mapping(path, 'lift', top.get('lift', {}), _LIFT)
+    gravity = _numbers(path, 'lift.gravity', lift['gravity'], 'm/s^2') if 'gravity' in lift else list(LIFT_GRAVITY)
+    if len(gravity) != 3 or max(abs(g) for g in gravity) > 100:
+        raise _fail(path, 'lift.gravity', f'3 values in m/s^2, each within 100 (got {gravity})')
+    mass = _number(path, 'workpiece.mass', wp.get('mass', 0.1), 'kg')
+    if mass <= 0:
+        raise _fail(path, 'workpiece.mass', f'must be > 0 kg (got {mass:g})')
+    friction = _number(path, 'workpiece.friction', wp.get('friction', 0.8), 'Coulomb coefficient')
+    if friction < 0:
+        raise _fail(path, 'workpiece.friction', f'must be >= 0 (got {friction:g})')
+    return {'lift_gravity': tuple(gravity), 'mass': mass, 'friction': friction}
 
 
 def scenarios_dir() -> Path:

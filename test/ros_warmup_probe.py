@@ -92,12 +92,15 @@ def exercise_sim(node) -> int:
 
 def main(name: str) -> int:
     from hand_grasp.nodes import warmup
-    getattr(warmup, {'hand_sim': 'sim_paths', 'stability_monitor': 'monitor_paths'}[name])()
+    getattr(warmup, {'hand_sim': 'sim_paths', 'hand_sim_mujoco': 'sim_paths',
+                     'stability_monitor': 'monitor_paths'}[name])()
     before = signatures()
     import rclpy
-    rclpy.init(args=['--ros-args', '-p', 'marker_rate:=1000.0'])
+    # hand_sim_mujoco: the node on MuJoCo (not in the suite; docs/physics.md has the result)
+    extra = ['-p', 'engine:=mujoco'] if name == 'hand_sim_mujoco' else []
+    rclpy.init(args=['--ros-args', '-p', 'marker_rate:=1000.0', *extra])
     try:
-        if name == 'hand_sim':
+        if name.startswith('hand_sim'):
             from hand_grasp.nodes.hand_sim import HandSimNode
             node = HandSimNode()
             calls = exercise_sim(node)

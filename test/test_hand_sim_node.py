@@ -281,7 +281,7 @@ def test_the_mujoco_engine_publishes_the_same_topics_and_fields():
         pub = c.publisher(Float64MultiArray, 'actuator_force')
         assert c.wait_for_subscribers(pub), proc.output()
         assert all(c.wait_for_publishers(t) for t in TOPICS), proc.output()
-        assert 'hand_sim: workpiece cylinder' in proc.output() and '(mujoco)' in proc.output(), proc.output()
+        assert c.wait(lambda: '1000 Hz simulation (mujoco)' in proc.output(), 30), proc.output()
 
         def closed():
             cf = c.messages['contact_forces']

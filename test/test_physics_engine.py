@@ -81,3 +81,15 @@ def test_bad_physics_values_name_their_parameter():
                       (PhysicsConfig(gravity=(0.0, 0.0, float('nan'))), 'hand.gravity')):
         with pytest.raises(ValueError, match=name):
             cfg.validate()
+
+
+def test_the_lift_of_a_scenario_holds_or_drops_and_the_verdict_thresholds():
+    from hand_grasp.physics.lift import HELD, lift, verdict
+    from hand_grasp.scenario import load_scenario
+    lift_dir = ROOT / 'config' / 'scenarios' / 'lift'
+    held = lift(load_scenario(lift_dir / 'cylinder_5N.yaml'), lift_time=0.4)
+    assert held.verdict == 'held' and held.closed >= 4 and held.left >= 4 and held.moved < HELD, held
+    dropped = lift(load_scenario(lift_dir / 'cylinder_0p2N.yaml'), lift_time=0.4)
+    assert dropped.verdict == 'dropped' and dropped.closed == 0 and dropped.moved > 0.5, dropped
+    assert verdict(0.0015, 3) == 'held' and verdict(0.0025, 3) == 'slipped' and verdict(0.0, 0) == 'dropped'
+    assert held.label() == 'held' and dropped.label() == 'dropped'

@@ -65,7 +65,7 @@ def test_force_profile_ramp_hold_release(tmp_path):
     assert per_finger.hand_sim_parameters() == {'workpiece.type': 'sphere', 'workpiece.size': [0.03],
                                                 'workpiece.pose': [0.0, 0.0, 0.04, 0.0, 0.0, 0.0]}
     no_ramp = load_scenario(write(tmp_path, changed('force.ramp', ...)))       # a missing phase lasts 0 s
-    assert no_ramp.f10_at(0.0) == (2.0,) * 3 and no_ramp.durations == {'ramp': 0.0, 'hold': 0.5, 'release': 0.1}
+    assert no_ramp.f10_at(0.0) == (2.0,) * 3 and no_ramp.durations == {'ramp': 0.0, 'hold': 0.5, 'lift': 0.0, 'release': 0.1}
 
 
 BROKEN = [
@@ -151,3 +151,22 @@ def test_hand_and_sim_parameters_of_the_params_file_are_taken_and_checked(tmp_pa
     write(tmp_path, doc, 'params.yaml')
     with pytest.raises(ScenarioError, match="field 'params'.*sim.link_thickness"):
         load_scenario(write(tmp_path, changed('params', str(params))))
+
+
+def test_a_lift_phase_holds_f10_and_its_fields_are_checked(tmp_path):
+    doc = changed('force.lift', 0.4)
+    doc['lift'] = {'gravity': [0.0, -9.81, 0.0]}
+    doc['workpiece'].update(mass=0.2, friction=0.3)
+    s = load_scenario(write(tmp_path, doc))
+    assert s.durations['lift'] == 0.4 and s.duration == pytest.approx(1.2) and s.hold_end == pytest.approx(0.7)
+    assert s.f10_at(0.9) == (2.0,) * 3 and s.phase_at(0.9) == 'lift' and s.phase_at(1.15) == 'release'
+    assert s.lift_gravity == (0.0, -9.81, 0.0) and s.mass == 0.2 and s.friction == 0.3
+    plain = load_scenario(write(tmp_path, GOOD, 'plain.yaml'))
+    assert plain.durations['lift'] == 0.0 and plain.lift_gravity == (0.0, 0.0, 9.81) and plain.mass == 0.1
+    for field, value, words in (('lift', {'gravity': [0.0, 9.81]}, "'lift.gravity'"),
+                                ('lift', {'up': 1.0}, "'lift.up'"),
+                                ('workpiece.mass', 0.0, "'workpiece.mass'"),
+                                ('workpiece.friction', -0.1, "'workpiece.friction'"),
+                                ('force.lift', -1.0, "'force.lift'")):
+        with pytest.raises(ScenarioError, match=words):
+            load_scenario(write(tmp_path, changed(field, value) if '.' in field else {**GOOD, field: value}))

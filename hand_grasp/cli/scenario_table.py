@@ -5,6 +5,8 @@ end of the hold, the posture (the paper's convention, rad) and the simulator's c
 the monitor's verdict on the same state (with the springs neglected, as the paper, and with the
 simulator's springs), the grasp mode, and what decided the outcome where a finger does not wrap.
 ``--write FILE`` replaces the table between the markers of FILE, ``--check FILE`` exits 1 if it differs.
+``--lift``: instead, the lift scenarios (config/scenarios/lift/*.yaml) in MuJoCo with a free workpiece:
+held / slipped (mm) / dropped (hand_grasp.physics.lift; its table lives in docs/physics.md).
 """
 from __future__ import annotations
 
@@ -22,6 +24,8 @@ from hand_grasp.sim.grasp import ForceProfile, GraspRecord, close_on
 from hand_grasp.sim.quasistatic import HandSim, SimConfig
 from hand_grasp.sim.workpiece import Workpiece, default_pose
 
+LIFT_BEGIN, LIFT_END = ('<!-- lift table: begin (scenario_table --lift --write docs/physics.md) -->',
+                        '<!-- lift table: end -->')
 BEGIN, END = '<!-- scenario table: begin (scenario_table --write docs/sim.md) -->', '<!-- scenario table: end -->'
 STATUS = {0: 'stable', 1: 'ejection risk', 2: 'singular', 3: 'undefined', 4: 'no data', 5: 'closing', 6: 'no contact'}
 OFF_CENTRE = 0.010      # m, along x_H (towards fingers 2 and 3)
@@ -148,12 +152,35 @@ def document(records: dict[str, dict[str, GraspRecord]] | None = None) -> str:
                        for label, p in designs())
 
 
-def replace_section(text: str, section: str) -> str:
-    if BEGIN not in text or END not in text:
-        raise ValueError(f'markers not found: {BEGIN} ... {END}')
-    head, rest = text.split(BEGIN, 1)
-    _, tail = rest.split(END, 1)
-    return f'{head}{BEGIN}\n{section}\n{END}{tail}'
+def lift_scenarios() -> list[Path]:
+    """config/scenarios/lift/*.yaml, sorted by name."""
+    from hand_grasp.scenario import scenarios_dir
+    return sorted((scenarios_dir() / 'lift').glob('*.yaml'))
+
+
+def lift_table(files: list[Path] | None = None) -> str:
+    """Markdown: per lift scenario, the grasp closed at the end of the hold and the lift's verdict."""
+    from hand_grasp.physics.lift import HELD, lift
+    from hand_grasp.scenario import load_scenario
+    lines = [f'Free workpiece, gravity off while the hand closes, then on in the hand frame (`lift.gravity`) for '
+             f'`force.lift`; held: it moved < {HELD * 1000:g} mm in the hand frame; dropped: no finger link touches it.',
+             '', '| scenario | workpiece | f10 (N) | friction | gravity (m/s², hand frame) | contacts closed (ΣN) '
+             '| contacts after the lift | moved (mm) | verdict |', '|---|---|---|---|---|---|---|---|---|']
+    for f in files if files is not None else lift_scenarios():
+        scn = load_scenario(f)
+        r = lift(scn)
+        g = ', '.join(f'{x:g}' for x in scn.lift_gravity)
+        lines.append(f'| `{f.stem}` | {scn.workpiece.type} {scn.mass * 1000:g} g | {max(scn.f10):g} | {scn.friction:g} '
+                     f'| [{g}] | {r.closed} ({r.force:.2f}) | {r.left} | {r.moved * 1000:.1f} | {r.label()} |')
+    return '\n'.join(lines)
+
+
+def replace_section(text: str, section: str, begin: str = BEGIN, end: str = END) -> str:
+    if begin not in text or end not in text:
+        raise ValueError(f'markers not found: {begin} ... {end}')
+    head, rest = text.split(begin, 1)
+    _, tail = rest.split(end, 1)
+    return f'{head}{begin}\n{section}\n{end}{tail}'
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -162,13 +189,15 @@ def main(argv: list[str] | None = None) -> int:
     g = ap.add_mutually_exclusive_group()
     g.add_argument('--write', type=Path, metavar='FILE', help='replace the table between the markers of FILE')
     g.add_argument('--check', type=Path, metavar='FILE', help='exit 1 if the table of FILE differs')
+    ap.add_argument('--lift', action='store_true', help='the lift scenarios in MuJoCo (held / slipped / dropped)')
     a = ap.parse_args(argv)
-    section = document()
+    section = lift_table() if a.lift else document()
+    marks = (LIFT_BEGIN, LIFT_END) if a.lift else (BEGIN, END)
     if a.write:
-        a.write.write_text(replace_section(a.write.read_text(), section))
-        print(f'wrote the scenario table into {a.write}')
+        a.write.write_text(replace_section(a.write.read_text(), section, *marks))
+        print(f'wrote the {"lift" if a.lift else "scenario"} table into {a.write}')
     elif a.check:
-        same = replace_section(a.check.read_text(), section) == a.check.read_text()
+        same = replace_section(a.check.read_text(), section, *marks) == a.check.read_text()
         print(f'{a.check}: the scenario table is {"up to date" if same else "out of date (scenario_table --write)"}')
         return 0 if same else 1
     else:
