@@ -163,7 +163,8 @@ def lift_table(files: list[Path] | None = None) -> str:
     from hand_grasp.physics.lift import HELD, lift
     from hand_grasp.scenario import load_scenario
     lines = [f'Free workpiece, gravity off while the hand closes, then on in the hand frame (`lift.gravity`) for '
-             f'`force.lift`; held: it moved < {HELD * 1000:g} mm in the hand frame; dropped: no finger link touches it.',
+             f'`force.lift`; held: it moved < {HELD * 1000:g} mm in the hand frame; dropped: no finger link '
+             'touches it.',
              '', '| scenario | workpiece | f10 (N) | friction | gravity (m/s², hand frame) | contacts closed (ΣN) '
              '| contacts after the lift | moved (mm) | verdict |', '|---|---|---|---|---|---|---|---|---|']
     for f in files if files is not None else lift_scenarios():
