@@ -307,6 +307,12 @@ def test_the_mujoco_engine_publishes_the_same_topics_and_fields():
         kv = _kv(diag()[-1])
         assert kv['engine'] == 'mujoco' and {'finger_finger_contacts', 'finger_palm_contacts',
                                              'workpiece_palm_contacts', 'workpiece_position'} <= set(kv), kv
+        # the hand turned palm down at run time, the fingers opened: the free cylinder falls out of the hand
+        r = _set(c, hand__gravity=[0.0, 9.81])[0]
+        assert not r.successful and 'hand.gravity' in r.reason, r.reason
+        assert all(r.successful for r in _set(c, hand__gravity=[0.0, 0.0, 9.81]))
+        pub.publish(Float64MultiArray(data=[0.0]))
+        assert c.wait(lambda: float(_kv(diag()[-1])['workpiece_position'].split()[2]) > 0.2, 30), _kv(diag()[-1])
         assert proc.alive(), proc.output()
 
 

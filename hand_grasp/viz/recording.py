@@ -118,8 +118,7 @@ def from_scenario(scn, rate: float = 100.0, sim_rate: float = 1000.0,
             progress(st.t, scn.phase_at(max(st.t - dt / 2, 0.0)), st, res)
     t = np.array(rows['t'])
     bounds, start = [], 0.0
-    for p in ('ramp', 'hold', 'release'):
-        d = scn.durations[p]
+    for p, d in scn.durations.items():               # the phases in order (hand_grasp.scenario.PHASES)
         if d > 0:
             bounds.append((p, start, start + d))
         start += d
