@@ -39,12 +39,19 @@ def main() -> None:
     a = ap.parse_args()
     p, wp = load_params(ROOT / 'config' / 'hand_stable.yaml'), Workpiece.make('cylinder')
     n = int(a.seconds / 1e-3)
+    # each measure from the open hand, over the same closing (the contacts make the later steps dearer)
     qs = HandSim(p, workpiece=wp)
     q_rate = rate(lambda: qs.step(5.0, 1e-3), n)
-    mj = MujocoHandSim(p, workpiece=wp, physics=PhysicsConfig(free=True))
+
+    def fresh() -> MujocoHandSim:
+        return MujocoHandSim(p, workpiece=wp, physics=PhysicsConfig(free=True))
+    mj = fresh()
     batch = rate(lambda: mj.steps(5.0, 1e-3, 10), n // 10) * 10
-    each = rate(lambda: mj.step(5.0, 1e-3), n // 4)
-    raw = rate(lambda: mujoco.mj_step(mj.model, mj.data), n * 5 // 2)
+    mj = fresh()
+    each = rate(lambda: mj.step(5.0, 1e-3), n)
+    mj = fresh()
+    mj.data.ctrl[:3] = 5.0
+    raw = rate(lambda: mujoco.mj_step(mj.model, mj.data), n * 5)
     print(f'quasistatic: {q_rate:,.0f} hand steps/s of 1 ms ({q_rate / 1000:.1f} x real time)')
     print(f'mujoco:      {batch:,.0f} hand steps/s of 1 ms observed every 10 ms ({batch / 1000:.2f} x real time), '
           f'{each:,.0f} observed every step; MuJoCo {raw:,.0f} mj_step/s of {mj.dt_engine * 1e3:g} ms '
