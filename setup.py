@@ -17,6 +17,7 @@ CONSOLE_SCRIPTS = [
     'bag_player = hand_grasp.nodes.bag_player:main',
     'scenario_table = hand_grasp.cli.scenario_table:main',
     'grasp_figure = hand_grasp.cli.grasp_figure:main',
+    'physics_check = hand_grasp.cli.physics_check:main',
 ]
 
 setup(
@@ -28,6 +29,7 @@ setup(
         (f'share/{PACKAGE}', ['package.xml']),
         (f'share/{PACKAGE}/config', glob('config/*.yaml')),
         (f'share/{PACKAGE}/config/scenarios', glob('config/scenarios/*.yaml')),
+        (f'share/{PACKAGE}/config/scenarios/lift', glob('config/scenarios/lift/*.yaml')),
         (f'share/{PACKAGE}/config/parts', glob('config/parts/*.yaml')),
         (f'share/{PACKAGE}/launch', glob('launch/*.launch.py')),
     ],
