@@ -32,9 +32,11 @@
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-tqdm</exec_depend>
   <!-- rosdep pip rules (no apt package; see requirements-pip.txt): rosbags, and mcap-ros2-support,
-       which brings the mcap package (mcap has no rosdep key of its own) -->
+       which brings the mcap package (mcap has no rosdep key of its own); MuJoCo (physics_check,
+       hand_sim's engine:=mujoco) -->
   <exec_depend>python3-rosbags-pip</exec_depend>
   <exec_depend>mcap-ros2-support</exec_depend>
+  <exec_depend>python3-mujoco-pip</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
   <test_depend>builtin_interfaces</test_depend>

@@ -159,17 +159,24 @@ def test_a_worker_killed_mid_study_loses_and_duplicates_nothing(tiny, reference,
 
 
 def test_resume_after_sigint_computes_only_the_missing_designs(tiny, reference, tmp_path):
-    out = tmp_path / 'resumed.csv'
-    proc = subprocess.Popen([sys.executable, '-m', 'hand_grasp.cli.design_study',
-                             *study_args(tiny, out, '--scheduler', 'serial')], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
-    deadline = time.monotonic() + 240
-    while time.monotonic() < deadline and proc.poll() is None:
-        if out.exists() and len(rows(out)) >= 1 + 2:               # two designs written
-            proc.send_signal(signal.SIGINT)
+    for attempt in range(3):
+        out = tmp_path / f'resumed{attempt}.csv'
+        proc = subprocess.Popen([sys.executable, '-m', 'hand_grasp.cli.design_study',
+                                 *study_args(tiny, out, '--scheduler', 'serial')], stdout=subprocess.PIPE,
+                                stderr=subprocess.PIPE, text=True)
+        deadline = time.monotonic() + 240
+        while time.monotonic() < deadline and proc.poll() is None:
+            if out.exists() and len(rows(out)) >= 1 + 2:               # two designs written
+                proc.send_signal(signal.SIGINT)
+                break
+            time.sleep(0.02)
+        _, stderr = proc.communicate(timeout=120)
+        if len(rows(out)) < 1 + 5:
             break
-        time.sleep(0.02)
-    _, stderr = proc.communicate(timeout=120)
+        # on a loaded machine the last designs can be done before the signal lands: the study had
+        # ended (then the default handler is back and SIGINT ends the interpreter); once more
+    else:
+        pytest.fail('the study had written every design before the SIGINT landed, three times')
     assert proc.returncode == design_study.INTERRUPTED, stderr[-3000:]
     assert 'interrupted' in stderr and '--resume' in stderr
     done = rows(out)[1:]

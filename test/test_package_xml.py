@@ -19,6 +19,7 @@ PYTHON_KEYS = {
     'dask': 'python3-dask', 'distributed': 'python3-distributed', 'scipy': 'python3-scipy',
     'tqdm': 'python3-tqdm',
     'hypothesis': 'python3-hypothesis',
+    'mujoco': 'python3-mujoco-pip',            # a pip rule
 }
 # declared although nothing imports them yet, and why
 PLANNED: dict[str, str] = {}
@@ -89,5 +90,5 @@ def test_the_pip_only_keys_are_listed_for_a_ros_workspace_with_the_pinned_versio
                 out[name.strip().lower()] = version.strip()
         return out
     ws, venv = pins(ROOT / 'requirements-pip.txt'), pins(ROOT / 'requirements.txt')
-    assert set(ws) == {'rosbags', 'mcap', 'mcap-ros2-support'}
+    assert set(ws) == {'rosbags', 'mcap', 'mcap-ros2-support', 'mujoco'}
     assert all(venv[name] == version for name, version in ws.items()), (ws, venv)
