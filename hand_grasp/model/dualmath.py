@@ -36,7 +36,7 @@ except ImportError:  # pragma: no cover - exercised only where numba is missing
 CACHE = os.environ.get('HAND_GRASP_NUMBA_CACHE', '1') != '0'
 
 #: the modules whose compiled functions call one another (numba inlines across them)
-COMPILED_SOURCES = ('model/dualmath.py', 'model/kernel.py', 'sim/engine.py', 'sim/workpiece.py')
+COMPILED_SOURCES = ('model/dualmath.py', 'model/kernel.py', 'sim/engine.py', 'sim/workpiece.py', 'monitor/step.py')
 
 
 def sources_digest() -> str:

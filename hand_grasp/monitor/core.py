@@ -12,12 +12,15 @@ from typing import Sequence
 
 import numpy as np
 
-from hand_grasp.model import FingerParams, evaluate, evaluate_closed, home, kernel, reason_name
-from hand_grasp.model.geometry import block
-from hand_grasp.model.links import links_from_points, locate
-from hand_grasp.model.limits import JOINT_NAMES, joint_limits, out_of_range
-from hand_grasp.model.reasons import SINGULAR_MASK, Reason
+from hand_grasp.model import FingerParams, home, kernel, reason_name
+from hand_grasp.model.criterion import _PREFERRED_TABLE, COND_MAX
+from hand_grasp.model.geometry import block, layout
+from hand_grasp.model.links import lengths, links_from_points, locate
+from hand_grasp.model.limits import JOINT_NAMES, joint_limits
+from hand_grasp.model.reasons import SINGULAR_MASK
 from hand_grasp.hand import N_FINGERS, THETA2_SIGNS, HandLayout
+
+from . import step
 
 _JOINTS = r'finger_(\d+)_(theta1|theta2|theta6|theta7|actuator)$'
 
@@ -27,6 +30,11 @@ LEVEL_NAMES = {OK: 'OK', WARN: 'WARN', ERROR: 'ERROR', STALE: 'STALE'}
 
 # FingerStability.status
 S_OK, S_EJECTION_RISK, S_SINGULAR, S_UNDEFINED, S_NO_DATA, S_CLOSING, S_NO_CONTACT = 0, 1, 2, 3, 4, 5, 6
+
+# what a result says of the contact locations, per step mode (M_NONE, M_NOMINAL, M_MEASURED)
+_LOCATIONS = ('nominal contact locations, all four contacts (no contact_forces)', 'nominal contact locations',
+              'contact locations from contact_forces')
+_MODES = ('unknown', 'neutral', 'cylindrical', 'spherical')       # by step.G_*
 
 
 def joint_name(finger: int, joint: str, prefix: str = '') -> str:
@@ -51,27 +59,37 @@ class ParsedState:
     error: str = ''                    # a problem of the whole message (lengths, unknown names)
 
 
-def parse_joint_state(names: Sequence[str], position: Sequence[float], velocity: Sequence[float],
-                      effort: Sequence[float], *, actuator_force: Sequence[float] | None, nominal_f10: float,
-                      ignore_unknown: bool = False, prefix: str = '') -> ParsedState:
-    """Check a sensor_msgs/JointState's arrays and split them per finger.
+@dataclass(frozen=True)
+class _Layout:
+    """Where each finger's joints are in a JointState's arrays, for one list of names (resolved once)."""
 
-    ``actuator_force`` is the last valid command (1 or 3 values) used when the state carries no
-    actuator effort; without either the parameters' nominal f10 is used (and said so). The hand's
-    joints are named ``prefix + finger_<i>_<joint>``; other names are unknown joints.
-    """
+    problem: str                        # duplicate and (unless ignored) unknown names; '' when none
+    index: dict                         # (finger, joint) -> position in the arrays, as the regex found it
+    q_index: tuple                      # per finger: int array (4,) into position/velocity, or None if missing
+    missing: tuple                      # per finger: 'missing joint(s) ...' or ''
+
+
+#: layouts by (names, prefix, ignore_unknown); a few distinct lists in practice (one per publisher)
+_LAYOUTS: dict[tuple, _Layout] = {}
+_LAYOUTS_MAX = 64
+
+
+def joint_layout(names: Sequence[str], prefix: str = '', ignore_unknown: bool = False) -> _Layout:
+    """The :class:`_Layout` of ``names``, from the cache or resolved by regex (then cached)."""
+    key = (tuple(names), prefix, ignore_unknown)
+    lay = _LAYOUTS.get(key)
+    if lay is None:
+        if len(_LAYOUTS) >= _LAYOUTS_MAX:
+            _LAYOUTS.clear()
+        lay = _LAYOUTS[key] = _resolve(key[0], prefix, ignore_unknown)
+    return lay
+
+
+def _resolve(names: tuple[str, ...], prefix: str, ignore_unknown: bool) -> _Layout:
     pattern = re.compile('^' + re.escape(prefix) + _JOINTS)
-    n = len(names)
     problems: list[str] = []
-    if len(position) != n:
-        return ParsedState([FingerInput(None, 0.0, 'none', 'mismatched lengths') for _ in range(N_FINGERS)],
-                           f'position has {len(position)} values for {n} names')
-    for label, arr in (('velocity', velocity), ('effort', effort)):
-        if len(arr) not in (0, n):
-            return ParsedState([FingerInput(None, 0.0, 'none', 'mismatched lengths') for _ in range(N_FINGERS)],
-                               f'{label} has {len(arr)} values for {n} names')
-    if len(set(names)) != n:
-        dup = sorted({x for x in names if list(names).count(x) > 1})
+    if len(set(names)) != len(names):
+        dup = sorted({x for x in names if names.count(x) > 1})
         problems.append(f'duplicate joint names: {", ".join(dup)}')
     index: dict[tuple[int, str], int] = {}
     unknown = []
@@ -83,25 +101,58 @@ def parse_joint_state(names: Sequence[str], position: Sequence[float], velocity:
             unknown.append(name)
     if unknown and not ignore_unknown:
         problems.append(f'unknown joint names: {", ".join(unknown[:5])}' + (' ...' if len(unknown) > 5 else ''))
+    q_index, missing = [], []
+    for k in range(1, N_FINGERS + 1):
+        gone = [joint_name(k, j, prefix) for j in JOINT_NAMES if (k, j) not in index]
+        missing.append(f'missing joint(s) {", ".join(gone)}' if gone else '')
+        q_index.append(None if gone else np.array([index[(k, j)] for j in JOINT_NAMES]))
+    return _Layout('; '.join(problems), index, tuple(q_index), tuple(missing))
+
+
+def _bad_lengths(n: int, position: Sequence[float], velocity: Sequence[float], effort: Sequence[float]) -> str:
+    if len(position) != n:
+        return f'position has {len(position)} values for {n} names'
+    for label, arr in (('velocity', velocity), ('effort', effort)):
+        if len(arr) not in (0, n):
+            return f'{label} has {len(arr)} values for {n} names'
+    return ''
+
+
+def parse_joint_state(names: Sequence[str], position: Sequence[float], velocity: Sequence[float],
+                      effort: Sequence[float], *, actuator_force: Sequence[float] | None, nominal_f10: float,
+                      ignore_unknown: bool = False, prefix: str = '') -> ParsedState:
+    """Check a sensor_msgs/JointState's arrays and split them per finger.
+
+    ``actuator_force`` is the last valid command (1 or 3 values) used when the state carries no
+    actuator effort; without either the parameters' nominal f10 is used (and said so). The hand's
+    joints are named ``prefix + finger_<i>_<joint>``; other names are unknown joints. The names'
+    layout is resolved once per distinct list (:func:`joint_layout`).
+    """
+    bad = _bad_lengths(len(names), position, velocity, effort)
+    if bad:
+        return ParsedState([FingerInput(None, 0.0, 'none', 'mismatched lengths') for _ in range(N_FINGERS)], bad)
+    lay = joint_layout(names, prefix, ignore_unknown)
+    pos = np.asarray(position, dtype=float)
+    vel = np.asarray(velocity, dtype=float) if len(velocity) else None
     fingers = []
     for k in range(1, N_FINGERS + 1):
-        missing = [joint_name(k, j, prefix) for j in JOINT_NAMES if (k, j) not in index]
-        if missing:
-            fingers.append(FingerInput(None, 0.0, 'none', f'missing joint(s) {", ".join(missing)}'))
+        idx = lay.q_index[k - 1]
+        if idx is None:
+            fingers.append(FingerInput(None, 0.0, 'none', lay.missing[k - 1]))
             continue
-        q = np.array([float(position[index[(k, j)]]) for j in JOINT_NAMES])
-        bad = [joint_name(k, j, prefix) for j, v in zip(JOINT_NAMES, q) if not math.isfinite(v)]
-        if bad:
-            fingers.append(FingerInput(None, 0.0, 'none', f'non-finite position of {", ".join(bad)}'))
+        q = pos[idx]
+        if not np.isfinite(q).all():
+            bad_j = [joint_name(k, j, prefix) for j, v in zip(JOINT_NAMES, q) if not math.isfinite(v)]
+            fingers.append(FingerInput(None, 0.0, 'none', f'non-finite position of {", ".join(bad_j)}'))
             continue
-        f10, source = _f10(k, index, effort, actuator_force, nominal_f10)
+        f10, source = _f10(k, lay.index, effort, actuator_force, nominal_f10)
         if not (math.isfinite(f10) and f10 >= 0.0):
             fingers.append(FingerInput(None, 0.0, source, f'invalid actuator force {f10!r} N ({source})'))
             continue
-        qdot = np.array([float(velocity[index[(k, j)]]) for j in JOINT_NAMES]) if len(velocity) else None
-        fingers.append(FingerInput(q, f10, source, qdot=qdot if qdot is not None and np.all(np.isfinite(qdot))
+        qdot = None if vel is None else vel[idx]
+        fingers.append(FingerInput(q, f10, source, qdot=qdot if qdot is not None and np.isfinite(qdot).all()
                                    else None))
-    return ParsedState(fingers, '; '.join(problems))
+    return ParsedState(fingers, lay.problem)
 
 
 def _f10(k: int, index: dict, effort: Sequence[float], command: Sequence[float] | None,
@@ -174,6 +225,9 @@ class Monitor:
         self._limits = joint_limits(params)
         self._tracks = [_Track() for _ in range(N_FINGERS)]
         self._grasp_level = STALE
+        self._io = step.new_io(N_FINGERS)                # the compiled step's buffers, reused
+        self._setup_key: tuple | None = None
+        self._setup_cache: step.Setup | None = None
 
     # -- levels ---------------------------------------------------------------------------------
     def _report(self, i: int, raw: int) -> int:
@@ -213,64 +267,66 @@ class Monitor:
         lim, tol = self._limits, self.config.stop_tolerance
         return (q > lim[:, 0] + tol) & (q < lim[:, 1] - tol)
 
+    def _setup(self) -> step.Setup:
+        """The compiled step's constants for the current config (rebuilt when stops or springs change)."""
+        cfg = self.config
+        key = (cfg.stop_tolerance, cfg.spring_stiffness, tuple(cfg.spring_rest_offset))
+        if self._setup_key != key:
+            lim, tol = self._limits, cfg.stop_tolerance
+            K = np.zeros(4) if cfg.spring_stiffness is None else np.asarray(cfg.spring_stiffness, float)
+            self._setup_cache = step.Setup(
+                self._block, np.ascontiguousarray(self.G, float), np.ascontiguousarray(self.R, float),
+                self._k_nominal.astype(float), lengths(self.params).astype(float), np.ascontiguousarray(lim, float),
+                lim[:, 0] + tol, lim[:, 1] - tol, cfg.spring_stiffness is not None, -K,
+                self._home.q + np.asarray(cfg.spring_rest_offset, float), float(layout(self.params).actuator_sign),
+                float(COND_MAX), _PREFERRED_TABLE, float(self._home.theta2), np.asarray(THETA2_SIGNS, float))
+            self._setup_key = key
+        return self._setup_cache
+
+    def _fill(self, state: ParsedState, contacts: np.ndarray | None, positions: np.ndarray | None) -> int:
+        """Copy the inputs into the step's buffers; the step's mode (step.M_*)."""
+        io, cfg = self._io, self.config
+        for i, fi in enumerate(state.fingers):
+            io.usable[i] = fi.q is not None
+            io.q[i] = self._home.q if fi.q is None else fi.q
+            io.f10[i] = fi.f10
+            io.has_qdot[i] = fi.qdot is not None
+            if fi.qdot is not None:
+                io.qdot[i] = fi.qdot
+            io.was_warn[i] = self._tracks[i].level == WARN
+        io.judge[:] = (cfg.warn_margin, cfg.hysteresis, cfg.rest_speed, self.mode_threshold)
+        if contacts is None:
+            io.closed[:] = True
+            return step.M_NONE
+        io.closed[:] = np.asarray(contacts, bool)
+        if positions is None:
+            return step.M_NOMINAL
+        positions = np.asarray(positions, float)
+        if positions.shape != (N_FINGERS, 4, 3) or not np.isfinite(positions).all():
+            raise ValueError(f'contact positions must be {N_FINGERS * 4} finite points (3, 4, 3) m, '
+                             f'got shape {positions.shape}')
+        io.positions[:] = positions
+        return step.M_MEASURED
+
     def evaluate(self, state: ParsedState, contacts: np.ndarray | None = None,
                  positions: np.ndarray | None = None) -> GraspResult:
-        """Criterion for every finger of ``state``.
+        """Criterion for every finger of ``state``, in one compiled call (monitor.step).
 
         contacts: bool (3, 4) closed contacts, or None (unknown: all four considered, the paper's
         criterion); positions: the measured contact points (3, 4, 3) m in the hand frame, or None (the
         nominal locations k1..k4). With contacts known, each finger is judged on the contacts it has
         closed (model.evaluate_closed: they balance the joints they hold, with the springs when
         configured) once at rest: a finger still moving with a contact open is CLOSING, one at rest with a
-        force commanded and no contact closed NO_CONTACT.
+        force commanded and no contact closed NO_CONTACT. The same results as the reference path
+        (monitor/reference.py), bit for bit.
         """
         before = [t.level for t in self._tracks] + [self._grasp_level]
-        considered = np.ones((N_FINGERS, 4), bool) if contacts is None else np.asarray(contacts, bool)
-        usable = [fi.q is not None for fi in state.fingers]
-        q = np.stack([fi.q if fi.q is not None else self._home.q for fi in state.fingers])
-        f10 = np.array([fi.f10 for fi in state.fingers])
-        free = np.ones((N_FINGERS, 4), bool)
-        if contacts is not None:
-            k = (self.contact_locations(q, np.asarray(positions, float), considered) if positions is not None
-                 else self._k_nominal)
-            free = self.free_joints(q)
-            crit = evaluate_closed(self.params, q, considered, f10, k, self.spring_torque(q), free)
-        else:
-            crit = evaluate(self.params, q, f10)           # one vectorized call for the three fingers
-        oor = out_of_range(self.params, q)
+        mode = self._fill(state, contacts, positions)
+        step.step(self._setup(), self._io, mode)
+        loc = _LOCATIONS[mode]
         results = []
         for i, fi in enumerate(state.fingers):
-            k = i + 1
-            cons = considered[i]
-            src = f'f10 from {fi.f10_source}'
-            loc = ('contact locations from contact_forces' if positions is not None and contacts is not None else
-                   'nominal contact locations' + ('' if contacts is not None else
-                                                  ', all four contacts (no contact_forces)'))
-            if not usable[i]:
-                res = self._result(k, np.zeros(4), cons, S_NO_DATA, ERROR, f'finger {k}: invalid input: {fi.error}',
-                                   None, fi.f10)
-            elif oor[i].any():
-                names = [f'{joint_name(k, j)} = {q[i, n]:.4f} rad outside [{self._limits[n, 0]:.4f}, '
-                         f'{self._limits[n, 1]:.4f}]' for n, j in enumerate(JOINT_NAMES) if oor[i, n]]
-                res = self._result(k, np.zeros(4), cons, S_UNDEFINED, ERROR,
-                                   f'finger {k}: out-of-range angle: {"; ".join(names)}', q[i], fi.f10)
-            elif int(crit.reason[i]) == Reason.STOP_LOADED:
-                stops = [joint_name(k, j) for n, j in enumerate(JOINT_NAMES) if not free[i, n]]
-                res = self._result(k, np.zeros(4), cons, S_UNDEFINED, WARN,
-                                   f'finger {k}: the workpiece presses it onto its stop ({", ".join(stops)}): '
-                                   f'the stop takes the load of a closed contact, whose force is not determined; {loc}',
-                                   q[i], fi.f10)
-            elif not crit.valid[i]:
-                code = int(crit.reason[i])
-                status = S_SINGULAR if code & SINGULAR_MASK and not code & ~SINGULAR_MASK else S_UNDEFINED
-                word = 'singular' if status == S_SINGULAR else 'undefined'
-                res = self._result(k, np.zeros(4), cons, status, ERROR,
-                                   f'finger {k}: {word} configuration ({reason_name(code)})', q[i], fi.f10)
-            else:
-                f = crit.f[i]
-                moving = fi.qdot is not None and float(np.max(np.abs(fi.qdot))) > self.config.rest_speed
-                res = self._judge(i, f, cons, q[i], fi.f10, f'{src}; {loc}',
-                                  known=contacts is not None, moving=moving)
+            res = self._finger(i, fi, loc)
             res.level = self._report(i, res.level)
             results.append(res)
         stable = all(r.stable for r in results)
@@ -282,8 +338,68 @@ class Monitor:
         self._grasp_level = level
         message = '; '.join(msgs) if msgs else 'all fingers stable'
         after = [t.level for t in self._tracks] + [self._grasp_level]
-        return GraspResult(results, stable and not state.error, self.grasp_mode(q, usable), level, message,
+        return GraspResult(results, stable and not state.error, _MODES[int(self._io.mode[0])], level, message,
                            before != after)
+
+    def _finger(self, i: int, fi: FingerInput, loc: str) -> FingerResult:
+        """Finger i's result from the step's outputs: status, level and message of its branch."""
+        io, k = self._io, i + 1
+        case, cons = int(io.case[i]), io.closed[i].copy()
+        if case == step.C_NO_DATA:
+            return self._result(k, np.zeros(4), cons, S_NO_DATA, ERROR, f'finger {k}: invalid input: {fi.error}',
+                                None, fi.f10)
+        q = io.q[i].copy()
+        if case == step.C_OUT_OF_RANGE:
+            lim = self._limits
+            names = [f'{joint_name(k, j)} = {q[n]:.4f} rad outside [{lim[n, 0]:.4f}, {lim[n, 1]:.4f}]'
+                     for n, j in enumerate(JOINT_NAMES) if io.oor[i, n]]
+            return self._result(k, np.zeros(4), cons, S_UNDEFINED, ERROR,
+                                f'finger {k}: out-of-range angle: {"; ".join(names)}', q, fi.f10)
+        note = f'f10 from {fi.f10_source}; {loc}'
+        if case == step.C_STOP_LOADED:
+            stops = [joint_name(k, j) for n, j in enumerate(JOINT_NAMES) if not io.free[i, n]]
+            return self._result(k, np.zeros(4), cons, S_UNDEFINED, WARN,
+                                f'finger {k}: the workpiece presses it onto its stop ({", ".join(stops)}): '
+                                f'the stop takes the load of a closed contact, whose force is not determined; {loc}',
+                                q, fi.f10)
+        if case == step.C_INVALID:
+            code = int(io.reason[i])
+            status = S_SINGULAR if code & SINGULAR_MASK and not code & ~SINGULAR_MASK else S_UNDEFINED
+            word = 'singular' if status == S_SINGULAR else 'undefined'
+            return self._result(k, np.zeros(4), cons, status, ERROR,
+                                f'finger {k}: {word} configuration ({reason_name(code)})', q, fi.f10)
+        return self._verdict(i, case, cons, q, fi.f10, note)
+
+    def _verdict(self, i: int, case: int, cons: np.ndarray, q: np.ndarray, f10: float, note: str) -> FingerResult:
+        """The judged branches (as :meth:`_judge` words them), from the step's case, margin and low forces."""
+        io, k = self._io, i + 1
+        f = io.f[i].copy()
+        if case == step.C_RELEASED:
+            what = 'opening' if self._moving(i) else 'open'
+            return self._result(k, f, cons, S_OK, OK, f'finger {k}: {what}, no force; {note}', q, f10,
+                                stable=True, margin=0.0)
+        if case == step.C_CLOSING_FREE:
+            return self._result(k, f, cons, S_CLOSING, OK, f'finger {k}: closing, no contact yet; {note}', q, f10)
+        if case == step.C_NO_CONTACT:
+            return self._result(k, f, cons, S_NO_CONTACT, WARN, f'finger {k}: at rest with f10 = {f10:.4g} N '
+                                f'and no contact closed: nothing grasped; {note}', q, f10)
+        margin, stable, threshold = float(io.margin[i]), bool(io.stable[i]), float(io.threshold[i])
+        closed = ', '.join(f'S{n + 1}' for n in range(4) if cons[n]) or 'none'
+        low = [f'f{n + 1} = {f[n]:.4g} N' for n in range(4) if io.low[i, n]]
+        if case == step.C_CLOSING_ON:
+            lows = f', {", ".join(low)} low' if low else ''
+            return self._result(k, f, cons, S_CLOSING, OK, f'finger {k}: closing on {closed}, margin {margin:.4g} N'
+                                f'{lows}; {note}', q, f10, stable=False, margin=margin)
+        if case == step.C_LOW:
+            what = 'ejection risk' if not stable else f'margin below {threshold:.4g} N'
+            return self._result(k, f, cons, S_EJECTION_RISK, WARN, f'finger {k}: {what}: {", ".join(low)}; {note}',
+                                q, f10, stable=stable, margin=margin)
+        return self._result(k, f, cons, S_OK, OK, f'finger {k}: stable on {closed}, margin {margin:.4g} N; {note}',
+                            q, f10, stable=stable, margin=margin)
+
+    def _moving(self, i: int) -> bool:
+        io = self._io
+        return bool(io.has_qdot[i]) and float(np.max(np.abs(io.qdot[i]))) > self.config.rest_speed
 
     def _judge(self, i: int, f: np.ndarray, cons: np.ndarray, q: np.ndarray, f10: float, note: str, *,
                known: bool = False, moving: bool = False) -> FingerResult:
