@@ -5,6 +5,7 @@ and :class:`Monitor` results into GraspStability and DiagnosticArray messages. E
 """
 from __future__ import annotations
 
+import functools
 import math
 import re
 from dataclasses import dataclass
@@ -35,6 +36,7 @@ S_OK, S_EJECTION_RISK, S_SINGULAR, S_UNDEFINED, S_NO_DATA, S_CLOSING, S_NO_CONTA
 _LOCATIONS = ('nominal contact locations, all four contacts (no contact_forces)', 'nominal contact locations',
               'contact locations from contact_forces')
 _MODES = ('unknown', 'neutral', 'cylindrical', 'spherical')       # by step.G_*
+_reason_word = functools.lru_cache(maxsize=1024)(reason_name)       # by reason code (enum flags are slow)
 
 
 def joint_name(finger: int, joint: str, prefix: str = '') -> str:
@@ -57,6 +59,10 @@ class FingerInput:
 class ParsedState:
     fingers: list[FingerInput]
     error: str = ''                    # a problem of the whole message (lengths, unknown names)
+    # the fingers' q and qdot rows at once (3, 4), as parse_joint_state read them (rows of unusable
+    # fingers meaningless; qdot None without velocities); None: take them from ``fingers``
+    q: np.ndarray | None = None
+    qdot: np.ndarray | None = None
 
 
 @dataclass(frozen=True)
@@ -67,6 +73,7 @@ class _Layout:
     index: dict                         # (finger, joint) -> position in the arrays, as the regex found it
     q_index: tuple                      # per finger: int array (4,) into position/velocity, or None if missing
     missing: tuple                      # per finger: 'missing joint(s) ...' or ''
+    block: np.ndarray                   # int (3, 4): q_index of every finger (0 for a missing one)
 
 
 #: layouts by (names, prefix, ignore_unknown); a few distinct lists in practice (one per publisher)
@@ -106,7 +113,8 @@ def _resolve(names: tuple[str, ...], prefix: str, ignore_unknown: bool) -> _Layo
         gone = [joint_name(k, j, prefix) for j in JOINT_NAMES if (k, j) not in index]
         missing.append(f'missing joint(s) {", ".join(gone)}' if gone else '')
         q_index.append(None if gone else np.array([index[(k, j)] for j in JOINT_NAMES]))
-    return _Layout('; '.join(problems), index, tuple(q_index), tuple(missing))
+    block = np.array([np.zeros(4, int) if i is None else i for i in q_index])
+    return _Layout('; '.join(problems), index, tuple(q_index), tuple(missing), block)
 
 
 def _bad_lengths(n: int, position: Sequence[float], velocity: Sequence[float], effort: Sequence[float]) -> str:
@@ -132,16 +140,17 @@ def parse_joint_state(names: Sequence[str], position: Sequence[float], velocity:
     if bad:
         return ParsedState([FingerInput(None, 0.0, 'none', 'mismatched lengths') for _ in range(N_FINGERS)], bad)
     lay = joint_layout(names, prefix, ignore_unknown)
-    pos = np.asarray(position, dtype=float)
-    vel = np.asarray(velocity, dtype=float) if len(velocity) else None
+    q_all = np.asarray(position, dtype=float)[lay.block]
+    qdot_all = np.asarray(velocity, dtype=float)[lay.block] if len(velocity) else None
+    finite = np.isfinite(q_all).all(axis=1).tolist()
+    moving_ok = [False] * N_FINGERS if qdot_all is None else np.isfinite(qdot_all).all(axis=1).tolist()
     fingers = []
     for k in range(1, N_FINGERS + 1):
-        idx = lay.q_index[k - 1]
-        if idx is None:
+        if lay.q_index[k - 1] is None:
             fingers.append(FingerInput(None, 0.0, 'none', lay.missing[k - 1]))
             continue
-        q = pos[idx]
-        if not np.isfinite(q).all():
+        q = q_all[k - 1]
+        if not finite[k - 1]:
             bad_j = [joint_name(k, j, prefix) for j, v in zip(JOINT_NAMES, q) if not math.isfinite(v)]
             fingers.append(FingerInput(None, 0.0, 'none', f'non-finite position of {", ".join(bad_j)}'))
             continue
@@ -149,10 +158,8 @@ def parse_joint_state(names: Sequence[str], position: Sequence[float], velocity:
         if not (math.isfinite(f10) and f10 >= 0.0):
             fingers.append(FingerInput(None, 0.0, source, f'invalid actuator force {f10!r} N ({source})'))
             continue
-        qdot = None if vel is None else vel[idx]
-        fingers.append(FingerInput(q, f10, source, qdot=qdot if qdot is not None and np.isfinite(qdot).all()
-                                   else None))
-    return ParsedState(fingers, lay.problem)
+        fingers.append(FingerInput(q, f10, source, qdot=qdot_all[k - 1] if moving_ok[k - 1] else None))
+    return ParsedState(fingers, lay.problem, q_all, qdot_all)
 
 
 def _f10(k: int, index: dict, effort: Sequence[float], command: Sequence[float] | None,
@@ -225,9 +232,11 @@ class Monitor:
         self._limits = joint_limits(params)
         self._tracks = [_Track() for _ in range(N_FINGERS)]
         self._grasp_level = STALE
-        self._io = step.new_io(N_FINGERS)                # the compiled step's buffers, reused
+        self._buffers = step.new_buffers(N_FINGERS)      # the compiled step's buffers, reused
+        self._io = step.io_views(self._buffers)          # their named views
         self._setup_key: tuple | None = None
-        self._setup_cache: step.Setup | None = None
+        self._packed: tuple = ()
+        self._judge_row = np.zeros(4)
 
     # -- levels ---------------------------------------------------------------------------------
     def _report(self, i: int, raw: int) -> int:
@@ -267,34 +276,44 @@ class Monitor:
         lim, tol = self._limits, self.config.stop_tolerance
         return (q > lim[:, 0] + tol) & (q < lim[:, 1] - tol)
 
-    def _setup(self) -> step.Setup:
-        """The compiled step's constants for the current config (rebuilt when stops or springs change)."""
+    def _setup(self) -> tuple:
+        """The compiled step's constants for the current config, as step.pack_setup (rebuilt when the
+        stop tolerance or the springs change); its judge row is set by :meth:`_fill`."""
         cfg = self.config
         key = (cfg.stop_tolerance, cfg.spring_stiffness, tuple(cfg.spring_rest_offset))
         if self._setup_key != key:
             lim, tol = self._limits, cfg.stop_tolerance
             K = np.zeros(4) if cfg.spring_stiffness is None else np.asarray(cfg.spring_stiffness, float)
-            self._setup_cache = step.Setup(
-                self._block, np.ascontiguousarray(self.G, float), np.ascontiguousarray(self.R, float),
-                self._k_nominal.astype(float), lengths(self.params).astype(float), np.ascontiguousarray(lim, float),
-                lim[:, 0] + tol, lim[:, 1] - tol, cfg.spring_stiffness is not None, -K,
-                self._home.q + np.asarray(cfg.spring_rest_offset, float), float(layout(self.params).actuator_sign),
-                float(COND_MAX), _PREFERRED_TABLE, float(self._home.theta2), np.asarray(THETA2_SIGNS, float))
+            rows = np.array([self._k_nominal, lengths(self.params), lim[:, 0], lim[:, 1], lim[:, 0] + tol,
+                             lim[:, 1] - tol, -K, self._home.q + np.asarray(cfg.spring_rest_offset, float)], float)
+            scalars = (float(cfg.spring_stiffness is not None), float(layout(self.params).actuator_sign),
+                       float(COND_MAX), float(self._home.theta2))
+            self._packed = step.pack_setup(self._block, G=self.G, R=self.R, joint_rows=rows, scalars=scalars,
+                                           theta2_signs=np.asarray(THETA2_SIGNS, float), preferred=_PREFERRED_TABLE)
+            self._judge_row = step.setup_views(self._packed).judge
             self._setup_key = key
-        return self._setup_cache
+        return self._packed
 
     def _fill(self, state: ParsedState, contacts: np.ndarray | None, positions: np.ndarray | None) -> int:
         """Copy the inputs into the step's buffers; the step's mode (step.M_*)."""
         io, cfg = self._io, self.config
+        if state.q is not None:
+            io.q[:] = state.q
+        if state.qdot is not None:
+            io.qdot[:] = state.qdot
         for i, fi in enumerate(state.fingers):
-            io.usable[i] = fi.q is not None
-            io.q[i] = self._home.q if fi.q is None else fi.q
+            usable = fi.q is not None
+            io.usable[i] = usable
+            if not usable:
+                io.q[i] = self._home.q
+            elif state.q is None:
+                io.q[i] = fi.q
             io.f10[i] = fi.f10
             io.has_qdot[i] = fi.qdot is not None
-            if fi.qdot is not None:
+            if fi.qdot is not None and state.qdot is None:
                 io.qdot[i] = fi.qdot
             io.was_warn[i] = self._tracks[i].level == WARN
-        io.judge[:] = (cfg.warn_margin, cfg.hysteresis, cfg.rest_speed, self.mode_threshold)
+        self._judge_row[:] = (cfg.warn_margin, cfg.hysteresis, cfg.rest_speed, self.mode_threshold)
         if contacts is None:
             io.closed[:] = True
             return step.M_NONE
@@ -321,8 +340,9 @@ class Monitor:
         (monitor/reference.py), bit for bit.
         """
         before = [t.level for t in self._tracks] + [self._grasp_level]
+        setup = self._setup()
         mode = self._fill(state, contacts, positions)
-        step.step(self._setup(), self._io, mode)
+        step.step(setup, self._buffers, mode)
         loc = _LOCATIONS[mode]
         results = []
         for i, fi in enumerate(state.fingers):
@@ -367,7 +387,7 @@ class Monitor:
             status = S_SINGULAR if code & SINGULAR_MASK and not code & ~SINGULAR_MASK else S_UNDEFINED
             word = 'singular' if status == S_SINGULAR else 'undefined'
             return self._result(k, np.zeros(4), cons, status, ERROR,
-                                f'finger {k}: {word} configuration ({reason_name(code)})', q, fi.f10)
+                                f'finger {k}: {word} configuration ({_reason_word(code)})', q, fi.f10)
         return self._verdict(i, case, cons, q, fi.f10, note)
 
     def _verdict(self, i: int, case: int, cons: np.ndarray, q: np.ndarray, f10: float, note: str) -> FingerResult:

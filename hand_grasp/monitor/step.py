@@ -35,65 +35,119 @@ _N_PT, _N_ANG = len(Pt), len(K.Ang)
 
 
 class Setup(NamedTuple):
-    """What a Monitor fixes once (SI): the kernel's block and the hand, limits, springs."""
+    """What a Monitor fixes once (SI): the kernel's block and the hand, limits, springs (views of
+    :func:`pack_setup`'s arrays)."""
 
     b: Block
     G: np.ndarray           # m, (3, 3): the fingers' base points in the hand frame
     R: np.ndarray           # (3, 3, 3): the fingers' frames (columns) in the hand frame
     k_nominal: np.ndarray   # m, (4,): k1..k4
     length: np.ndarray      # m, (4,): the contact links' lengths (links.lengths)
-    limits: np.ndarray      # rad, (4, 2): joint_limits
-    free_lo: np.ndarray     # rad, (4,): limits[:, 0] + stop_tolerance
-    free_hi: np.ndarray     # rad, (4,): limits[:, 1] - stop_tolerance
-    springs: bool           # the return springs in the criterion
-    neg_k: np.ndarray       # N m/rad, (4,): -K
+    lim_lo: np.ndarray      # rad, (4,): joint_limits[:, 0]
+    lim_hi: np.ndarray      # rad, (4,): joint_limits[:, 1]
+    free_lo: np.ndarray     # rad, (4,): lim_lo + stop_tolerance
+    free_hi: np.ndarray     # rad, (4,): lim_hi - stop_tolerance
+    neg_k: np.ndarray       # N m/rad, (4,): -K of the return springs
     q_free: np.ndarray      # rad, (4,): home + spring_rest_offset
+    judge: np.ndarray       # (4,), set per call: warn_margin N, hysteresis N, rest_speed rad/s, mode_threshold rad
+    springs: float          # 1.0: the return springs in the criterion
     actuator_sign: float
     cond_max: float
-    preferred: np.ndarray   # int64 (4, 3): criterion._PREFERRED_TABLE
     theta2_home: float      # rad
     theta2_signs: np.ndarray  # (3,): hand.THETA2_SIGNS
+    preferred: np.ndarray   # int64 (4, 3): criterion._PREFERRED_TABLE
 
 
 class StepIO(NamedTuple):
-    """One call's buffers, (3, ...) per finger, allocated once by the Monitor and filled in place."""
+    """One call's buffers, (3, ...) per finger: views of :func:`new_buffers`' arrays, filled in place."""
 
     q: np.ndarray           # in, rad (3, 4) (home where unusable)
-    f10: np.ndarray         # in, N (3,)
-    usable: np.ndarray      # in, bool (3,)
     qdot: np.ndarray        # in, rad/s (3, 4)
-    has_qdot: np.ndarray    # in, bool (3,)
-    closed: np.ndarray      # in, bool (3, 4): the closed contacts (all True without contact_forces)
+    f10: np.ndarray         # in, N (3,)
     positions: np.ndarray   # in, m (3, 4, 3): measured contact points, hand frame
+    closed: np.ndarray      # in, bool (3, 4): the closed contacts (all True without contact_forces)
+    usable: np.ndarray      # in, bool (3,)
+    has_qdot: np.ndarray    # in, bool (3,)
     was_warn: np.ndarray    # in, bool (3,): the finger's reported level is WARN
-    judge: np.ndarray       # in, (4,): warn_margin N, hysteresis N, rest_speed rad/s, mode_threshold rad
     f: np.ndarray           # out, N (3, 4) (NaN where a reason is set)
-    reason: np.ndarray      # out, uint16 (3,)
+    margin: np.ndarray      # out, N (3,)
+    threshold: np.ndarray   # out, N (3,)
     oor: np.ndarray         # out, bool (3, 4): angle outside its limits
     free: np.ndarray        # out, bool (3, 4): joints off their stops (all True without contacts)
-    case: np.ndarray        # out, int64 (3,): C_*
-    margin: np.ndarray      # out, N (3,)
-    stable: np.ndarray      # out, bool (3,)
     low: np.ndarray         # out, bool (3, 4): the considered f_i below threshold
-    threshold: np.ndarray   # out, N (3,)
+    stable: np.ndarray      # out, bool (3,)
+    case: np.ndarray        # out, int64 (3,): C_*
+    reason: np.ndarray      # out, int64 (3,): Reason bits
     mode: np.ndarray        # out, int64 (1,): G_*
 
 
-def new_io(n: int = 3) -> StepIO:
-    """Zeroed buffers for n fingers."""
-    return StepIO(np.zeros((n, 4)), np.zeros(n), np.zeros(n, bool), np.zeros((n, 4)), np.zeros(n, bool),
-                  np.ones((n, 4), bool), np.zeros((n, 4, 3)), np.zeros(n, bool), np.zeros(4), np.zeros((n, 4)),
-                  np.zeros(n, np.uint16), np.zeros((n, 4), bool), np.ones((n, 4), bool), np.zeros(n, np.int64),
-                  np.zeros(n), np.zeros(n, bool), np.zeros((n, 4), bool), np.zeros(n), np.zeros(1, np.int64))
+# Few arrays cross into numba (each costs about 0.2 us of dispatch, a named tuple of them 13 us): the
+# fields above are views of these, taken the same way in Python and in the compiled step.
+def _setup_views(b, consts, geo, preferred):
+    return Setup(b, geo[:, :, 3], geo[:, :, 0:3], consts[0], consts[1], consts[2], consts[3], consts[4], consts[5],
+                 consts[6], consts[7], consts[8], consts[9, 0], consts[9, 1], consts[9, 2], consts[9, 3],
+                 consts[10, 0:3], preferred)
+
+
+def _io_views(fin, positions, bin_, fout, bout, iout):
+    return StepIO(fin[:, 0:4], fin[:, 4:8], fin[:, 8], positions, bin_[:, 0:4], bin_[:, 4], bin_[:, 5], bin_[:, 6],
+                  fout[:, 0:4], fout[:, 4], fout[:, 5], bout[:, 0:4], bout[:, 4:8], bout[:, 8:12], bout[:, 12],
+                  iout[:, 0], iout[:, 1], iout[0:1, 2])
+
+
+_setup_views_nb = njit(cache=CACHE)(_setup_views)
+_io_views_nb = njit(cache=CACHE)(_io_views)
+
+
+def pack_setup(b: Block, *, G: np.ndarray, R: np.ndarray, joint_rows: np.ndarray, scalars: tuple,
+               theta2_signs: np.ndarray, preferred: np.ndarray) -> tuple:
+    """The arrays :func:`step` takes: (b as floats, consts (11, 4), geo (3, 3, 4) = [R | G], preferred).
+
+    joint_rows (8, 4): k_nominal, length, lim_lo, lim_hi, free_lo, free_hi, neg_k, q_free; scalars:
+    (springs, actuator_sign, cond_max, theta2_home). The judge row (8) is set per call (:func:`views`)."""
+    consts = np.zeros((11, 4))
+    consts[0:8] = joint_rows
+    consts[9] = scalars
+    consts[10, 0:3] = theta2_signs
+    geo = np.zeros((3, 3, 4))
+    geo[:, :, 0:3], geo[:, :, 3] = R, G
+    return (np.array(b, float), consts, geo, np.ascontiguousarray(preferred, np.int64))
+
+
+def new_buffers(n: int = 3) -> tuple:
+    """Zeroed buffers for n fingers: (fin, positions, bin, fout, bout, iout)."""
+    return (np.zeros((n, 9)), np.zeros((n, 4, 3)), np.zeros((n, 7), bool), np.zeros((n, 6)),
+            np.zeros((n, 13), bool), np.zeros((n, 3), np.int64))
+
+
+def setup_views(setup: tuple) -> Setup:
+    """The named views of :func:`pack_setup`'s arrays (as the step sees them)."""
+    return _setup_views(Block(*setup[0]), *setup[1:])
+
+
+def io_views(buffers: tuple) -> StepIO:
+    """The named views of :func:`new_buffers`' arrays (as the step sees them)."""
+    return _io_views(*buffers)
+
+
+@njit(cache=CACHE)
+def _block(v):
+    """The kernel's Block from its floats."""
+    return Block(v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8], v[9], v[10], v[11], v[12], v[13], v[14],
+                 v[15], v[16], v[17], v[18], v[19], v[20], v[21], v[22], v[23], v[24], v[25], v[26], v[27], v[28],
+                 v[29], v[30], v[31], v[32], v[33])
 
 
 @njit(cache=CACHE)
 def _paper(s, io):
     """Without contacts: kernel.forces at q, f10 (criterion.evaluate)."""
     n = io.q.shape[0]
-    J, g = np.empty((n, 4, 4)), np.empty((n, 4))
-    d0, cond_j = np.empty(n), np.empty(n)
-    K.forces(s.b, io.q, io.f10, s.actuator_sign, s.cond_max, io.f, J, g, d0, cond_j, io.reason)
+    J, g, f = np.empty((n, 4, 4)), np.empty((n, 4)), np.empty((n, 4))
+    d0, cond_j, reason = np.empty(n), np.empty(n), np.empty(n, np.uint16)
+    # contiguous copies: the kernel's signatures as criterion.evaluate calls it
+    K.forces(s.b, io.q.copy(), io.f10.copy(), s.actuator_sign, s.cond_max, f, J, g, d0, cond_j, reason)
+    io.f[:] = f
+    io.reason[:] = reason
 
 
 @njit(cache=CACHE)
@@ -146,7 +200,7 @@ def _closed(s, io, mode):
     n = io.q.shape[0]
     pts, ang = np.zeros((n, _N_PT, 3, 5)), np.zeros((n, _N_ANG, 5))
     jt, reason = np.zeros((n, 4, 5)), np.zeros(n, np.uint16)
-    K.finger(s.b, io.q, K.OUT_LINKS, pts, ang, jt, reason)
+    K.finger(s.b, io.q.copy(), K.OUT_LINKS, pts, ang, jt, reason)
     k = np.empty((n, 4))
     _locations(s, io, pts, mode, k)
     _jacobian(s, pts, k, jt)
@@ -163,25 +217,24 @@ def _closed(s, io, mode):
         reason[i] &= ~np.uint16(K.SINGULAR_J)
         for j in range(4):
             g = -s.actuator_sign * ang[i, _D0, 1 + j]
-            tau = s.neg_k[j] * (io.q[i, j] - s.q_free[j]) if s.springs else 0.0
+            tau = s.neg_k[j] * (io.q[i, j] - s.q_free[j]) if s.springs != 0.0 else 0.0
             rhs[i, j] = io.f10[i] * g + tau
             io.free[i, j] = (io.q[i, j] > s.free_lo[j]) & (io.q[i, j] < s.free_hi[j])
             for c in range(4):
                 J[i, c, j] = jt[i, c, 1 + j]
-    held = np.empty((n, 4), np.int64)
-    K.closed_contacts(J, rhs, io.closed, io.free, s.preferred, s.cond_max, io.f, cond, held, reason)
+    held, f = np.empty((n, 4), np.int64), np.empty((n, 4))
+    K.closed_contacts(J, rhs, io.closed.copy(), io.free.copy(), s.preferred, s.cond_max, f, cond, held, reason)
     for i in range(n):
         io.reason[i] = reason[i]
-        if reason[i] != 0:
-            for c in range(4):
-                io.f[i, c] = math.nan
+        for c in range(4):
+            io.f[i, c] = f[i, c] if reason[i] == 0 else math.nan
 
 
 @njit(cache=CACHE)
-def _judge(io, i, known):
+def _judge(s, io, i, known):
     """Finger i's branch of the verdict (Monitor's), its margin, stability and low forces."""
     io.margin[i], io.stable[i] = 0.0, False
-    io.threshold[i] = io.judge[0] + (io.judge[1] if io.was_warn[i] else 0.0)
+    io.threshold[i] = s.judge[0] + (s.judge[1] if io.was_warn[i] else 0.0)
     for c in range(4):
         io.low[i, c] = False
     moving = False
@@ -189,7 +242,7 @@ def _judge(io, i, known):
         top = 0.0
         for j in range(4):
             top = max(top, abs(io.qdot[i, j]))
-        moving = top > io.judge[2]
+        moving = top > s.judge[2]
     n_closed = 0
     for c in range(4):
         n_closed += io.closed[i, c]
@@ -217,7 +270,7 @@ def _grasp_mode(s, io):
     """G_* from theta2 of fingers 2 and 3 (Monitor.grasp_mode)."""
     if not (io.usable[1] and io.usable[2]):
         return G_UNKNOWN
-    thr = io.judge[3]
+    thr = s.judge[3]
     d1 = (io.q[1, 1] - s.theta2_home) * s.theta2_signs[1]
     d2 = (io.q[2, 1] - s.theta2_home) * s.theta2_signs[2]
     if abs(d1) < thr and abs(d2) < thr:
@@ -230,11 +283,21 @@ def _grasp_mode(s, io):
 
 
 @njit(cache=CACHE)
-def step(s, io, mode):
-    """The whole evaluation of one joint state: io's outputs from its inputs (see :class:`StepIO`).
+def step(setup, io, mode):
+    """The whole evaluation of one joint state: io's outputs from its inputs.
 
-    mode: M_NONE (io.closed must be all True), M_NOMINAL or M_MEASURED (io.positions used).
+    setup: :func:`pack_setup`'s arrays; io: :func:`new_buffers`' arrays; mode: M_NONE (io.closed must be
+    all True), M_NOMINAL or M_MEASURED (io.positions used).
     """
+    b, consts, geo, preferred = setup
+    fin, positions, bin_, fout, bout, iout = io
+    _step(_setup_views_nb(_block(b), consts, geo, preferred), _io_views_nb(fin, positions, bin_, fout, bout, iout),
+          mode)
+
+
+@njit(cache=CACHE)
+def _step(s, io, mode):
+    """:func:`step` on the named tuples."""
     if mode == M_NONE:
         _paper(s, io)
         for i in range(io.q.shape[0]):
@@ -245,7 +308,7 @@ def step(s, io, mode):
     for i in range(io.q.shape[0]):
         out = False
         for j in range(4):
-            io.oor[i, j] = (io.q[i, j] < s.limits[j, 0]) | (io.q[i, j] > s.limits[j, 1])
+            io.oor[i, j] = (io.q[i, j] < s.lim_lo[j]) | (io.q[i, j] > s.lim_hi[j])
             out = out or io.oor[i, j]
         code = io.reason[i]
         if not io.usable[i]:
@@ -257,5 +320,5 @@ def step(s, io, mode):
         elif code != 0:
             io.case[i] = C_INVALID
         else:
-            io.case[i] = _judge(io, i, mode != M_NONE)
+            io.case[i] = _judge(s, io, i, mode != M_NONE)
     io.mode[0] = _grasp_mode(s, io)
