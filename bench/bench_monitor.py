@@ -3,8 +3,12 @@
 Starts the installed node, publishes joint states (three fingers at a stable configuration of
 config/hand_stable.yaml) at increasing rates and measures, from the grasp_stability it returns
 (its header is the joint state's), the latency (median, p99) and whether it keeps up (received /
-sent, and whether the latency grows during the run, i.e. a backlog). Targets (issue 5): p99 < 5 ms,
->= 1 kHz without backlog.
+sent, and whether the latency grows during the run, i.e. a backlog) and the node's CPU share. With
+``--contacts`` each joint state follows a contact_forces message (all twelve contacts closed, at the
+model's points), as behind hand_sim. Beside it, in this process, the core's cost: parse_joint_state and
+Monitor.evaluate in us per joint state (best of 5 batches, the same inputs). ``--executor single``
+spins the node with SingleThreadedExecutor instead of the events executor. Targets (issue 22): in the
+core <= 50 us with contacts and positions; over DDS 2 kHz without loss, p99 < 3 ms, 1 kHz p99 < 2 ms.
 """
 from __future__ import annotations
 
@@ -45,23 +49,81 @@ def joint_state_arrays(qs, f10: float = 1.0):
     return names, pos, [0.0] * len(names), eff
 
 
+def contact_points(p, qs: np.ndarray) -> np.ndarray:
+    """m, (3, 4, 3): the model's contact points S1..S4 of the three fingers at qs (3, 4), hand frame."""
+    from hand_grasp.hand import HandLayout
+    from hand_grasp.model import kernel
+    from hand_grasp.model.geometry import block
+    from hand_grasp.model.kernel import Pt
+    G, R = HandLayout().bases(p)
+    local = kernel.run(block(p), qs, full=True)[0][:, [Pt.S1, Pt.S2, Pt.S3, Pt.S4]][..., 0]
+    return np.einsum('fij,fkj->fki', R, local) + G[:, None]
+
+
+def in_process_us(p, arrays, points: np.ndarray | None, n: int = 2000) -> tuple[float, float]:
+    """us per joint state of parse_joint_state + Monitor.evaluate (with all contacts closed at
+    ``points`` when given): (best, median) of 5 batches of n."""
+    from hand_grasp.monitor.core import Monitor, MonitorConfig, parse_joint_state
+    names, pos, vel, eff = arrays
+    mon = Monitor(p, MonitorConfig())
+    closed = None if points is None else np.ones((3, 4), bool)
+
+    def one() -> None:
+        mon.evaluate(parse_joint_state(names, pos, vel, eff, actuator_force=None, nominal_f10=p.f10), closed, points)
+    one()
+    batches = []
+    for _ in range(5):
+        t0 = time.perf_counter()
+        for _ in range(n):
+            one()
+        batches.append((time.perf_counter() - t0) / n * 1e6)
+    return min(batches), float(np.median(batches))
+
+
+def contact_forces_msg(points: np.ndarray):
+    """hand_grasp_msgs/ContactForces: every contact closed at ``points`` (3, 4, 3) m."""
+    from geometry_msgs.msg import Point
+    from hand_grasp_msgs.msg import ContactForces, FingerContact
+    cf = ContactForces()
+    for i in range(3):
+        for k in range(4):
+            x, y, z = (float(v) for v in points[i, k])
+            cf.contacts.append(FingerContact(finger=i + 1, contact=k + 1, in_contact=True, normal_force=1.0,
+                                             position=Point(x=x, y=y, z=z)))
+    return cf
+
+
 def main() -> None:
     from sensor_msgs.msg import JointState
 
     from hand_grasp.rosproc import Collector, NodeProcess, isolated_domain_id
-    from hand_grasp_msgs.msg import GraspStability
+    from hand_grasp_msgs.msg import ContactForces, GraspStability
+    from procstat import cpu_seconds
 
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument('--rates', type=float, nargs='+', default=[100, 500, 1000, 2000])
     ap.add_argument('--seconds', type=float, default=3.0)
+    ap.add_argument('--contacts', action='store_true', help='contact_forces (all closed) with every joint state')
+    ap.add_argument('--executor', choices=('events', 'single'), default='events', help="the node's executor")
     a = ap.parse_args()
-    q_ok = stable_configuration(load_params(STABLE_PARAMS))
+    p = load_params(STABLE_PARAMS)
+    q_ok = stable_configuration(p)
     names, pos, vel, eff = joint_state_arrays([q_ok] * 3)
+    points = contact_points(p, np.tile(q_ok, (3, 1))) if a.contacts else None
+    best, median = in_process_us(p, (names, pos, vel, eff), points)
+    what = 'with contacts and measured positions' if a.contacts else 'without contacts'
+    print(f'in process, {what}: parse_joint_state + Monitor.evaluate {best:.1f} us per joint state '
+          f'(median of 5 batches {median:.1f} us)')
     domain = isolated_domain_id(7)
-    with NodeProcess('stability_monitor', domain_id=domain, params_file=str(STABLE_PARAMS)) as proc, \
-            Collector({'grasp_stability': GraspStability}, domain_id=domain) as c:
+    with NodeProcess('stability_monitor', domain_id=domain, params_file=str(STABLE_PARAMS),
+                     env={'HAND_GRASP_EXECUTOR': a.executor}) as proc, \
+            Collector({}, domain_id=domain, events=True) as c:      # one subscription: the one below
         pub = c.publisher(JointState, 'joint_states')
         c.wait_for_subscribers(pub)
+        pub_cf = c.publisher(ContactForces, 'contact_forces') if a.contacts else None
+        cf = contact_forces_msg(points) if a.contacts else None
+        if pub_cf is not None:
+            c.wait_for_subscribers(pub_cf)
         clock = c.node.get_clock()
         recv: list[tuple[float, float]] = []
         c.node.create_subscription(GraspStability, 'grasp_stability', lambda m: recv.append(
@@ -71,24 +133,29 @@ def main() -> None:
             recv.clear()
             n = int(rate * a.seconds)
             period = 1.0 / rate
-            t0 = time.perf_counter()
+            t0, cpu0 = time.perf_counter(), cpu_seconds(proc.proc.pid)
             for i in range(n):
                 msg = JointState(name=names, position=pos, velocity=vel, effort=eff)
                 msg.header.stamp = clock.now().to_msg()
+                if pub_cf is not None:
+                    cf.header.stamp = msg.header.stamp
+                    pub_cf.publish(cf)
                 pub.publish(msg)
                 c.executor.spin_once(timeout_sec=0)
                 wait = t0 + (i + 1) * period - time.perf_counter()
                 while wait > 0:
                     c.executor.spin_once(timeout_sec=wait)
                     wait = t0 + (i + 1) * period - time.perf_counter()
-            sent_rate = n / (time.perf_counter() - t0)
+            wall = time.perf_counter() - t0
+            sent_rate = n / wall
             c.spin(1.0)
+            cpu = (cpu_seconds(proc.proc.pid) - cpu0) / (wall + 1.0)
             lat = np.array([r - s for r, s in recv]) * 1e3
             half = len(lat) // 2
             growth = (np.median(lat[half:]) - np.median(lat[:half])) if len(lat) > 10 else float('nan')
             print(f'rate {rate:7.0f} Hz (sent {sent_rate:7.0f}/s): received {len(recv)}/{n}, latency median '
                   f'{np.median(lat):.2f} ms, p99 {np.percentile(lat, 99):.2f} ms, '
-                  f'second-half minus first-half median {growth:+.2f} ms')
+                  f'second-half minus first-half median {growth:+.2f} ms, node CPU {100 * cpu:.0f} %')
         if not proc.alive():
             print(proc.output())
 

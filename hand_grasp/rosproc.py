@@ -157,7 +157,8 @@ class Collector:
     """
 
     def __init__(self, topics: dict, *, domain_id: int | None = None, name: str = 'hand_grasp_test_collector',
-                 raw: bool = False) -> None:
+                 raw: bool = False, events: bool = False) -> None:
+        """``events``: spun by rclpy's events executor (where this rclpy has it), for a benchmark's rates."""
         import rclpy
         from rclpy.executors import SingleThreadedExecutor
         from rclpy.qos import QoSProfile, ReliabilityPolicy
@@ -171,6 +172,12 @@ class Collector:
                                                  raw=raw)
             for topic, mtype in topics.items()}
         self.executor = SingleThreadedExecutor(context=self.ctx)
+        if events:
+            try:
+                from rclpy.experimental import EventsExecutor
+                self.executor = EventsExecutor(context=self.ctx)
+            except ImportError:
+                pass
         self.executor.add_node(self.node)
 
     def publisher(self, mtype, topic: str):

@@ -266,10 +266,35 @@ class StopSignals:
         signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
+#: HAND_GRASP_EXECUTOR: 'events' (default) or 'single'
+EXECUTORS = ('events', 'single')
+
+
+def make_executor(default: str = 'single'):
+    """The executor that spins a node: 'events' is rclpy's events executor (rclpy.experimental.EventsExecutor,
+    in C++: its dispatch of a message costs a fraction of SingleThreadedExecutor's, which rebuilds its wait
+    set on every spin; SingleThreadedExecutor where this rclpy lacks it), 'single' SingleThreadedExecutor.
+    The environment's HAND_GRASP_EXECUTOR, when set, chooses instead of ``default``."""
+    import os
+    from rclpy.executors import SingleThreadedExecutor
+    kind = os.environ.get('HAND_GRASP_EXECUTOR') or default
+    if kind not in EXECUTORS:
+        raise StartupError(f"HAND_GRASP_EXECUTOR: one of {', '.join(EXECUTORS)} (got {kind!r})")
+    if kind == 'events':
+        try:
+            from rclpy.experimental import EventsExecutor
+        except ImportError:         # an rclpy without it
+            return SingleThreadedExecutor()
+        return EventsExecutor()
+    return SingleThreadedExecutor()
+
+
 def run(prog: str, summary: str, specs: Sequence[Param], topics: str, make_node: Callable[[], Any],
-        argv: list[str] | None = None, *, warm_up: Callable[[], None] | None = None) -> int:
+        argv: list[str] | None = None, *, warm_up: Callable[[], None] | None = None,
+        executor_kind: str = 'single') -> int:
     """Entry point: --help without ROS, else ``warm_up()`` (hand_grasp.nodes.warmup: the node's
-    kernels compiled before it subscribes), init, build the node, spin until SIGINT/SIGTERM (exit 0).
+    kernels compiled before it subscribes), init, build the node, spin until SIGINT/SIGTERM (exit 0) with
+    the executor of :func:`make_executor` (``executor_kind``).
 
     An invalid parameter or parameter file stops the node at start-up with one line (exit 2).
     """
@@ -291,7 +316,6 @@ def run(prog: str, summary: str, specs: Sequence[Param], topics: str, make_node:
         warm_up_with_notice(prog, warm_up)
         stop.exit_now = None
     import rclpy
-    from rclpy.executors import SingleThreadedExecutor
     from rclpy.signals import SignalHandlerOptions
 
     try:
@@ -301,7 +325,7 @@ def run(prog: str, summary: str, specs: Sequence[Param], topics: str, make_node:
     node = executor = None
     try:
         node = make_node()
-        executor = SingleThreadedExecutor()
+        executor = make_executor(executor_kind)
         executor.add_node(node)
         while not stop.requested and rclpy.ok():
             executor.spin_once(timeout_sec=0.1)       # a signal is seen within 0.1 s

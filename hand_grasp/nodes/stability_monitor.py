@@ -288,7 +288,7 @@ def diagnostics_msg(res: GraspResult, hardware_id: str, stamp, prefix: str = 'ha
 
 def main(argv: list[str] | None = None) -> int:
     return run('stability_monitor', SUMMARY, SPECS, TOPICS, StabilityMonitorNode, argv,
-               warm_up=warmup.monitor_paths)
+               warm_up=warmup.monitor_paths, executor_kind='events')   # 2 kHz of joint states (issue 22)
 
 
 if __name__ == '__main__':
