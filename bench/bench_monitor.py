@@ -60,16 +60,19 @@ def contact_points(p, qs: np.ndarray) -> np.ndarray:
     return np.einsum('fij,fkj->fki', R, local) + G[:, None]
 
 
-def in_process_us(p, arrays, points: np.ndarray | None, n: int = 2000) -> tuple[float, float]:
+def in_process_us(p, arrays, points: np.ndarray | None, n: int = 2000, reference: bool = False) -> tuple[float, float]:
     """us per joint state of parse_joint_state + Monitor.evaluate (with all contacts closed at
-    ``points`` when given): (best, median) of 5 batches of n."""
+    ``points`` when given): (best, median) of 5 batches of n. ``reference``: the path before issue 22
+    (monitor/reference.py)."""
     from hand_grasp.monitor.core import Monitor, MonitorConfig, parse_joint_state
+    from hand_grasp.monitor.reference import ReferenceMonitor, parse_joint_state_reference
     names, pos, vel, eff = arrays
-    mon = Monitor(p, MonitorConfig())
+    mon = (ReferenceMonitor if reference else Monitor)(p, MonitorConfig())
+    parse = parse_joint_state_reference if reference else parse_joint_state
     closed = None if points is None else np.ones((3, 4), bool)
 
     def one() -> None:
-        mon.evaluate(parse_joint_state(names, pos, vel, eff, actuator_force=None, nominal_f10=p.f10), closed, points)
+        mon.evaluate(parse(names, pos, vel, eff, actuator_force=None, nominal_f10=p.f10), closed, points)
     one()
     batches = []
     for _ in range(5):
@@ -110,10 +113,11 @@ def main() -> None:
     q_ok = stable_configuration(p)
     names, pos, vel, eff = joint_state_arrays([q_ok] * 3)
     points = contact_points(p, np.tile(q_ok, (3, 1))) if a.contacts else None
-    best, median = in_process_us(p, (names, pos, vel, eff), points)
     what = 'with contacts and measured positions' if a.contacts else 'without contacts'
-    print(f'in process, {what}: parse_joint_state + Monitor.evaluate {best:.1f} us per joint state '
-          f'(median of 5 batches {median:.1f} us)')
+    for label, ref in (('compiled step', False), ('reference path (before issue 22)', True)):
+        best, median = in_process_us(p, (names, pos, vel, eff), points, n=2000 if not ref else 400, reference=ref)
+        print(f'in process, {what}, {label}: parse_joint_state + Monitor.evaluate {best:.1f} us per joint '
+              f'state (median of 5 batches {median:.1f} us)')
     domain = isolated_domain_id(7)
     with NodeProcess('stability_monitor', domain_id=domain, params_file=str(STABLE_PARAMS),
                      env={'HAND_GRASP_EXECUTOR': a.executor}) as proc, \
