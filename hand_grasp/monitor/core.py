@@ -9,7 +9,7 @@ import functools
 import math
 import re
 from dataclasses import dataclass
-from typing import Sequence
+from typing import NamedTuple, Sequence
 
 import numpy as np
 
@@ -36,6 +36,9 @@ S_OK, S_EJECTION_RISK, S_SINGULAR, S_UNDEFINED, S_NO_DATA, S_CLOSING, S_NO_CONTA
 _LOCATIONS = ('nominal contact locations, all four contacts (no contact_forces)', 'nominal contact locations',
               'contact locations from contact_forces')
 _MODES = ('unknown', 'neutral', 'cylindrical', 'spherical')       # by step.G_*
+#: by a contact bit mask (bit c: contact S(c+1)): the contacts' indices and their names joined
+_BIT_INDICES = tuple(tuple(c for c in range(4) if m >> c & 1) for m in range(16))
+_CLOSED_WORDS = tuple(', '.join(f'S{c + 1}' for c in idx) or 'none' for idx in _BIT_INDICES)
 _reason_word = functools.lru_cache(maxsize=1024)(reason_name)       # by reason code (enum flags are slow)
 
 
@@ -200,6 +203,20 @@ class FingerResult:
     f10: float
 
 
+class _Outputs(NamedTuple):
+    """One evaluation's step outputs, copied out of the reused buffers (rows per finger)."""
+
+    f: np.ndarray            # N (3, 4)
+    q: np.ndarray            # rad (3, 4)
+    closed: np.ndarray       # bool (3, 4)
+    case: list[int]
+    margin: list[float]
+    threshold: list[float]
+    stable: list[bool]
+    closed_bits: list[int]
+    low_bits: list[int]
+
+
 @dataclass
 class _Track:
     level: int = STALE
@@ -344,9 +361,12 @@ class Monitor:
         mode = self._fill(state, contacts, positions)
         step.step(setup, self._buffers, mode)
         loc = _LOCATIONS[mode]
+        io = self._io
+        out = _Outputs(io.f.copy(), io.q.copy(), io.closed.copy(), io.case.tolist(), io.margin.tolist(),
+                       io.threshold.tolist(), io.stable.tolist(), io.closed_bits.tolist(), io.low_bits.tolist())
         results = []
         for i, fi in enumerate(state.fingers):
-            res = self._finger(i, fi, loc)
+            res = self._finger(i, fi, loc, out)
             res.level = self._report(i, res.level)
             results.append(res)
         stable = all(r.stable for r in results)
@@ -361,14 +381,14 @@ class Monitor:
         return GraspResult(results, stable and not state.error, _MODES[int(self._io.mode[0])], level, message,
                            before != after)
 
-    def _finger(self, i: int, fi: FingerInput, loc: str) -> FingerResult:
+    def _finger(self, i: int, fi: FingerInput, loc: str, out: _Outputs) -> FingerResult:
         """Finger i's result from the step's outputs: status, level and message of its branch."""
         io, k = self._io, i + 1
-        case, cons = int(io.case[i]), io.closed[i].copy()
+        case, cons = out.case[i], out.closed[i]
         if case == step.C_NO_DATA:
             return self._result(k, np.zeros(4), cons, S_NO_DATA, ERROR, f'finger {k}: invalid input: {fi.error}',
                                 None, fi.f10)
-        q = io.q[i].copy()
+        q = out.q[i]
         if case == step.C_OUT_OF_RANGE:
             lim = self._limits
             names = [f'{joint_name(k, j)} = {q[n]:.4f} rad outside [{lim[n, 0]:.4f}, {lim[n, 1]:.4f}]'
@@ -388,12 +408,11 @@ class Monitor:
             word = 'singular' if status == S_SINGULAR else 'undefined'
             return self._result(k, np.zeros(4), cons, status, ERROR,
                                 f'finger {k}: {word} configuration ({_reason_word(code)})', q, fi.f10)
-        return self._verdict(i, case, cons, q, fi.f10, note)
+        return self._verdict(i, out, fi.f10, note)
 
-    def _verdict(self, i: int, case: int, cons: np.ndarray, q: np.ndarray, f10: float, note: str) -> FingerResult:
+    def _verdict(self, i: int, out: _Outputs, f10: float, note: str) -> FingerResult:
         """The judged branches (as :meth:`_judge` words them), from the step's case, margin and low forces."""
-        io, k = self._io, i + 1
-        f = io.f[i].copy()
+        k, case, cons, q, f = i + 1, out.case[i], out.closed[i], out.q[i], out.f[i]
         if case == step.C_RELEASED:
             what = 'opening' if self._moving(i) else 'open'
             return self._result(k, f, cons, S_OK, OK, f'finger {k}: {what}, no force; {note}', q, f10,
@@ -403,9 +422,9 @@ class Monitor:
         if case == step.C_NO_CONTACT:
             return self._result(k, f, cons, S_NO_CONTACT, WARN, f'finger {k}: at rest with f10 = {f10:.4g} N '
                                 f'and no contact closed: nothing grasped; {note}', q, f10)
-        margin, stable, threshold = float(io.margin[i]), bool(io.stable[i]), float(io.threshold[i])
-        closed = ', '.join(f'S{n + 1}' for n in range(4) if cons[n]) or 'none'
-        low = [f'f{n + 1} = {f[n]:.4g} N' for n in range(4) if io.low[i, n]]
+        margin, stable, threshold = out.margin[i], out.stable[i], out.threshold[i]
+        closed = _CLOSED_WORDS[out.closed_bits[i]]
+        low = [f'f{n + 1} = {f[n]:.4g} N' for n in _BIT_INDICES[out.low_bits[i]]]
         if case == step.C_CLOSING_ON:
             lows = f', {", ".join(low)} low' if low else ''
             return self._result(k, f, cons, S_CLOSING, OK, f'finger {k}: closing on {closed}, margin {margin:.4g} N'

@@ -79,6 +79,8 @@ class StepIO(NamedTuple):
     case: np.ndarray        # out, int64 (3,): C_*
     reason: np.ndarray      # out, int64 (3,): Reason bits
     mode: np.ndarray        # out, int64 (1,): G_*
+    closed_bits: np.ndarray  # out, int64 (3,): sum of 2^c over the closed contacts c
+    low_bits: np.ndarray    # out, int64 (3,): sum of 2^c over the low ones
 
 
 # Few arrays cross into numba (each costs about 0.2 us of dispatch, a named tuple of them 13 us): the
@@ -92,7 +94,7 @@ def _setup_views(b, consts, geo, preferred):
 def _io_views(fin, positions, bin_, fout, bout, iout):
     return StepIO(fin[:, 0:4], fin[:, 4:8], fin[:, 8], positions, bin_[:, 0:4], bin_[:, 4], bin_[:, 5], bin_[:, 6],
                   fout[:, 0:4], fout[:, 4], fout[:, 5], bout[:, 0:4], bout[:, 4:8], bout[:, 8:12], bout[:, 12],
-                  iout[:, 0], iout[:, 1], iout[0:1, 2])
+                  iout[:, 0], iout[:, 1], iout[0:1, 2], iout[:, 3], iout[:, 4])
 
 
 _setup_views_nb = njit(cache=CACHE)(_setup_views)
@@ -117,7 +119,7 @@ def pack_setup(b: Block, *, G: np.ndarray, R: np.ndarray, joint_rows: np.ndarray
 def new_buffers(n: int = 3) -> tuple:
     """Zeroed buffers for n fingers: (fin, positions, bin, fout, bout, iout)."""
     return (np.zeros((n, 9)), np.zeros((n, 4, 3)), np.zeros((n, 7), bool), np.zeros((n, 6)),
-            np.zeros((n, 13), bool), np.zeros((n, 3), np.int64))
+            np.zeros((n, 13), bool), np.zeros((n, 5), np.int64))
 
 
 def setup_views(setup: tuple) -> Setup:
@@ -235,6 +237,7 @@ def _judge(s, io, i, known):
     """Finger i's branch of the verdict (Monitor's), its margin, stability and low forces."""
     io.margin[i], io.stable[i] = 0.0, False
     io.threshold[i] = s.judge[0] + (s.judge[1] if io.was_warn[i] else 0.0)
+    io.low_bits[i] = 0
     for c in range(4):
         io.low[i, c] = False
     moving = False
@@ -259,6 +262,7 @@ def _judge(s, io, i, known):
             stable = stable and v >= 0.0
             io.low[i, c] = v < io.threshold[i]
             any_low = any_low or io.low[i, c]
+            io.low_bits[i] += io.low[i, c] << c
     io.margin[i], io.stable[i] = margin, stable
     if known and moving and n_closed < 4:
         return C_CLOSING_ON
@@ -307,7 +311,10 @@ def _step(s, io, mode):
         _closed(s, io, mode)
     for i in range(io.q.shape[0]):
         out = False
+        io.closed_bits[i] = 0
+        io.low_bits[i] = 0
         for j in range(4):
+            io.closed_bits[i] += io.closed[i, j] << j
             io.oor[i, j] = (io.q[i, j] < s.lim_lo[j]) | (io.q[i, j] > s.lim_hi[j])
             out = out or io.oor[i, j]
         code = io.reason[i]
