@@ -96,6 +96,26 @@ def contact_forces_msg(points: np.ndarray):
     return cf
 
 
+def send(c, pub, msg, pub_cf, cf, rate: float, n: int) -> float:
+    """Publish ``msg`` n times at ``rate`` Hz, stamped now (each after ``cf`` on ``pub_cf`` when given),
+    spinning the collector between; s taken."""
+    clock = c.node.get_clock()
+    period = 1.0 / rate
+    t0 = time.perf_counter()
+    for i in range(n):
+        msg.header.stamp = clock.now().to_msg()
+        if pub_cf is not None:
+            cf.header.stamp = msg.header.stamp
+            pub_cf.publish(cf)
+        pub.publish(msg)
+        c.executor.spin_once(timeout_sec=0)
+        wait = t0 + (i + 1) * period - time.perf_counter()
+        while wait > 0:
+            c.executor.spin_once(timeout_sec=wait)
+            wait = t0 + (i + 1) * period - time.perf_counter()
+    return time.perf_counter() - t0
+
+
 def main() -> None:
     from sensor_msgs.msg import JointState
 
@@ -133,33 +153,21 @@ def main() -> None:
         c.node.create_subscription(GraspStability, 'grasp_stability', lambda m: recv.append(
             (clock.now().nanoseconds * 1e-9, m.header.stamp.sec + m.header.stamp.nanosec * 1e-9)), 1000)
         c.spin(1.0)
+        msg = JointState(name=names, position=pos, velocity=vel, effort=eff)     # one message, restamped
         for rate in a.rates:
             recv.clear()
             n = int(rate * a.seconds)
-            period = 1.0 / rate
-            t0, cpu0 = time.perf_counter(), cpu_seconds(proc.proc.pid)
-            for i in range(n):
-                msg = JointState(name=names, position=pos, velocity=vel, effort=eff)
-                msg.header.stamp = clock.now().to_msg()
-                if pub_cf is not None:
-                    cf.header.stamp = msg.header.stamp
-                    pub_cf.publish(cf)
-                pub.publish(msg)
-                c.executor.spin_once(timeout_sec=0)
-                wait = t0 + (i + 1) * period - time.perf_counter()
-                while wait > 0:
-                    c.executor.spin_once(timeout_sec=wait)
-                    wait = t0 + (i + 1) * period - time.perf_counter()
-            wall = time.perf_counter() - t0
-            sent_rate = n / wall
+            cpu0 = cpu_seconds(proc.proc.pid)
+            wall = send(c, pub, msg, pub_cf, cf, rate, n)
             c.spin(1.0)
             cpu = (cpu_seconds(proc.proc.pid) - cpu0) / (wall + 1.0)
             lat = np.array([r - s for r, s in recv]) * 1e3
             half = len(lat) // 2
             growth = (np.median(lat[half:]) - np.median(lat[:half])) if len(lat) > 10 else float('nan')
-            print(f'rate {rate:7.0f} Hz (sent {sent_rate:7.0f}/s): received {len(recv)}/{n}, latency median '
+            print(f'rate {rate:7.0f} Hz (sent {n / wall:7.0f}/s): received {len(recv)}/{n}, latency median '
                   f'{np.median(lat):.2f} ms, p99 {np.percentile(lat, 99):.2f} ms, '
-                  f'second-half minus first-half median {growth:+.2f} ms, node CPU {100 * cpu:.0f} %')
+                  f'second-half minus first-half median {growth:+.2f} ms, node CPU {100 * cpu:.0f} % '
+                  '(over the run and 1 s after)')
         if not proc.alive():
             print(proc.output())
 
