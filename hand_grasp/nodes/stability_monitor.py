@@ -261,7 +261,8 @@ def grasp_stability_msg(res: GraspResult, header) -> GraspStability:
     out = GraspStability(header=header, stable=bool(res.stable), grasp_mode=res.grasp_mode)
     for r in res.fingers:
         out.fingers.append(FingerStability(
-            finger=r.finger, f=[float(x) for x in r.f], contact_considered=[bool(x) for x in r.considered],
+            finger=r.finger, f=np.asarray(r.f, float).tolist(),
+            contact_considered=np.asarray(r.considered, bool).tolist(),
             stable=bool(r.stable), margin=float(r.margin), status=r.status, message=r.message))
     return out
 
