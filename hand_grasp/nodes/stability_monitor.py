@@ -7,12 +7,14 @@ import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
+from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 from visualization_msgs.msg import MarkerArray
 
 from hand_grasp.hand import (MAX_ACTUATOR_FORCE, SPRING_REST_OFFSET, SPRING_STIFFNESS, HandLayout,
                              actuator_force_problem)
+from hand_grasp.monitor.cdr import contact_arrays
 from hand_grasp.monitor.core import (ERROR, LEVEL_NAMES, N_FINGERS, STALE, WARN, GraspResult, Monitor,
                                      MonitorConfig, parse_joint_state)
 from hand_grasp.viz.markers import FORCE_SCALE, MARKER_RATE
@@ -117,7 +119,7 @@ class StabilityMonitorNode(Node):
         self.pub_diag = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
         # when several messages wait at once the executor takes the subscriptions in the order they were
         # created: contacts and commands first, so a joint state is judged with what came with it
-        self.create_subscription(ContactForces, 'contact_forces', self.on_contacts, qos)
+        self.create_subscription(ContactForces, 'contact_forces', self.on_contacts_cdr, qos, raw=True)
         self.create_subscription(Float64MultiArray, 'actuator_force', self.on_command, 10)
         self.create_subscription(JointState, 'joint_states', self.on_joint_state, qos)
         self.diag_timer = self.create_timer(v['diagnostics_period'], self.publish_diagnostics)
@@ -166,6 +168,15 @@ class StabilityMonitorNode(Node):
                 self.command_problem = ''
                 self.publish_diagnostics()
 
+    def on_contacts_cdr(self, data: bytes) -> None:
+        """contact_forces as serialized (a raw subscription): read by monitor.cdr, or by rclpy when
+        that does not know the encoding."""
+        arrays = contact_arrays(data, N_FINGERS)
+        if arrays is None:
+            self.on_contacts(deserialize_message(data, ContactForces))
+        else:
+            self.take_contacts(*arrays)
+
     def on_contacts(self, msg: ContactForces) -> None:
         closed = np.zeros((N_FINGERS, 4), bool)
         points = np.zeros((N_FINGERS, 4, 3))
@@ -173,6 +184,10 @@ class StabilityMonitorNode(Node):
             if 1 <= c.finger <= N_FINGERS and 1 <= c.contact <= 4:
                 closed[c.finger - 1, c.contact - 1] = bool(c.in_contact)
                 points[c.finger - 1, c.contact - 1] = (c.position.x, c.position.y, c.position.z)
+        self.take_contacts(closed, points)
+
+    def take_contacts(self, closed: np.ndarray, points: np.ndarray) -> None:
+        """The closed contacts (3, 4) and their points (3, 4, 3) m for the joint states that follow."""
         if not np.all(np.isfinite(points)):
             self.get_logger().warn('contact_forces ignored: non-finite contact position', throttle_duration_sec=1.0)
             return
