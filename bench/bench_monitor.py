@@ -13,6 +13,7 @@ core <= 50 us with contacts and positions; over DDS 2 kHz without loss, p99 < 3 
 from __future__ import annotations
 
 import argparse
+import os
 import time
 
 import numpy as np
@@ -157,17 +158,18 @@ def main() -> None:
         for rate in a.rates:
             recv.clear()
             n = int(rate * a.seconds)
-            cpu0 = cpu_seconds(proc.proc.pid)
+            cpu0, own0 = cpu_seconds(proc.proc.pid), cpu_seconds(os.getpid())
             wall = send(c, pub, msg, pub_cf, cf, rate, n)
             c.spin(1.0)
             cpu = (cpu_seconds(proc.proc.pid) - cpu0) / (wall + 1.0)
+            own = (cpu_seconds(os.getpid()) - own0) / (wall + 1.0)
             lat = np.array([r - s for r, s in recv]) * 1e3
             half = len(lat) // 2
             growth = (np.median(lat[half:]) - np.median(lat[:half])) if len(lat) > 10 else float('nan')
             print(f'rate {rate:7.0f} Hz (sent {n / wall:7.0f}/s): received {len(recv)}/{n}, latency median '
                   f'{np.median(lat):.2f} ms, p99 {np.percentile(lat, 99):.2f} ms, '
-                  f'second-half minus first-half median {growth:+.2f} ms, node CPU {100 * cpu:.0f} % '
-                  '(over the run and 1 s after)')
+                  f'second-half minus first-half median {growth:+.2f} ms, CPU over the run and 1 s after: node '
+                  f'{100 * cpu:.0f} %, this benchmark {100 * own:.0f} %')
         if not proc.alive():
             print(proc.output())
 
