@@ -235,7 +235,11 @@ class GraspResult:
 
 
 class Monitor:
-    """Evaluates the paper's criterion per finger and keeps each finger's reported level."""
+    """Evaluates the paper's criterion per finger and keeps each finger's reported level.
+
+    :meth:`evaluate` is one compiled call (monitor.step) per joint state; contact_locations,
+    spring_torque, free_joints, _judge and grasp_mode are the numpy/Python forms of the same steps, which
+    the reference path (monitor/reference.py) the tests compare it with still uses."""
 
     def __init__(self, params: FingerParams, config: MonitorConfig, *, mode_threshold: float = 0.05,
                  hand: HandLayout = HandLayout()) -> None:
