@@ -11,10 +11,14 @@ from hand_grasp.testing.ros import suite_domain
 
 @pytest.fixture
 def context():
-    """The default context initialized on this session's domain (executors are built on it)."""
-    rclpy.init(domain_id=suite_domain(2))
+    """The default context, initialized on this session's domain unless another test of this process
+    already did (executors are built on it); shut down after only if initialized here."""
+    mine = not rclpy.ok()
+    if mine:
+        rclpy.init(domain_id=suite_domain(2))
     yield rclpy.get_default_context()
-    rclpy.try_shutdown()
+    if mine:
+        rclpy.try_shutdown()
 
 
 def test_the_default_kind_unless_the_environment_chooses(context, monkeypatch):
