@@ -46,3 +46,12 @@ def test_marker_content_needs_neither_ros_nor_the_simulator(module):
     mods = set(r.stdout.split())
     assert not {m for m in mods if m.split('.')[0] in ('rclpy', 'visualization_msgs', 'geometry_msgs')}, sorted(mods)
     assert not {m for m in mods if m.startswith('hand_grasp.sim')}, sorted(mods)
+
+
+@pytest.mark.parametrize('module', ['hand_grasp.nodes.hand_sim', 'hand_grasp.nodes.stability_monitor'])
+def test_the_nodes_import_mujoco_only_for_the_mujoco_engine(module):
+    """Every node process starts faster without mujoco (0.13 s an import); hand_sim loads it with engine:=mujoco."""
+    code = f'import sys, {module}\nprint("mujoco" in sys.modules)'
+    r = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.strip() == 'False'

@@ -15,7 +15,7 @@ from std_srvs.srv import Trigger
 from visualization_msgs.msg import MarkerArray
 
 from hand_grasp.hand import MAX_ACTUATOR_FORCE, N_FINGERS, HandLayout, actuator_force_problem
-from hand_grasp.physics.engine import PhysicsConfig
+from hand_grasp.physics.config import PhysicsConfig
 from hand_grasp.sim.pacing import StepPacer
 from hand_grasp.sim.quasistatic import HandSim, HandState, SimConfig
 from hand_grasp.sim.workpiece import TYPES, Workpiece, WorkpieceError

@@ -27,38 +27,14 @@ from hand_grasp.model.limits import joint_limits
 from hand_grasp.sim.quasistatic import CONTACT, MOVING, OPEN, STALLED, HandState, SimConfig
 from hand_grasp.sim.workpiece import Workpiece
 
+from .config import PALM_UP, PhysicsConfig  # noqa: F401  (PALM_UP: the engine's users import it here)
 from .mjcf import MjcfOptions, THETA_JOINTS, hand_mjcf
 from .pose import equality_jacobian, equality_rows, set_configuration
 
 #: the four contact links, in the order of S1..S4
 LINKS = ('alpha_a', 'alpha_b', 'intermediate', 'distal')
-#: m/s^2, gravity in the hand frame with the palm facing up (a free part rests on the palm)
-PALM_UP = (0.0, 0.0, -9.81)
 #: m, mj_geomDistance's search bound for the gaps (beyond: inf)
 GAP_MAX = 0.05
-
-
-@dataclass(frozen=True)
-class PhysicsConfig:
-    """What MuJoCo adds to hand_sim's parameters (SI)."""
-
-    free: bool = False                               # the workpiece on a free joint (else fixed in the hand frame)
-    mass: float = 0.1                                # kg, of a free workpiece
-    friction: float = 0.8                            # Coulomb coefficient workpiece - links (the workpiece's wins)
-    gravity: tuple[float, float, float] = PALM_UP    # m/s^2, in the hand frame (the hand's orientation)
-    timestep: float = 2e-4                           # s, MuJoCo's step
-
-    def validate(self) -> None:
-        """ValueError naming the hand_sim parameter."""
-        if not (math.isfinite(self.mass) and self.mass > 0):
-            raise ValueError(f"parameter 'workpiece.mass': must be > 0 kg (got {self.mass!r})")
-        if not (math.isfinite(self.friction) and self.friction >= 0):
-            raise ValueError(f"parameter 'workpiece.friction': must be >= 0 (got {self.friction!r})")
-        if len(self.gravity) != 3 or not all(math.isfinite(g) and abs(g) <= 100 for g in self.gravity):
-            raise ValueError(f"parameter 'hand.gravity': 3 finite values in m/s^2, each within 100 "
-                             f"(got {list(self.gravity)})")
-        if not (math.isfinite(self.timestep) and 1e-5 <= self.timestep <= 1e-3):
-            raise ValueError(f"parameter 'physics.timestep': must be in [1e-5, 1e-3] s (got {self.timestep!r})")
 
 
 @dataclass
