@@ -4,6 +4,16 @@
 # loads the same section (hand_grasp.model.load_params).
 /**:
   ros__parameters:
+    # the hand beyond the finger, read alike by hand_sim and stability_monitor (one description):
+    # palm layout, return springs (stiffness N m/rad, free angle minus home rad, theta1, 2, 6, 7),
+    # joint damping (N m s/rad) and link thickness (m)
+    hand:
+      palm_radius: 0.035
+      finger_spacing: 0.05
+      stiffness: [0.01, 0.01, 0.005, 0.0015]
+      rest_offset: [-0.6, 0.0, -1.26, -3.67]
+      damping: [0.002, 0.002, 0.001, 0.0004]
+      link_thickness: 0.008
     finger:
       l1: 0.061        # m   (61 mm)  chord O2O3 = O4O5; the proximal phalanx P1O6 at home
       l2: 0.041        # m   (41 mm)  intermediate phalanx O6O7

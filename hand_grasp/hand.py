@@ -42,6 +42,10 @@ MAX_ACTUATOR_FORCE = 20.0
 # planes towards the workpiece's shape, and brings every finger back to neutral when released.
 SPRING_STIFFNESS = (0.01, 0.01, 0.005, 0.0015)
 SPRING_REST_OFFSET = (-0.6, 0.0, -1.26, -3.67)
+# N m s/rad, the joints' damping (theta1, 2, 6, 7): loads a moving finger only, nothing at rest
+JOINT_DAMPING = (0.002, 0.002, 0.001, 0.0004)
+# m, thickness of the links: their contact faces lie at half of it along the force directions
+LINK_THICKNESS = 0.008
 
 
 def actuator_force_problem(data: Sequence[float], max_force: float = MAX_ACTUATOR_FORCE) -> str:

@@ -4,7 +4,7 @@ A scenario file (SI units)::
 
     description: the hand closes on a lying cylinder      # optional text
     params: ../hand_stable.yaml     # optional: ROS 2 parameter file of both nodes (finger.*, and
-                                    # hand.*, sim.* if present), relative to the scenario file;
+                                    # hand.* if present), relative to the scenario file;
                                     # default config/hand.yaml
     workpiece:
       type: cylinder                # none, sphere, cylinder, box
@@ -68,7 +68,7 @@ class Scenario:
     params_file: Path                           # ROS 2 parameter file of both nodes
     params: FingerParams
     hand: HandLayout                            # hand.* of the params file, else the default layout
-    sim: dict[str, Any]                         # sim.* of the params file (SimConfig fields), may be empty
+    sim: dict[str, Any]                         # hand.* springs etc. of the params file (SimConfig fields), may be empty
     workpiece: Workpiece
     f10: tuple[float, float, float]             # N, per finger, during the hold
     durations: dict[str, float] = field(default_factory=dict)   # s, phase -> duration
@@ -145,7 +145,8 @@ def _numbers(path: Path, name: str, value: Any, unit: str) -> list[float]:
 
 
 def _sim_section(path: Path, params_file: Path) -> tuple[HandLayout, dict[str, Any]]:
-    """hand.* and sim.* of a ROS 2 parameter file (the ones both the nodes and the core take)."""
+    """hand.* of a ROS 2 parameter file (layout, springs, damping, link thickness: the ones both the nodes
+    and the core take)."""
     doc = yaml.safe_load(params_file.read_text()) or {}
     section: Mapping[str, Any] = {}
     for key in ('/**', 'hand_sim'):
@@ -154,7 +155,7 @@ def _sim_section(path: Path, params_file: Path) -> tuple[HandLayout, dict[str, A
             section = node['ros__parameters']
             break
     hand_doc = section.get('hand', {}) or {}
-    sim_doc = section.get('sim', {}) or {}
+    sim_doc = hand_doc if isinstance(hand_doc, Mapping) else {}
     default = HandLayout()
     try:
         hand = HandLayout(float(hand_doc.get('palm_radius', default.palm_radius)),
@@ -168,7 +169,7 @@ def _sim_section(path: Path, params_file: Path) -> tuple[HandLayout, dict[str, A
                for k in SIM_KEYS if k in sim_doc}
         SimConfig(**sim).validate()
     except (TypeError, ValueError) as exc:
-        raise _fail(path, 'params', f'{params_file}: sim.*: {exc}') from None
+        raise _fail(path, 'params', f'{params_file}: hand.*: {exc}') from None
     return hand, sim
 
 

@@ -58,12 +58,12 @@ def test_workpiece_size_without_type_says_so():
 def test_integers_for_decimal_parameters_at_startup(tmp_path):
     """-p sim_rate:=500, -p warn_margin:=0, integers in a parameter file: taken as the numbers they are."""
     f = tmp_path / 'ints.yaml'
-    f.write_text('/**:\n  ros__parameters:\n    sim:\n      damping: [1, 1, 1, 1]\n    finger:\n      f10: 2\n')
+    f.write_text('/**:\n  ros__parameters:\n    hand:\n      damping: [1, 1, 1, 1]\n    finger:\n      f10: 2\n')
     params = {'hand_sim': {'sim_rate': 500, 'publish_rate': 50, 'workpiece.pose': [0, 0, 0, 0, 0, 0]},
               'stability_monitor': {'warn_margin': 0, 'stale_timeout': 2}}       # -p NAME:=500 etc.
-    want = {'hand_sim': {'sim_rate': 500.0, 'publish_rate': 50.0, 'sim.damping': [1.0] * 4, 'finger.f10': 2.0,
+    want = {'hand_sim': {'sim_rate': 500.0, 'publish_rate': 50.0, 'hand.damping': [1.0] * 4, 'finger.f10': 2.0,
                          'workpiece.pose': [0.0] * 6},
-            'stability_monitor': {'warn_margin': 0.0, 'stale_timeout': 2.0, 'finger.f10': 2.0}}
+            'stability_monitor': {'warn_margin': 0.0, 'stale_timeout': 2.0, 'finger.f10': 2.0, 'hand.damping': [1.0] * 4}}
     for name in NODES:
         with NodeProcess(name, domain_id=domain(), params_file=str(f), params=params[name]) as proc, \
                 Collector({}, domain_id=domain()) as c:

@@ -138,18 +138,18 @@ def test_every_phase_duration_is_checked(tmp_path, phase):
 
 
 def test_hand_and_sim_parameters_of_the_params_file_are_taken_and_checked(tmp_path):
-    """The core run uses the same hand.* and sim.* as the nodes given the same --params-file."""
+    """The core run uses the same hand.* as the nodes given the same --params-file (layout, springs, ...)."""
     doc = yaml.safe_load((ROOT / 'config' / 'hand_stable.yaml').read_text())
     ros = doc['/**']['ros__parameters']
-    ros['hand'] = {'palm_radius': 0.03, 'finger_spacing': 0.06}
-    ros['sim'] = {'link_thickness': 0.006, 'stiffness': [0.02, 0.3, 0.004, 0.004]}
+    ros['hand'] = {'palm_radius': 0.03, 'finger_spacing': 0.06, 'link_thickness': 0.006,
+                   'stiffness': [0.02, 0.3, 0.004, 0.004]}
     params = write(tmp_path, doc, 'params.yaml')
     s = load_scenario(write(tmp_path, changed('params', str(params))))
     assert (s.hand.palm_radius, s.hand.finger_spacing) == (0.03, 0.06)
     assert s.sim == {'link_thickness': 0.006, 'stiffness': (0.02, 0.3, 0.004, 0.004)}
-    ros['sim'] = {'link_thickness': -0.001}
+    ros['hand'] = {'link_thickness': -0.001}
     write(tmp_path, doc, 'params.yaml')
-    with pytest.raises(ScenarioError, match="field 'params'.*sim.link_thickness"):
+    with pytest.raises(ScenarioError, match="field 'params'.*hand.link_thickness"):
         load_scenario(write(tmp_path, changed('params', str(params))))
 
 

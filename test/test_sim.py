@@ -129,7 +129,7 @@ def test_reset_and_workpiece_validation():
         Workpiece.make('torus')
     with pytest.raises(WorkpieceError, match="'workpiece.pose'"):
         Workpiece.make('box', None, [0, 0, 0])
-    with pytest.raises(ValueError, match="'sim.damping'"):
+    with pytest.raises(ValueError, match="'hand.damping'"):
         HandSim(P, SimConfig(damping=(0.0, 1.0, 1.0, 1.0)))
     assert ACTIVE_GAP > 0
 

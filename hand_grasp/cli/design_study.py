@@ -72,11 +72,12 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
 def param_file_text(p, spec: StudySpec, best: DesignResult, command: str, parts_source: str) -> str:
     """The best design as a ROS 2 parameter file (config/hand.yaml's layout), its provenance in the header."""
     ros = {'finger': p.as_dict()}
-    if spec.sim_given:
-        ros['sim'] = {'stiffness': list(spec.sim.stiffness), 'damping': list(spec.sim.damping),
-                      'rest_offset': list(spec.sim.rest_offset), 'link_thickness': spec.sim.link_thickness}
     if spec.hand_given:
         ros['hand'] = {'palm_radius': spec.hand.palm_radius, 'finger_spacing': spec.hand.finger_spacing}
+    if spec.sim_given:      # the same hand.* section: both nodes read the springs under these names
+        ros.setdefault('hand', {}).update({'stiffness': list(spec.sim.stiffness), 'damping': list(spec.sim.damping),
+                                           'rest_offset': list(spec.sim.rest_offset),
+                                           'link_thickness': spec.sim.link_thickness})
     header = (f'# Found by: {command}\n'
               f'# design {best.design_id}: score {best.score:.4f} (weighted fraction of the parts of {parts_source} '
               f'grasped at f10 = {spec.f10:g} N), margin {best.margin:.4g} N (SI units)\n'

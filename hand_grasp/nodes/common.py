@@ -36,6 +36,29 @@ class StartupError(RuntimeError):
     """An invalid parameter at start-up: the message names it; the node exits with status 2."""
 
 
+def hand_params_spec() -> list[Param]:
+    """The hand's description beyond the finger (hand.*): palm layout, return springs, damping, link
+    thickness, declared alike by hand_sim and stability_monitor (one parameter file for both), read-only:
+    the monitor judges the hand the simulator simulates."""
+    from hand_grasp.hand import (JOINT_DAMPING, LINK_THICKNESS, SPRING_REST_OFFSET, SPRING_STIFFNESS,
+                                 HandLayout)
+    lay = HandLayout()
+    return [
+        Param('hand.palm_radius', lay.palm_radius, "m, |x| of the fingers' base points (flexion axes) from the "
+              'palm centre', 0.001, 1.0, read_only=True),
+        Param('hand.finger_spacing', lay.finger_spacing, 'm, distance between the base points of fingers 2 and 3',
+              0.001, 1.0, read_only=True),
+        Param('hand.stiffness', list(SPRING_STIFFNESS), 'N m/rad, return springs of theta1, theta2, theta6, theta7',
+              read_only=True),
+        Param('hand.rest_offset', list(SPRING_REST_OFFSET), "rad, the springs' free angles minus home (beyond a "
+              'stop: a preload)', read_only=True),
+        Param('hand.damping', list(JOINT_DAMPING), 'N m s/rad, joint damping (loads a moving finger only)',
+              read_only=True),
+        Param('hand.link_thickness', LINK_THICKNESS, 'm, thickness of the links (contact faces at half of it)',
+              0.0, 0.05, read_only=True),
+    ]
+
+
 def finger_params_spec() -> list[Param]:
     base = FingerParams()
     rng = {'delta7': (0.0, 3.141592653589793), 'alpha': (0.0, 3.141592653589793), 'eta': (0.0, 3.141592653589793),

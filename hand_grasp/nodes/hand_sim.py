@@ -22,8 +22,8 @@ from hand_grasp.sim.workpiece import TYPES, Workpiece, WorkpieceError
 from hand_grasp.viz.markers import FORCE_SCALE, MARKER_RATE, delete_all, hand_markers
 from hand_grasp_msgs.msg import ContactForces, FingerContact
 
-from .common import (Param, StartupError, declare, finger_params, finger_params_spec, run, watch_parameters,
-                     with_namespace)
+from .common import (Param, StartupError, declare, finger_params, finger_params_spec, hand_params_spec, run,
+                     watch_parameters, with_namespace)
 from . import warmup
 from .markers import marker_array
 
@@ -45,8 +45,6 @@ engine:=mujoco: the same topics; contact_forces carries MuJoCo's normal forces o
   the workpiece; finger-finger, finger-palm and workpiece-palm contacts are on /diagnostics (key-values)
 topics are relative: --ros-args -r __ns:=/left_hand puts them under /left_hand; /diagnostics stays global"""
 
-_DEF = SimConfig()
-_HAND = HandLayout()
 _PHYS = PhysicsConfig()
 SPECS = [
     Param('sim_rate', 1000.0, 'Hz, simulation steps per second of simulated time', 10.0, 20000.0, read_only=True),
@@ -64,17 +62,6 @@ SPECS = [
     Param('workpiece.type', 'none', f'workpiece: {", ".join(TYPES)} (settable at run time)'),
     Param('workpiece.size', [0.0], 'm: sphere [radius], cylinder [radius, length], box [x, y, z]; [0.0] = default'),
     Param('workpiece.pose', [0.0], 'x, y, z (m), roll, pitch, yaw (rad) in the hand frame; [0.0] = centred'),
-    Param('sim.stiffness', list(_DEF.stiffness), 'N m/rad, return springs of theta1, theta2, theta6, theta7',
-          read_only=True),
-    Param('sim.damping', list(_DEF.damping), 'N m s/rad, joint damping of the quasi-static law', read_only=True),
-    Param('sim.rest_offset', list(_DEF.rest_offset), "rad, the springs' free angles minus home (beyond a stop: "
-          'a preload)', read_only=True),
-    Param('sim.link_thickness', _DEF.link_thickness, 'm, thickness of the links (contact faces)', 0.0, 0.05,
-          read_only=True),
-    Param('hand.palm_radius', _HAND.palm_radius, "m, |x| of the fingers' base points (flexion axes) from the palm "
-          'centre', 0.001, 1.0, read_only=True),
-    Param('hand.finger_spacing', _HAND.finger_spacing, 'm, distance between the base points of fingers 2 and 3',
-          0.001, 1.0, read_only=True),
     Param('engine', 'quasistatic', "'quasistatic' (hand_grasp.sim: the paper's quasi-static hand, fast) or 'mujoco' "
           '(hand_grasp.physics: every link a body, dynamics, friction, a free workpiece)', read_only=True),
     Param('workpiece.free', False, 'mujoco: the workpiece on a free joint (mass, friction, gravity); false: fixed '
@@ -86,7 +73,7 @@ SPECS = [
           'the world (mujoco): [0, 0, -9.81] palm up, [0, 0, 9.81] palm down; run time (turn or lift the hand)'),
     Param('physics.timestep', _PHYS.timestep, "s, MuJoCo's step (mujoco); 1/sim_rate must be a whole number of "
           'them', 1e-5, 1e-3, read_only=True),
-] + finger_params_spec()
+] + hand_params_spec() + finger_params_spec()
 ENGINES = ('quasistatic', 'mujoco')
 
 
@@ -132,8 +119,8 @@ class HandSimNode(Node):
         self.v = v
         params = finger_params(v)
         try:
-            cfg = SimConfig(stiffness=tuple(v['sim.stiffness']), damping=tuple(v['sim.damping']),
-                            rest_offset=tuple(v['sim.rest_offset']), link_thickness=v['sim.link_thickness'])
+            cfg = SimConfig(stiffness=tuple(v['hand.stiffness']), damping=tuple(v['hand.damping']),
+                            rest_offset=tuple(v['hand.rest_offset']), link_thickness=v['hand.link_thickness'])
             cfg.validate()
             hand = HandLayout(v['hand.palm_radius'], v['hand.finger_spacing'])
             hand.validate()

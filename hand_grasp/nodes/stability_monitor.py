@@ -12,8 +12,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 from visualization_msgs.msg import MarkerArray
 
-from hand_grasp.hand import (MAX_ACTUATOR_FORCE, SPRING_REST_OFFSET, SPRING_STIFFNESS, HandLayout,
-                             actuator_force_problem)
+from hand_grasp.hand import MAX_ACTUATOR_FORCE, HandLayout, actuator_force_problem
 from hand_grasp.monitor.cdr import contact_arrays
 from hand_grasp.monitor.core import (ERROR, LEVEL_NAMES, N_FINGERS, STALE, WARN, GraspResult, Monitor,
                                      MonitorConfig, parse_joint_state)
@@ -21,8 +20,8 @@ from hand_grasp.viz.markers import FORCE_SCALE, MARKER_RATE
 from hand_grasp.viz.stability_markers import stability_markers
 from hand_grasp_msgs.msg import ContactForces, FingerStability, GraspStability
 
-from .common import (Param, StartupError, declare, finger_params, finger_params_spec, run, watch_parameters,
-                     with_namespace)
+from .common import (Param, StartupError, declare, finger_params, finger_params_spec, hand_params_spec, run,
+                     watch_parameters, with_namespace)
 from . import warmup
 from .markers import marker_array
 
@@ -40,10 +39,12 @@ TOPICS = """topics:
   publishes  /diagnostics (diagnostic_msgs/msg/DiagnosticArray): one status per finger and one for the grasp,
              named 'hand_grasp: ...' (under a namespace NS: 'NS/hand_grasp: ...')
 topics are relative: --ros-args -r __ns:=/left_hand puts them under /left_hand; /diagnostics stays global
-parameters other than finger.*, hand.* and joint_prefix can be set at run time (ros2 param set)"""
+parameters other than finger.*, hand.* and joint_prefix can be set at run time (ros2 param set); hand.* is
+the hand's description, shared with hand_sim: read-only in both, so that they never disagree"""
 
 SPECS = [
-    Param('warn_margin', 0.0, 'N: WARN when a considered f_i is below this (f_i < 0: ejection risk)', -100.0, 100.0),
+    Param('warn_margin', 0.0, 'N: WARN when a considered f_i is below this (>= 0: below 0 the link would leave '
+          'the workpiece)', 0.0, 100.0),
     Param('hysteresis', 0.01, 'N: a WARN clears only above warn_margin + hysteresis', 0.0, 100.0),
     Param('debounce', 1, 'evaluations an OK/WARN change must persist before it is reported', 1, 1000),
     Param('stale_timeout', 1.0, 's without a joint state before STALE', 0.01, 3600.0),
@@ -57,12 +58,9 @@ SPECS = [
     Param('mode_threshold', 0.05, 'rad: |theta2 - home| of fingers 2, 3 below which the grasp is neutral', 0.0, 3.0),
     Param('rest_speed', 0.01, 'rad/s: a finger whose joints all move slower is at rest (faster, with a contact '
           'open: closing)', 0.0, 100.0),
-    Param('springs.enabled', False, 'include the return springs in the criterion (the paper neglects them)',
-          read_only=True),
-    Param('springs.stiffness', list(SPRING_STIFFNESS), 'N m/rad, return springs of theta1, theta2, theta6, theta7 '
-          '(as hand_sim\'s sim.stiffness)', read_only=True),
-    Param('springs.rest_offset', list(SPRING_REST_OFFSET), 'rad, their free angles minus home (as hand_sim\'s '
-          'sim.rest_offset)', read_only=True),
+    Param('criterion', 'hand', "'hand': the criterion with the hand's return springs (hand.stiffness, "
+          "hand.rest_offset), as the simulated or real hand has them; 'paper': without springs, the paper's "
+          'f = J^-T T^T t (settable at run time)'),
     Param('joint_prefix', '', "prefix of the hand's joint names, as hand_sim's joint_prefix (e.g. left_)",
           read_only=True),
     Param('max_actuator_force', MAX_ACTUATOR_FORCE, 'N, largest actuator_force accepted as f10 (above it a '
@@ -70,11 +68,21 @@ SPECS = [
     Param('frame_id', 'hand', 'frame of the stability markers (the hand frame of contact_forces)', read_only=True),
     Param('marker_rate', MARKER_RATE, 'Hz, most stability_markers per second (0: none)', 0.0, 1000.0),
     Param('marker_force_scale', FORCE_SCALE, 'm/N, length of an f_i arrow per newton', 0.0, 1.0),
-    Param('hand.palm_radius', HandLayout().palm_radius, "m, |x| of the fingers' base points: the hand layout that "
-          'places the measured contacts', 0.001, 1.0, read_only=True),
-    Param('hand.finger_spacing', HandLayout().finger_spacing, 'm, distance between the base points of fingers 2 '
-          'and 3', 0.001, 1.0, read_only=True),
-] + finger_params_spec()
+] + hand_params_spec() + finger_params_spec()
+CRITERIA = ('hand', 'paper')
+
+
+def hand_springs(v: dict) -> tuple[tuple[float, ...], tuple[float, ...]]:
+    """(stiffness N m/rad, rest offset rad) of hand.*, validated as the simulator validates them
+    (ValueError naming the parameter); the criterion's name checked too."""
+    if v['criterion'] not in CRITERIA:
+        raise ValueError(f"parameter 'criterion': one of {', '.join(CRITERIA)} (got {v['criterion']!r})")
+    for name in ('hand.stiffness', 'hand.rest_offset', 'hand.damping'):
+        if len(v[name]) != 4 or not all(np.isfinite(v[name])):
+            raise ValueError(f"parameter '{name}': 4 finite values (got {list(v[name])})")
+    if any(x < 0 for x in v['hand.stiffness']):
+        raise ValueError(f"parameter 'hand.stiffness': must be >= 0 N m/rad (got {list(v['hand.stiffness'])})")
+    return tuple(v['hand.stiffness']), tuple(v['hand.rest_offset'])
 
 
 class StabilityMonitorNode(Node):
@@ -85,21 +93,17 @@ class StabilityMonitorNode(Node):
         v = declare(self, SPECS, {'hardware_id': with_namespace(self, 'hand_grasp')})
         self.v = v
         self.params = finger_params(v)
-        for name in ('springs.stiffness', 'springs.rest_offset'):
-            if len(v[name]) != 4 or not all(np.isfinite(v[name])):
-                raise StartupError(f"parameter '{name}': 4 finite values (got {list(v[name])})")
-        if any(x < 0 for x in v['springs.stiffness']):
-            raise StartupError("parameter 'springs.stiffness': must be >= 0 N m/rad "
-                               f"(got {list(v['springs.stiffness'])})")
-        cfg = MonitorConfig(warn_margin=v['warn_margin'], hysteresis=v['hysteresis'], debounce=v['debounce'],
-                            stale_timeout=v['stale_timeout'], rest_speed=v['rest_speed'],
-                            spring_stiffness=tuple(v['springs.stiffness']) if v['springs.enabled'] else None,
-                            spring_rest_offset=tuple(v['springs.rest_offset']))
         try:
+            springs = hand_springs(v)
             hand = HandLayout(v['hand.palm_radius'], v['hand.finger_spacing'])
             hand.validate()
         except ValueError as exc:
             raise StartupError(str(exc)) from None
+        cfg = MonitorConfig(warn_margin=v['warn_margin'], hysteresis=v['hysteresis'], debounce=v['debounce'],
+                            stale_timeout=v['stale_timeout'], rest_speed=v['rest_speed'],
+                            spring_stiffness=springs[0] if v['criterion'] == 'hand' else None,
+                            spring_rest_offset=springs[1])
+        self.springs = springs
         self.monitor = Monitor(self.params, cfg, mode_threshold=v['mode_threshold'], hand=hand)
         self.hand = hand
         self.last_markers: float | None = None                  # s, node clock
@@ -140,11 +144,15 @@ class StabilityMonitorNode(Node):
         """Run-time parameters (watch_parameters): validate all, then apply; '' or the reason."""
         if 'hardware_id' in changes and not str(changes['hardware_id']).strip():
             return "parameter 'hardware_id': must not be empty"
+        if 'criterion' in changes and changes['criterion'] not in CRITERIA:
+            return f"parameter 'criterion': one of {', '.join(CRITERIA)} (got {changes['criterion']!r})"
         self.v.update(changes)
         cfg = self.monitor.config
         for name in ('warn_margin', 'hysteresis', 'debounce', 'stale_timeout', 'rest_speed'):
             if name in changes:
                 setattr(cfg, name, changes[name])
+        if 'criterion' in changes:
+            cfg.spring_stiffness = self.springs[0] if changes['criterion'] == 'hand' else None
         if 'mode_threshold' in changes:
             self.monitor.mode_threshold = changes['mode_threshold']
         if 'stale_timeout' in changes:

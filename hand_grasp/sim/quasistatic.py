@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hand_grasp.hand import N_FINGERS, SPRING_REST_OFFSET, SPRING_STIFFNESS, HandLayout
+from hand_grasp.hand import JOINT_DAMPING, LINK_THICKNESS, N_FINGERS, SPRING_REST_OFFSET, SPRING_STIFFNESS, HandLayout
 from hand_grasp.model import FingerParams, home, layout
 from hand_grasp.model.geometry import block
 from hand_grasp.model.limits import joint_limits
@@ -36,20 +36,20 @@ OPEN, MOVING, CONTACT, STALLED = 0, 1, 2, 3
 @dataclass(frozen=True)
 class SimConfig:
     stiffness: tuple[float, float, float, float] = SPRING_STIFFNESS      # N m/rad, theta1, 2, 6, 7
-    damping: tuple[float, float, float, float] = (0.002, 0.002, 0.001, 0.0004)  # N m s/rad
+    damping: tuple[float, float, float, float] = JOINT_DAMPING   # N m s/rad
     rest_offset: tuple[float, float, float, float] = SPRING_REST_OFFSET  # rad, the springs' free angles - home
-    link_thickness: float = 0.008      # m: contact faces at half of it along the force directions
+    link_thickness: float = LINK_THICKNESS   # m: contact faces at half of it along the force directions
     rest_speed: float = 1e-3           # rad/s: below this a finger in contact is stalled
 
     def validate(self) -> None:
         for name, lo in (('stiffness', 0.0), ('damping', 1e-9)):
             v = getattr(self, name)
             if len(v) != 4 or not all(math.isfinite(x) and x >= lo for x in v):
-                raise ValueError(f"parameter 'sim.{name}': 4 finite values >= {lo:g} (got {list(v)})")
+                raise ValueError(f"parameter 'hand.{name}': 4 finite values >= {lo:g} (got {list(v)})")
         if len(self.rest_offset) != 4 or not all(math.isfinite(x) for x in self.rest_offset):
-            raise ValueError(f"parameter 'sim.rest_offset': 4 finite values in rad (got {list(self.rest_offset)})")
+            raise ValueError(f"parameter 'hand.rest_offset': 4 finite values in rad (got {list(self.rest_offset)})")
         if not (math.isfinite(self.link_thickness) and self.link_thickness >= 0):
-            raise ValueError(f"parameter 'sim.link_thickness': must be >= 0 m (got {self.link_thickness!r})")
+            raise ValueError(f"parameter 'hand.link_thickness': must be >= 0 m (got {self.link_thickness!r})")
 
 
 @dataclass

@@ -10,7 +10,7 @@ hand_sim's markers (namespace: ids):
   fingers' flexion axes O1;
 * ``finger_<i>``: 0..5, the links of LINK_NAMES as cylinders between their end points: the alpha links
   O2O3, O5O4 (carrying S1, S2), the intermediate phalanx O6O7 (S3) and the distal phalanx (S4) with the
-  diameter ``sim.link_thickness`` (at least 1 mm), the coupler O3O4 and the ground link O2O5 half as
+  diameter ``hand.link_thickness`` (at least 1 mm), the coupler O3O4 and the ground link O2O5 half as
   thick;
 * ``workpiece``: 0, the sphere, cylinder or box with its size and pose (deleted for ``none``);
 * ``contact_forces``: 4 (i - 1) + (k - 1) for contact S_k of finger i, an arrow from the contact
