@@ -234,6 +234,39 @@ class GraspResult:
     changed: bool                  # some reported level changed with this evaluation
 
 
+#: the fingers that oppose each other: finger 1 faces fingers 2 and 3
+_OPPOSED = ((0, 1), (0, 2))
+
+
+def grasp_verdict(results: Sequence[FingerResult], error: str = '') -> tuple[bool, int, str]:
+    """(stable, level, message) of the grasp from its fingers' results (README "Verdicts").
+
+    stable only when the hand holds something: no finger closing (every one at rest), the workpiece
+    touched (a contact considered) by finger 1 and by finger 2 or 3, and every touching finger stable
+    (the criterion met on its closed contacts) and judged OK; no invalid input. The level is the
+    worst finger's (ERROR for an invalid message); the message never says "stable" of a grasp that
+    is not."""
+    touching = [bool(r.considered.any()) and r.status not in (S_NO_DATA,) for r in results]
+    closing = any(r.status == S_CLOSING for r in results)
+    held = any(touching[a] and touching[b] for a, b in _OPPOSED)
+    judged = all(r.stable and r.status == S_OK for r, t in zip(results, touching) if t)
+    stable = held and judged and not closing and not error and all(r.level == OK for r in results)
+    level = max(r.level for r in results)
+    msgs = [r.message for r in results if r.level != OK]
+    if error:
+        level = ERROR
+        msgs.insert(0, f'invalid joint state: {error}')
+    if msgs:
+        return stable, level, '; '.join(msgs)
+    if stable:
+        return True, level, 'all fingers stable'
+    if closing:
+        return False, level, 'closing: judged once at rest'
+    if not any(touching):
+        return False, level, 'nothing held: no contact closed'
+    return False, level, 'not held: the workpiece is not touched by opposing fingers'
+
+
 class Monitor:
     """Evaluates the paper's criterion per finger and keeps each finger's reported level.
 
@@ -373,17 +406,10 @@ class Monitor:
             res = self._finger(i, fi, loc, out)
             res.level = self._report(i, res.level)
             results.append(res)
-        stable = all(r.stable for r in results)
-        level = max(r.level for r in results)
-        msgs = [r.message for r in results if r.level != OK]
-        if state.error:
-            level = ERROR
-            msgs.insert(0, f'invalid joint state: {state.error}')
+        stable, level, message = grasp_verdict(results, state.error)
         self._grasp_level = level
-        message = '; '.join(msgs) if msgs else 'all fingers stable'
         after = [t.level for t in self._tracks] + [self._grasp_level]
-        return GraspResult(results, stable and not state.error, _MODES[int(self._io.mode[0])], level, message,
-                           before != after)
+        return GraspResult(results, stable, _MODES[int(self._io.mode[0])], level, message, before != after)
 
     def _finger(self, i: int, fi: FingerInput, loc: str, out: _Outputs) -> FingerResult:
         """Finger i's result from the step's outputs: status, level and message of its branch."""

@@ -19,7 +19,7 @@ from hand_grasp.model.limits import JOINT_NAMES, out_of_range
 from hand_grasp.model.reasons import SINGULAR_MASK, Reason
 
 from .core import (_JOINTS, ERROR, OK, S_NO_DATA, S_SINGULAR, S_UNDEFINED, WARN, FingerInput, GraspResult, Monitor,
-                   ParsedState, _f10, joint_name)
+                   ParsedState, _f10, grasp_verdict, joint_name)
 
 
 def parse_joint_state_reference(names: Sequence[str], position: Sequence[float], velocity: Sequence[float],
@@ -139,14 +139,7 @@ class ReferenceMonitor(Monitor):
                                   known=contacts is not None, moving=moving)
             res.level = self._report(i, res.level)
             results.append(res)
-        stable = all(r.stable for r in results)
-        level = max(r.level for r in results)
-        msgs = [r.message for r in results if r.level != OK]
-        if state.error:
-            level = ERROR
-            msgs.insert(0, f'invalid joint state: {state.error}')
+        stable, level, message = grasp_verdict(results, state.error)
         self._grasp_level = level
-        message = '; '.join(msgs) if msgs else 'all fingers stable'
         after = [t.level for t in self._tracks] + [self._grasp_level]
-        return GraspResult(results, stable and not state.error, self.grasp_mode(q, usable), level, message,
-                           before != after)
+        return GraspResult(results, stable, self.grasp_mode(q, usable), level, message, before != after)
