@@ -30,12 +30,14 @@ def command(c, pub, values, pred, timeout=WAIT_TIMEOUT):
 
 
 def test_with_stability_monitor_the_monitor_follows_the_model():
-    """hand_sim and stability_monitor with the stable design: every reply is the model's criterion."""
+    """hand_sim and stability_monitor with the stable design: every reply is the model's criterion (the
+    paper's, criterion:=paper: no springs; test_sim_monitor_dds checks the default, the hand's)."""
     domain = suite_domain(1)
     p = load_params(STABLE_PARAMS)
     with NodeProcess('hand_sim', domain_id=domain, params_file=str(STABLE_PARAMS),
                      params={'workpiece.type': 'cylinder', 'publish_rate': 50.0}) as sim_proc, \
-            NodeProcess('stability_monitor', domain_id=domain, params_file=str(STABLE_PARAMS)) as mon_proc, \
+            NodeProcess('stability_monitor', domain_id=domain, params_file=str(STABLE_PARAMS),
+                        params={'criterion': 'paper'}) as mon_proc, \
             Collector({**TOPICS, 'grasp_stability': GraspStability}, domain_id=domain, raw=True,
                       name='hand_grasp_test_integration') as c:
         # raw: the collector only stores bytes while the nodes run, so it keeps up with them
