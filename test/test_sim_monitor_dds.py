@@ -43,13 +43,16 @@ def workpiece_request(wp) -> SetParameters.Request:
         ParameterMsg(name='workpiece.size', value=dbl(wp.size)), ParameterMsg(name='workpiece.pose', value=dbl(wp.pose))])
 
 
-def resting_reply(c) -> tuple | None:
-    """(joint state, contact_forces, grasp_stability) of the newest joint state at rest that the monitor
-    answered, with the contact_forces of the same stamp; None while there is none."""
+def resting_reply(c, f10: float) -> tuple | None:
+    """(joint state, contact_forces, grasp_stability) of the newest joint state at rest under f10 N (its
+    actuator efforts) with a contact closed that the monitor answered, with the contact_forces of the
+    same stamp; None while there is none."""
     gs = {stamp(m): m for m in c.messages['grasp_stability'][-20:]}
     cf = {stamp(m): m for m in c.messages['contact_forces'][-20:]}
     for js in reversed(c.messages['joint_states'][-20:]):
-        if len(js.velocity) and np.abs(js.velocity).max() < REST and stamp(js) in gs and stamp(js) in cf:
+        efforts = [e for n, e in zip(js.name, js.effort) if n.endswith('_actuator')]
+        if (len(js.velocity) and np.abs(js.velocity).max() < REST and efforts == [f10] * 3 and stamp(js) in gs
+                and stamp(js) in cf and any(x.in_contact for x in cf[stamp(js)].contacts)):
             return js, cf[stamp(js)], gs[stamp(js)]
     return None
 
@@ -96,13 +99,13 @@ def test_both_nodes_with_the_launch_defaults_agree_on_every_scenario():
                 for v in c.messages.values():
                     v.clear()
                 pub.publish(Float64MultiArray(data=[f10]))
-                assert c.wait(lambda: resting_reply(c) is not None, 120), (path.stem, f10, sim_proc.output()[-400:])
-                js, cf, g = resting_reply(c)
+                assert c.wait(lambda: resting_reply(c, f10) is not None, 120), (path.stem, f10, sim_proc.output()[-400:])
+                js, cf, g = resting_reply(c, f10)
                 seen[(path.stem, f10)] = [fs.status for fs in g.fingers]
                 problems[(path.stem, f10)] = check(js, cf, g, SINGULAR.get((path.stem, f10), set()))
         bad = {k: v for k, v in problems.items() if v}
         assert not bad, (bad, seen)
-        at_run_time(c, SINGULAR.get((SCENARIOS[-1].stem, FORCES[-1]), set()))
+        at_run_time(c, FORCES[-1], SINGULAR.get((SCENARIOS[-1].stem, FORCES[-1]), set()))
 
 
 def set_monitor(c, name: str, value: ParameterValue):
@@ -110,7 +113,7 @@ def set_monitor(c, name: str, value: ParameterValue):
     return c.call(SetParameters, '/stability_monitor/set_parameters', req).results[0]
 
 
-def at_run_time(c, singular: set) -> None:
+def at_run_time(c, f10: float, singular: set) -> None:
     """On the last case, at rest: a negative warn_margin, the springs and an unknown criterion are refused
     with their reason; criterion 'paper' is applied at once (its forces are no longer the simulator's)
     and 'hand' brings the agreement back."""
@@ -127,5 +130,5 @@ def at_run_time(c, singular: set) -> None:
         assert set_monitor(c, 'criterion', s(criterion)).successful
         for v in c.messages.values():
             v.clear()
-        assert c.wait(lambda: resting_reply(c) is not None, 30)
-        assert (check(*resting_reply(c), singular) == []) == agree, criterion
+        assert c.wait(lambda: resting_reply(c, f10) is not None, 30)
+        assert (check(*resting_reply(c, f10), singular) == []) == agree, criterion
