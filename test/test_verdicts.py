@@ -112,3 +112,17 @@ def test_a_finger_still_closing_keeps_the_grasp_unstable(held):
     r = judge(STABLE, closing)
     assert r.fingers[2].status == S_CLOSING and r.fingers[0].stable and r.fingers[1].stable
     assert r.level == OK and not r.stable and r.message == 'closing: judged once at rest'
+
+
+def test_finger_status_settles_closed_empty_at_rest_with_no_contact():
+    """hand_sim's finger_status of an empty hand: MOVING while closing, then CLOSED_EMPTY at rest (not
+    MOVING for ever); the open hand at rest is OPEN, also under a force its springs' preload holds."""
+    from hand_grasp.sim.quasistatic import CLOSED_EMPTY, MOVING, OPEN
+    sim, st = rest(STABLE, 'none', 4.0, 0.02)
+    assert list(st.status) == [MOVING] * 3
+    st = sim.steps(np.full(3, 4.0), 1e-3, 3000)
+    assert np.abs(st.qdot).max() < CFG.rest_speed and list(st.status) == [CLOSED_EMPTY] * 3
+    sim.reset()
+    assert list(sim.steps(np.zeros(3), 1e-3, 10).status) == [OPEN] * 3
+    sim.reset()
+    assert list(sim.steps(np.full(3, 1e-5), 1e-3, 10).status) == [OPEN] * 3

@@ -24,7 +24,7 @@ import numpy as np
 from hand_grasp.hand import N_FINGERS, HandLayout
 from hand_grasp.model import FingerParams, home
 from hand_grasp.model.limits import joint_limits
-from hand_grasp.sim.quasistatic import CONTACT, MOVING, OPEN, STALLED, HandState, SimConfig
+from hand_grasp.sim.quasistatic import HandState, SimConfig, finger_status
 from hand_grasp.sim.workpiece import Workpiece
 
 from .mjcf import MjcfOptions, THETA_JOINTS, hand_mjcf
@@ -299,10 +299,7 @@ class MujocoHandSim:
         nrm = np.where(in_contact[..., None], wnormal, to_wp)
         nrm = nrm / np.maximum(np.linalg.norm(nrm, axis=-1, keepdims=True), 1e-12)
         J, dd0 = self._jacobians(position, nrm)
-        rest = self.config.rest_speed
-        speed = np.abs(qdot).max(-1)
-        status = np.array([(STALLED if s < rest else CONTACT) if c else (MOVING if f > 0 or s >= rest else OPEN)
-                           for c, s, f in zip(in_contact.any(-1), speed, self.f10)])
+        status = finger_status(in_contact, qdot, self.f10, q, self.q_rest, self.config.rest_speed)
         return HandState(t=self.t, q=q, qdot=qdot, d0=d.qpos[ix.slide_q].copy(), f10=self.f10.copy(), force=force,
                          in_contact=in_contact, position=position, normal=nrm, gap=gap, k=k_along, status=status,
                          J=J, dd0=dd0)

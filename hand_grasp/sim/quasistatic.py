@@ -27,10 +27,30 @@ from hand_grasp.model.links import lengths
 from .engine import ACTIVE_GAP, N_SAMPLES, buffers, hand_links, hand_step
 from .workpiece import Workpiece
 
-__all__ = ['ACTIVE_GAP', 'N_SAMPLES', 'CONTACT', 'HandSim', 'HandState', 'MOVING', 'OPEN', 'STALLED', 'SimConfig']
+__all__ = ['ACTIVE_GAP', 'N_SAMPLES', 'CLOSED_EMPTY', 'CONTACT', 'HandSim', 'HandState', 'MOVING', 'OPEN', 'STALLED',
+           'SimConfig', 'finger_status']
 
 # finger status (ContactForces.STATUS_*)
-OPEN, MOVING, CONTACT, STALLED = 0, 1, 2, 3
+OPEN, MOVING, CONTACT, STALLED, CLOSED_EMPTY = 0, 1, 2, 3, 4
+#: rad: a finger at rest farther than this from the open posture (a joint) has closed
+CLOSED_TOL = 1e-3
+
+
+def finger_status(in_contact: np.ndarray, qdot: np.ndarray, f10: np.ndarray, q: np.ndarray, q_rest: np.ndarray,
+                  rest_speed: float) -> np.ndarray:
+    """ContactForces.STATUS_* of each finger: in contact (3, 4) bool, qdot (3, 4) rad/s, f10 (3,) N, q (3, 4)
+    rad, q_rest (4,) rad the open posture. Moving (a joint at rest_speed or faster): CONTACT or MOVING;
+    at rest: STALLED in contact, CLOSED_EMPTY closed on nothing (f10 > 0, away from the open posture),
+    else OPEN (no force, or one the springs' preload still holds)."""
+    speed = np.abs(qdot).max(-1).tolist()
+    away = (np.abs(q - q_rest).max(-1) > CLOSED_TOL).tolist()
+    out = []
+    for c, s, f, a in zip(in_contact.any(-1).tolist(), speed, np.asarray(f10).tolist(), away):
+        if s >= rest_speed:
+            out.append(CONTACT if c else MOVING)
+        else:
+            out.append(STALLED if c else CLOSED_EMPTY if f > 0 and a else OPEN)
+    return np.array(out)
 
 
 @dataclass(frozen=True)
@@ -178,11 +198,7 @@ class HandSim:
 
     def _observe(self, lk: dict) -> HandState:
         in_contact = self.force > 0.0
-        rest = self.config.rest_speed
-        # three fingers: plain Python is several times cheaper than nested np.where here (every step)
-        status = np.array([(STALLED if s < rest else CONTACT) if c else (MOVING if f > 0 or s >= rest else OPEN)
-                           for c, s, f in zip(in_contact.any(-1).tolist(), np.abs(self.qdot).max(-1).tolist(),
-                                              self.f10.tolist())])
+        status = finger_status(in_contact, self.qdot, self.f10, self.q, self.q_rest, self.config.rest_speed)
         position = np.where(in_contact[..., None], lk['point'], lk['nominal'])
         return HandState(t=self.t, q=self.q.copy(), qdot=self.qdot.copy(), d0=lk['d0'].copy(), f10=self.f10.copy(),
                          force=self.force.copy(), in_contact=in_contact, position=position, normal=lk['normal'],
