@@ -2,10 +2,10 @@ rosbag2_bagfile_information:
   version: 9
   storage_identifier: mcap
   duration:
-    nanoseconds: 1887173014
+    nanoseconds: 1896098724
   starting_time:
-    nanoseconds_since_epoch: 1797869723289634609
-  message_count: 238
+    nanoseconds_since_epoch: 1797869912366731413
+  message_count: 235
   topics_with_message_count:
   - topic_metadata:
       name: /actuator_force
@@ -72,7 +72,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: RIHS01_a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e
-    message_count: 76
+    message_count: 75
   - topic_metadata:
       name: /grasp_stability
       type: hand_grasp_msgs/msg/GraspStability
@@ -94,7 +94,7 @@ rosbag2_bagfile_information:
           nsec: 4294967295
         avoid_ros_namespace_conventions: false
       type_description_hash: RIHS01_2c5f9b4e104bb88dd1262c1eb1ef4cfffcc44e3357b0d51b2a475f077c9c0262
-    message_count: 76
+    message_count: 75
   - topic_metadata:
       name: /diagnostics
       type: diagnostic_msgs/msg/DiagnosticArray
@@ -116,7 +116,7 @@ rosbag2_bagfile_information:
           nsec: 4294967295
         avoid_ros_namespace_conventions: false
       type_description_hash: RIHS01_5a8a36efb05fb25070fa0fb3810290c0e6cd4862b54a8fb975a1ee8dc55a333e
-    message_count: 4
+    message_count: 3
   compression_format: ''
   compression_mode: ''
   relative_file_paths:
@@ -124,9 +124,9 @@ rosbag2_bagfile_information:
   files:
   - path: golden_sphere_table_0.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797869723289634609
+      nanoseconds_since_epoch: 1797869912366731413
     duration:
-      nanoseconds: 1887173014
-    message_count: 238
+      nanoseconds: 1896098724
+    message_count: 235
   custom_data: null
   ros_distro: jazzy
