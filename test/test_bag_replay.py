@@ -125,7 +125,9 @@ def test_replay_reproduces_recorded_outputs_exactly_and_twice(golden):
     f10 = np.array(j.effort).reshape(3, 5)[:, 4]
     closed = np.array([x.in_contact for x in cf.contacts]).reshape(3, 4)
     pts = np.array([(x.position.x, x.position.y, x.position.z) for x in cf.contacts]).reshape(3, 4, 3)
-    mon = Monitor(p, MonitorConfig())
+    from hand_grasp.hand import SPRING_REST_OFFSET, SPRING_STIFFNESS
+    # the node's default criterion, 'hand': the springs of config/hand*.yaml (the defaults)
+    mon = Monitor(p, MonitorConfig(spring_stiffness=SPRING_STIFFNESS, spring_rest_offset=SPRING_REST_OFFSET))
     k = mon.contact_locations(q, pts, closed)
     want = evaluate_closed(p, q, closed, f10, k, mon.spring_torque(q), mon.free_joints(q)).f
     np.testing.assert_allclose([f.f for f in want_gs[-1].fingers], want, rtol=1e-12, atol=1e-15)

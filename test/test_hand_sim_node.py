@@ -128,6 +128,11 @@ def test_invalid_parameter_refused_valid_one_applied(sim):
     r = set_param('workpiece.type', 'sphere')
     assert r.successful
     assert 'workpiece now sphere' in (c.wait(lambda: 'workpiece now sphere' in proc.output(), 30) and proc.output())
+    # a sphere through the palm (the chattering case): refused, the reason names the parameter
+    pose = ParameterValue(type=ParameterType.PARAMETER_DOUBLE_ARRAY, double_array_value=[0.0] * 6)
+    r = c.call(SetParameters, '/hand_sim/set_parameters',
+               SetParameters.Request(parameters=[ParameterMsg(name='workpiece.pose', value=pose)])).results[0]
+    assert not r.successful and "'workpiece.pose'" in r.reason and 'intersects the palm' in r.reason, r.reason
 
 
 def _value(v: ParameterValue):

@@ -55,6 +55,13 @@ def test_workpiece_size_without_type_says_so():
     assert "'workpiece.size'" in line and "workpiece.type is 'none'" in line and 'a none takes' not in line
 
 
+def test_a_workpiece_through_the_palm_is_refused_naming_the_parameter():
+    """The issue's chattering case, sphere 0.035 at z = 0, is not simulated: exit 2 naming workpiece.pose."""
+    line = one_fatal_line(start_and_fail('hand_sim', '-p', 'workpiece.type:=sphere', '-p', 'workpiece.size:=[0.035]',
+                                         '-p', 'workpiece.pose:=[0.0, 0.0, 0.0, 0.0, 0.0, 0.0]'), 'hand_sim')
+    assert "'workpiece.pose'" in line and 'intersects the palm' in line
+
+
 def test_integers_for_decimal_parameters_at_startup(tmp_path):
     """-p sim_rate:=500, -p warn_margin:=0, integers in a parameter file: taken as the numbers they are."""
     f = tmp_path / 'ints.yaml'

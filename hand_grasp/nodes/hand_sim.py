@@ -17,7 +17,7 @@ from visualization_msgs.msg import MarkerArray
 from hand_grasp.hand import MAX_ACTUATOR_FORCE, N_FINGERS, HandLayout, actuator_force_problem
 from hand_grasp.physics.engine import PhysicsConfig
 from hand_grasp.sim.pacing import StepPacer
-from hand_grasp.sim.quasistatic import HandSim, HandState, SimConfig
+from hand_grasp.sim.quasistatic import HandSim, HandState, SimConfig, workpiece_problem
 from hand_grasp.sim.workpiece import TYPES, Workpiece, WorkpieceError
 from hand_grasp.viz.markers import FORCE_SCALE, MARKER_RATE, delete_all, hand_markers
 from hand_grasp_msgs.msg import ContactForces, FingerContact
@@ -128,6 +128,10 @@ class HandSimNode(Node):
             physics_from(v)
         except (ValueError, WorkpieceError) as exc:
             raise StartupError(str(exc)) from None
+        problem = workpiece_problem(params, cfg, hand, wp)
+        if problem:
+            raise StartupError(problem)
+        self.design = (params, cfg, hand)          # what a new workpiece is checked against
         self.sim = make_engine(v, params, cfg, hand, wp)
         self.dt = 1.0 / v['sim_rate']
         self.command = np.zeros(N_FINGERS)
@@ -203,6 +207,9 @@ class HandSimNode(Node):
                                     changes.get('workpiece.pose', self.v['workpiece.pose']))
             except WorkpieceError as exc:
                 return str(exc)
+            problem = workpiece_problem(*self.design, wp)
+            if problem:
+                return problem
         if 'hand.gravity' in changes:
             try:
                 physics_from({**self.v, **changes})

@@ -44,7 +44,7 @@ def monitor_paths(p: FingerParams | None = None) -> None:
 
 def sim_paths(p: FingerParams | None = None) -> None:
     """hand_sim's calls: HandSim on every workpiece type, stepped, reset; hand_markers of a state."""
-    from hand_grasp.sim.quasistatic import HandSim, SimConfig
+    from hand_grasp.sim.quasistatic import HandSim, SimConfig, workpiece_problem
     from hand_grasp.sim.workpiece import TYPES, Workpiece
     from hand_grasp.viz.markers import hand_markers
 
@@ -53,6 +53,7 @@ def sim_paths(p: FingerParams | None = None) -> None:
     sim = HandSim(p, cfg, hand, Workpiece.make('none'))
     for type_ in TYPES:
         wp = Workpiece.make(type_)
+        workpiece_problem(p, cfg, hand, wp)
         sim.set_workpiece(wp)
         for _ in range(2):
             st = sim.step(np.full(N_FINGERS, p.f10), 1e-3)

@@ -204,3 +204,32 @@ class HandSim:
                          force=self.force.copy(), in_contact=in_contact, position=position, normal=lk['normal'],
                          gap=lk['gap'], k=lk['k'], status=status,
                          J=lk['J'], dd0=lk['dd0'])
+
+
+#: m: a workpiece deeper than this in the palm or in a link face at the open posture intersects it
+INTERSECTION_TOL = 1e-4
+_CONTACT_NAMES = ('S1', 'S2', 'S3', 'S4')
+
+
+def workpiece_problem(params: FingerParams, config: SimConfig, hand: HandLayout, wp: Workpiece) -> str:
+    """Why ``wp`` cannot be the workpiece of this hand ('' when it can): it intersects the palm (the disc
+    z_H = 0 of radius palm_radius + finger_spacing, m) or a link of the open hand (HandSim's gaps at the
+    open posture). The message names the parameters (workpiece.pose / workpiece.size)."""
+    if wp.type == 'none':
+        return ''
+    r = hand.palm_radius + hand.finger_spacing
+    g = np.linspace(-r, r, 41)
+    x, y = np.meshgrid(g, g)
+    inside = x ** 2 + y ** 2 <= r ** 2
+    pts = np.stack([x[inside], y[inside], np.zeros(int(inside.sum()))], axis=-1)
+    depth = -float(np.min(wp.sdf(pts)))
+    where = f'{wp.type} {list(wp.size)} at pose {list(wp.pose)}'
+    if depth > INTERSECTION_TOL:
+        return (f"parameter 'workpiece.pose': the workpiece ({where}) intersects the palm by {depth * 1000:.1f} mm; "
+                'raise it (z) or shrink workpiece.size')
+    gap = HandSim(params, config, hand, wp).state.gap
+    if np.nanmin(gap) < -INTERSECTION_TOL:
+        i, c = np.unravel_index(int(np.nanargmin(gap)), gap.shape)
+        return (f"parameter 'workpiece.pose': the workpiece ({where}) intersects finger {i + 1}'s link "
+                f'{_CONTACT_NAMES[c]} of the open hand by {-gap[i, c] * 1000:.1f} mm; move it or shrink workpiece.size')
+    return ''
