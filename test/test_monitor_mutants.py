@@ -242,3 +242,26 @@ def test_stale_results_are_every_finger_without_data():
     for f in s.fingers:
         assert (f.status, f.level, f.q, f.f10, f.stable, f.margin) == (S_NO_DATA, STALE, None, 0.0, False, 0.0)
         assert f.f.tolist() == [0.0] * 4 and f.considered.tolist() == [False] * 4
+
+
+def test_one_joint_moving_is_enough_to_be_closing():
+    """The rest test is the fastest joint's speed (max |qdot|), not the slowest's: one joint of each finger
+    at 0.5 rad/s, the others still, with a contact open: CLOSING."""
+    names, pos, _, eff = joint_state_arrays([Q_OK] * 3, 1.0)
+    vel = [0.5 if n.endswith('theta6') else 0.0 for n in names]
+    st = parse_joint_state(names, pos, vel, eff, actuator_force=None, nominal_f10=P.f10)
+    r = Monitor(P, MonitorConfig()).evaluate(st, np.tile([True, True, False, True], (3, 1)))
+    assert all(f.status == S_CLOSING for f in r.fingers), [f.message for f in r.fingers]
+
+
+def test_a_one_value_actuator_force_without_effort_is_every_finger_s_f10():
+    names, pos, vel, _ = joint_state_arrays([Q_OK] * 3, 1.0)
+    st = parse_joint_state(names, pos, vel, [], actuator_force=[2.5], nominal_f10=P.f10)
+    assert [(f.f10, f.f10_source) for f in st.fingers] == [(2.5, 'actuator_force')] * 3
+
+
+def test_a_rest_offset_of_five_values_is_refused():
+    import pytest
+    from hand_grasp.sim.quasistatic import SimConfig
+    with pytest.raises(ValueError, match="'hand.rest_offset'"):
+        SimConfig(rest_offset=(0.0,) * 5).validate()
