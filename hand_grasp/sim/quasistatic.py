@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hand_grasp.hand import N_FINGERS, SPRING_REST_OFFSET, SPRING_STIFFNESS, HandLayout
+from hand_grasp.hand import JOINT_DAMPING, LINK_THICKNESS, N_FINGERS, SPRING_REST_OFFSET, SPRING_STIFFNESS, HandLayout
 from hand_grasp.model import FingerParams, home, layout
 from hand_grasp.model.geometry import block
 from hand_grasp.model.limits import joint_limits
@@ -27,29 +27,49 @@ from hand_grasp.model.links import lengths
 from .engine import ACTIVE_GAP, N_SAMPLES, buffers, hand_links, hand_step
 from .workpiece import Workpiece
 
-__all__ = ['ACTIVE_GAP', 'N_SAMPLES', 'CONTACT', 'HandSim', 'HandState', 'MOVING', 'OPEN', 'STALLED', 'SimConfig']
+__all__ = ['ACTIVE_GAP', 'N_SAMPLES', 'CLOSED_EMPTY', 'CONTACT', 'HandSim', 'HandState', 'MOVING', 'OPEN', 'STALLED',
+           'SimConfig', 'finger_status']
 
 # finger status (ContactForces.STATUS_*)
-OPEN, MOVING, CONTACT, STALLED = 0, 1, 2, 3
+OPEN, MOVING, CONTACT, STALLED, CLOSED_EMPTY = 0, 1, 2, 3, 4
+#: rad: a finger at rest farther than this from the open posture (a joint) has closed
+CLOSED_TOL = 1e-3
+
+
+def finger_status(in_contact: np.ndarray, qdot: np.ndarray, f10: np.ndarray, q: np.ndarray, q_rest: np.ndarray,
+                  rest_speed: float) -> np.ndarray:
+    """ContactForces.STATUS_* of each finger: in contact (3, 4) bool, qdot (3, 4) rad/s, f10 (3,) N, q (3, 4)
+    rad, q_rest (4,) rad the open posture. Moving (a joint at rest_speed or faster): CONTACT or MOVING;
+    at rest: STALLED in contact, CLOSED_EMPTY closed on nothing (f10 > 0, away from the open posture),
+    else OPEN (no force, or one the springs' preload still holds)."""
+    speed = np.abs(qdot).max(-1).tolist()
+    away = (np.abs(q - q_rest).max(-1) > CLOSED_TOL).tolist()
+    out = []
+    for c, s, f, a in zip(in_contact.any(-1).tolist(), speed, np.asarray(f10).tolist(), away):
+        if s >= rest_speed:
+            out.append(CONTACT if c else MOVING)
+        else:
+            out.append(STALLED if c else CLOSED_EMPTY if f > 0 and a else OPEN)
+    return np.array(out)
 
 
 @dataclass(frozen=True)
 class SimConfig:
     stiffness: tuple[float, float, float, float] = SPRING_STIFFNESS      # N m/rad, theta1, 2, 6, 7
-    damping: tuple[float, float, float, float] = (0.002, 0.002, 0.001, 0.0004)  # N m s/rad
+    damping: tuple[float, float, float, float] = JOINT_DAMPING   # N m s/rad
     rest_offset: tuple[float, float, float, float] = SPRING_REST_OFFSET  # rad, the springs' free angles - home
-    link_thickness: float = 0.008      # m: contact faces at half of it along the force directions
+    link_thickness: float = LINK_THICKNESS   # m: contact faces at half of it along the force directions
     rest_speed: float = 1e-3           # rad/s: below this a finger in contact is stalled
 
     def validate(self) -> None:
         for name, lo in (('stiffness', 0.0), ('damping', 1e-9)):
             v = getattr(self, name)
             if len(v) != 4 or not all(math.isfinite(x) and x >= lo for x in v):
-                raise ValueError(f"parameter 'sim.{name}': 4 finite values >= {lo:g} (got {list(v)})")
+                raise ValueError(f"parameter 'hand.{name}': 4 finite values >= {lo:g} (got {list(v)})")
         if len(self.rest_offset) != 4 or not all(math.isfinite(x) for x in self.rest_offset):
-            raise ValueError(f"parameter 'sim.rest_offset': 4 finite values in rad (got {list(self.rest_offset)})")
+            raise ValueError(f"parameter 'hand.rest_offset': 4 finite values in rad (got {list(self.rest_offset)})")
         if not (math.isfinite(self.link_thickness) and self.link_thickness >= 0):
-            raise ValueError(f"parameter 'sim.link_thickness': must be >= 0 m (got {self.link_thickness!r})")
+            raise ValueError(f"parameter 'hand.link_thickness': must be >= 0 m (got {self.link_thickness!r})")
 
 
 @dataclass
@@ -178,13 +198,38 @@ class HandSim:
 
     def _observe(self, lk: dict) -> HandState:
         in_contact = self.force > 0.0
-        rest = self.config.rest_speed
-        # three fingers: plain Python is several times cheaper than nested np.where here (every step)
-        status = np.array([(STALLED if s < rest else CONTACT) if c else (MOVING if f > 0 or s >= rest else OPEN)
-                           for c, s, f in zip(in_contact.any(-1).tolist(), np.abs(self.qdot).max(-1).tolist(),
-                                              self.f10.tolist())])
+        status = finger_status(in_contact, self.qdot, self.f10, self.q, self.q_rest, self.config.rest_speed)
         position = np.where(in_contact[..., None], lk['point'], lk['nominal'])
         return HandState(t=self.t, q=self.q.copy(), qdot=self.qdot.copy(), d0=lk['d0'].copy(), f10=self.f10.copy(),
                          force=self.force.copy(), in_contact=in_contact, position=position, normal=lk['normal'],
                          gap=lk['gap'], k=lk['k'], status=status,
                          J=lk['J'], dd0=lk['dd0'])
+
+
+#: m: a workpiece deeper than this in the palm or in a link face at the open posture intersects it
+INTERSECTION_TOL = 1e-4
+_CONTACT_NAMES = ('S1', 'S2', 'S3', 'S4')
+
+
+def workpiece_problem(params: FingerParams, config: SimConfig, hand: HandLayout, wp: Workpiece) -> str:
+    """Why ``wp`` cannot be the workpiece of this hand ('' when it can): it intersects the palm (the disc
+    z_H = 0 of radius palm_radius + finger_spacing, m) or a link of the open hand (HandSim's gaps at the
+    open posture). The message names the parameters (workpiece.pose / workpiece.size)."""
+    if wp.type == 'none':
+        return ''
+    r = hand.palm_radius + hand.finger_spacing
+    g = np.linspace(-r, r, 41)
+    x, y = np.meshgrid(g, g)
+    inside = x ** 2 + y ** 2 <= r ** 2
+    pts = np.stack([x[inside], y[inside], np.zeros(int(inside.sum()))], axis=-1)
+    depth = -float(np.min(wp.sdf(pts)))
+    where = f'{wp.type} {list(wp.size)} at pose {list(wp.pose)}'
+    if depth > INTERSECTION_TOL:
+        return (f"parameter 'workpiece.pose': the workpiece ({where}) intersects the palm by {depth * 1000:.1f} mm; "
+                'raise it (z) or shrink workpiece.size')
+    gap = HandSim(params, config, hand, wp).state.gap
+    if np.nanmin(gap) < -INTERSECTION_TOL:
+        i, c = np.unravel_index(int(np.nanargmin(gap)), gap.shape)
+        return (f"parameter 'workpiece.pose': the workpiece ({where}) intersects finger {i + 1}'s link "
+                f'{_CONTACT_NAMES[c]} of the open hand by {-gap[i, c] * 1000:.1f} mm; move it or shrink workpiece.size')
+    return ''
