@@ -2,7 +2,8 @@
 # hand_grasp: one entry point that sets everything up on a fresh machine, then runs a job.
 #
 #   ./run.sh setup            create .venv (pinned wheels of ROS 2 Jazzy), fix the wheels' CMake
-#                             paths, colcon build hand_grasp_msgs and hand_grasp into install/
+#                             paths, colcon build hand_grasp_msgs and hand_grasp into install/,
+#                             compile the model's numba kernels into the cache
 #   ./run.sh test [ARGS]      setup, then pytest on two workers, the 15 slowest tests listed at the end
 #                             (ARGS go to pytest and win: -n 0 runs in one process)
 #   ./run.sh demo [ARGS]      setup, then the demo (hand_grasp.cli.demo)
@@ -138,6 +139,19 @@ step_bytecode() {
     || fail bytecode "python -m compileall hand_grasp install"
 }
 
+# The numba kernels compiled into the cache as the installed nodes import them (nodes/warmup.py's
+# compile_cache, its two parts side by side): a node's first start then takes seconds instead of a minute, and the suite
+# does not wait for it (its conftest only finds them cached). Once per version of the core and of the
+# pinned packages: 57 s on a fresh machine, 2 s to check a warm cache.
+step_kernels() {
+  local h; h="$(content_hash hand_grasp/model hand_grasp/sim hand_grasp/monitor hand_grasp/physics \
+                 hand_grasp/nodes/warmup.py requirements.txt)"
+  if stamp_ok kernels "$h" && [ -d "$NUMBA_CACHE_DIR" ]; then return 0; fi
+  log "compiling the model's kernels into the numba cache (about a minute on a fresh machine)"
+  python -m hand_grasp.nodes.warmup || fail kernels "python -m hand_grasp.nodes.warmup (the model's kernels did not compile)"
+  stamp_set kernels "$h"
+}
+
 setup() {
   step_venv
   step_requirements
@@ -146,6 +160,7 @@ setup() {
   step_colcon
   step_bytecode
   install_env
+  step_kernels
 }
 
 cmd="${1:-setup}"

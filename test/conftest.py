@@ -8,7 +8,8 @@ one worker) or in one process (`-n 0`); each worker is a session of its own with
   HAND_GRASP_TEST_DOMAINS (set for the processes of a session, e.g. a nested `colcon test`) names them
   outright (four a worker). Tests take theirs with testing.ros.suite_domain(k); ROS_DOMAIN_ID is the first.
 * The model's and simulator's numba kernels are compiled once, as the installed nodes import them,
-  before any worker starts (on a fresh machine about 65 s, once; then loaded from the cache); a session
+  before any worker starts (warmup.compile_cache: on a fresh machine about 57 s, once, which
+  `./run.sh setup` has done already; then 2 s to load them from the cache); a session
   nested in this one (HAND_GRASP_KERNELS_WARMED=1 in its environment) does not warm them again.
 * At the end, the Fast DDS files in /dev/shm that the session's own processes held and left behind
   (killed) are removed (testing.shm.ShmTracker); nobody else's.
@@ -16,7 +17,6 @@ one worker) or in one process (`-n 0`); each worker is a session of its own with
 from __future__ import annotations
 
 import os
-import subprocess
 import sys
 
 import pytest
@@ -25,20 +25,10 @@ from hand_grasp.nodes import warmup
 from hand_grasp.testing.ros import SUITE_DOMAINS_VAR, release_domain_ids, suite_domain_ids
 from hand_grasp.testing.shm import ShmTracker
 
-# run from outside the source tree, so that hand_grasp is imported from where the nodes import it
-# (numba keys its cache by the source file's path)
-# every node's kernels (warmup.all_paths), its parts in processes side by side: on a cold cache 65 s
-# instead of 77 s on two cores (numba writes each cache file by an atomic rename)
-WARM_UP = [f'from hand_grasp.nodes import warmup; warmup.{part.__name__}()' for part in warmup.PARTS]
-
 
 def _warm_kernels() -> None:
-    procs = [subprocess.Popen([sys.executable, '-c', code], cwd='/', stdout=subprocess.DEVNULL,
-                              stderr=subprocess.PIPE, text=True) for code in WARM_UP]
-    for p in procs:
-        _, err = p.communicate(timeout=900)
-        if p.returncode != 0:        # the tests of the model will say what is wrong
-            print(f'conftest: kernel warm-up failed: {err[-2000:]}', file=sys.stderr)
+    for err in warmup.compile_cache():        # the tests of the model will say what is wrong
+        print(f'conftest: kernel warm-up failed: {err}', file=sys.stderr)
 
 
 WARMED_VAR = 'HAND_GRASP_KERNELS_WARMED'     # set for the processes of a session that warmed the cache
