@@ -18,6 +18,7 @@ CONSOLE_SCRIPTS = [
     'scenario_table = hand_grasp.cli.scenario_table:main',
     'grasp_figure = hand_grasp.cli.grasp_figure:main',
     'physics_check = hand_grasp.cli.physics_check:main',
+    'hand_description = hand_grasp.cli.hand_description:main',
 ]
 
 setup(

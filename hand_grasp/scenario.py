@@ -173,6 +173,13 @@ def _sim_section(path: Path, params_file: Path) -> tuple[HandLayout, dict[str, A
     return hand, sim
 
 
+def hand_from_params(params_file: str | Path) -> tuple[HandLayout, dict[str, Any]]:
+    """hand.* of a ROS 2 parameter file: the palm layout and SimConfig's keyword arguments (springs,
+    damping, link thickness), as hand_sim reads them; ScenarioError naming the file and the parameter."""
+    params_file = Path(params_file)
+    return _sim_section(params_file, params_file)
+
+
 def load_scenario(path: str | Path) -> Scenario:
     """Read and validate a scenario file; ScenarioError naming the field on any problem."""
     path = Path(path)

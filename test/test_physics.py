@@ -195,3 +195,34 @@ def test_physics_check_cli_writes_its_table_and_picture(tmp_path):
     assert rows[-1]['f1'] == '' and rows[0]['agree'] in ('0', '1')
     np.testing.assert_allclose([float(rows[0][f'f{k}']) for k in (1, 2, 3, 4)], evaluate(p, q[0], 1.5).f, rtol=1e-12)
     assert png.stat().st_size > 10_000
+
+
+def test_hand_description_writes_the_mjcf_of_the_parameter_file(tmp_path, capsys):
+    """hand_description --format mjcf: the file's hand.* (springs, palm) reach the model, every name
+    carries the prefix, and a bad parameter stops it naming the parameter."""
+    import yaml
+
+    from hand_grasp.cli import hand_description
+    doc = yaml.safe_load(PARAMS['stable'].read_text())
+    ros = doc['/**']['ros__parameters']
+    ros['hand']['stiffness'] = [0.02, 0.03, 0.004, 0.001]
+    ros['hand']['palm_radius'] = 0.031
+    params = tmp_path / 'mine.yaml'
+    params.write_text(yaml.safe_dump(doc))
+    out = tmp_path / 'hand.xml'
+    assert hand_description.main(['--params', str(params), '--prefix', 'left_', '--format', 'mjcf',
+                                  '--out', str(out)]) == 0
+    m = mujoco.MjModel.from_xml_path(str(out))
+    for i in (1, 2, 3):
+        for k, t in enumerate(('theta1', 'theta2', 'theta6', 'theta7')):
+            assert m.jnt_stiffness[m.joint(f'left_finger_{i}_{t}').id] == ros['hand']['stiffness'][k]
+        for s in range(1, 5):
+            assert m.site(f'left_finger_{i}_S{s}').id >= 0
+    assert [m.actuator(k).name for k in range(m.nu)] == [f'left_finger_{i}_actuator' for i in (1, 2, 3)]
+    assert m.geom_size[m.geom('left_palm').id][0] == pytest.approx(0.031 + 0.015)
+    assert m.neq > 0 and 'equality constraints' in capsys.readouterr().err
+    ros['finger'] = dict(ros.get('finger', {}), b1=-0.01)
+    params.write_text(yaml.safe_dump(doc))
+    with pytest.raises(SystemExit) as e:
+        hand_description.main(['--params', str(params), '--out', str(out)])
+    assert e.value.code == 2 and 'b1' in capsys.readouterr().err
