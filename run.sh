@@ -142,7 +142,7 @@ step_bytecode() {
 # The numba kernels compiled into the cache as the installed nodes import them (nodes/warmup.py's
 # compile_cache, its two parts side by side): a node's first start then takes seconds instead of a minute, and the suite
 # does not wait for it (its conftest only finds them cached). Once per version of the core and of the
-# pinned packages: 57 s on a fresh machine, 2 s to check a warm cache.
+# pinned packages: 84 s on a fresh machine, 2 s to check a warm cache.
 step_kernels() {
   local h; h="$(content_hash hand_grasp/model hand_grasp/sim hand_grasp/monitor hand_grasp/physics \
                  hand_grasp/nodes/warmup.py requirements.txt)"

@@ -62,8 +62,29 @@ def sim_paths(p: FingerParams | None = None) -> None:
         sim.reset()
 
 
-#: one warm-up per node; `./run.sh setup` and the test suite run them side by side (compile_cache)
-PARTS = (monitor_paths, sim_paths)
+def tool_paths(p: FingerParams | None = None) -> None:
+    """The tools' calls beyond the nodes' (stability_map, design_sweep, design_study, physics_check):
+    the criterion and the finger on many configurations at once (their parallel twins, from
+    kernel.PARALLEL_MIN on), with contacts given, the joints a set of closed contacts holds, and a part
+    closed to rest in one compiled call (design.grasp_part)."""
+    from hand_grasp.design.grasp import grasp_part
+    from hand_grasp.design.parts import Part
+    from hand_grasp.model import evaluate, evaluate_at, held_joints
+    from hand_grasp.model.kernel import PARALLEL_MIN
+    from hand_grasp.sim.workpiece import Workpiece
+    p = p or FingerParams()
+    q = np.tile(home(p).q, (PARALLEL_MIN, 1))
+    evaluate(p, q, p.f10)
+    evaluate(p, q, np.full(PARALLEL_MIN, p.f10))
+    evaluate_at(p, q, np.tile([p.k1, p.k2, p.k3, p.k4], (PARALLEL_MIN, 1)), p.f10)
+    held_joints(np.ones((2, 4), bool))
+    held_joints(np.ones((2, 4), bool), np.zeros((2, 4), bool))
+    grasp_part(p, Part('warm-up', Workpiece.make('cylinder', [0.03, 0.12])), f10=1.0)
+
+
+#: one warm-up per node, and the tools'; `./run.sh setup` and the test suite run them side by side
+#: (compile_cache)
+PARTS = (monitor_paths, sim_paths, tool_paths)
 
 
 def all_paths() -> None:
