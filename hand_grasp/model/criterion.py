@@ -119,8 +119,8 @@ def evaluate(p: FingerParams, q: np.ndarray, f10: float | np.ndarray | None = No
         raise ValueError(f'q must have shape (..., 4), got {q.shape}')
     f10a = np.asarray(p.f10 if f10 is None else f10, dtype=float)
     shape = np.broadcast_shapes(q.shape[:-1], f10a.shape)
-    qf = np.broadcast_to(q, shape + (4,)).reshape(-1, 4)
-    ff = np.broadcast_to(f10a, shape).reshape(-1)
+    qf = _writable(np.broadcast_to(q, shape + (4,)).reshape(-1, 4))
+    ff = _writable(np.broadcast_to(f10a, shape).reshape(-1))
     f, J, g, d0, cond_J, reason = kernel.run_forces(block(p), qf, ff, layout(p).actuator_sign, COND_MAX)
     return Criterion(f=f.reshape(shape + (4,)), J=J.reshape(shape + (4, 4)), g=g.reshape(shape + (4,)),
                      valid=(reason == 0).reshape(shape), reason=reason.reshape(shape), cond_J=cond_J.reshape(shape),
@@ -145,6 +145,13 @@ _PREFERRED = ((0, 1), (0, 1), (2, 0), (3, 2, 0))
 _PREFERRED_TABLE = np.array([list(p) + [-1] * (3 - len(p)) for p in _PREFERRED], dtype=np.int64)   # kernel's
 
 
+def _writable(a: np.ndarray) -> np.ndarray:
+    """``a`` C-contiguous and writeable (a read-only view, e.g. np.broadcast_to's, copied): numba
+    compiles a function once per array type, and read-only is a type of its own (a fresh clone's
+    suite compiled closed_contacts, _hold and forces_blocks twice over for it)."""
+    return np.require(a, requirements=('C', 'W'))
+
+
 def held_joints(closed: np.ndarray, free: np.ndarray | None = None) -> np.ndarray:
     """int (..., 4): for each contact, the joint it balances (-1: open, or no free joint left for it).
 
@@ -156,8 +163,8 @@ def held_joints(closed: np.ndarray, free: np.ndarray | None = None) -> np.ndarra
     closed = np.asarray(closed, bool)
     free = np.ones(closed.shape, bool) if free is None else np.broadcast_to(np.asarray(free, bool), closed.shape)
     out = np.empty(closed.shape, dtype=np.int64)
-    kernel.held_joints(np.ascontiguousarray(closed).reshape(-1, 4), np.ascontiguousarray(free).reshape(-1, 4),
-                       _PREFERRED_TABLE, out.reshape(-1, 4))
+    kernel.held_joints(_writable(closed.reshape(-1, 4)), _writable(free.reshape(-1, 4)), _PREFERRED_TABLE,
+                       out.reshape(-1, 4))
     return out
 
 
@@ -187,7 +194,7 @@ def evaluate_closed(p: FingerParams, q: np.ndarray, closed: np.ndarray, f10: flo
     held = np.empty(q.shape, dtype=np.int64)
     reason = c.reason & ~np.uint16(Reason.SINGULAR_J)           # J_c, not J, must be regular
     kernel.closed_contacts(np.ascontiguousarray(c.J), np.ascontiguousarray(rhs, dtype=float),
-                           np.ascontiguousarray(closed), np.ascontiguousarray(free_a), _PREFERRED_TABLE, COND_MAX, f,
+                           _writable(closed), _writable(free_a), _PREFERRED_TABLE, COND_MAX, f,
                            cond, held, reason)
     valid = reason == 0
     f[~valid] = np.nan
