@@ -70,6 +70,12 @@ def test_two_namespaced_hands_keep_apart():
             left_cmd.publish(Float64MultiArray(data=[2.0]))
             return '[2.0, 2.0, 2.0]' in statuses(c)['left_hand/hand_grasp: hand_sim command'].message
         assert c.wait(left_sim_saw_it, 30), statuses(c)['left_hand/hand_grasp: hand_sim command']
+
+        def answered(side: str) -> bool:     # its monitor has judged one of its joint states (discovery done)
+            own = {(m.header.stamp.sec, m.header.stamp.nanosec) for m in c.messages[f'/{side}_hand/joint_states']}
+            return any((g.header.stamp.sec, g.header.stamp.nanosec) in own
+                       for g in c.messages[f'/{side}_hand/grasp_stability'])
+        assert c.wait(lambda: all(answered(side) for side in SIDES), 30), out()
         c.spin(0.5)
 
         # the command moved the left hand only
