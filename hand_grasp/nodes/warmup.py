@@ -87,15 +87,9 @@ def tool_paths(p: FingerParams | None = None) -> None:
 PARTS = (monitor_paths, sim_paths, tool_paths)
 
 
-def all_paths() -> None:
-    """Every node's calls."""
-    for part in PARTS:
-        part()
-
-
 def compile_cache(timeout: float = 900.0) -> list[str]:
-    """Every part of PARTS in a process of its own, side by side (57 s instead of 77 s on two cores
-    with a cold cache; numba writes each cache file by an atomic rename), run from / so that
+    """Every part of PARTS in a process of its own, side by side (84 s on two cores with a cold
+    cache; numba writes each cache file by an atomic rename), run from / so that
     hand_grasp is imported as the installed nodes import it. The error output of each part that failed."""
     import subprocess
     import sys
