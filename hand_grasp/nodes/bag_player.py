@@ -10,9 +10,10 @@ have the bag's start time before its first message); exits when done, or loops. 
 publishers go, it waits until their messages are acknowledged (reliable subscriptions).
 
 The pre-roll, so that subscribers that are already running lose nothing to discovery: the player
-watches the ROS graph for at least --discovery s (default 3 s, one announcement period of Fast
-DDS's discovery, within which every participant already running makes itself known to a newcomer;
-0 with --wait-for-subscribers) and waits until every QoS-compatible subscription the graph shows on
+watches the ROS graph for at least --discovery s (default 4 s: one announcement period of Fast
+DDS's discovery, 3 s, within which every participant already running makes itself known to a
+newcomer, and 1 s for the endpoint exchange that follows on a loaded machine; 0 with
+--wait-for-subscribers) and waits until every QoS-compatible subscription the graph shows on
 a played topic (and on /clock, with --clock) is matched, and at least N with --wait-for-subscribers
 N; it plays once that has held, with nothing newly matched, for --delay s (the subscribers' side of
 discovery settles) and every reliable /clock subscriber has acknowledged a start time published
@@ -41,7 +42,10 @@ from hand_grasp.bag.qos import is_reliable, is_transient_local
 from hand_grasp.nodes.teardown import shut_down
 
 
-DISCOVERY = 3.0          # s: Fast DDS's participant announcement period (leaseDuration_announcementperiod)
+# s: Fast DDS's participant announcement period (leaseDuration_announcementperiod, 3 s) and 1 s for the
+# endpoint exchange after it: with 3 s, a listener already running was matched only after the playing
+# had begun (3.4 s after the start; once in seven runs of the suite)
+DISCOVERY = 4.0
 ACK_TIMEOUT = 10.0       # s: at most this long for the subscribers to acknowledge the last messages
 
 
