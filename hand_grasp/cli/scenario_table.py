@@ -17,7 +17,8 @@ from pathlib import Path
 
 import numpy as np
 
-from hand_grasp.hand import SPRING_REST_OFFSET, SPRING_STIFFNESS, HandLayout
+from hand_grasp.fingers import finger_overlaps, link_segments, overlap_text
+from hand_grasp.hand import LINK_THICKNESS, SPRING_REST_OFFSET, SPRING_STIFFNESS, HandLayout
 from hand_grasp.model import FingerParams, default_params_path, home, load_params
 from hand_grasp.monitor.core import FingerInput, Monitor, MonitorConfig, ParsedState
 from hand_grasp.sim.grasp import ForceProfile, GraspRecord, close_on
@@ -122,6 +123,7 @@ def table(p: FingerParams, label: str, profile: ForceProfile = ForceProfile(),
     back: list[float] = []
     back2: list[float] = []
     pressed: list[str] = []
+    meet: list[str] = []
     for sc in scenarios():
         rec = records[sc.name] if records is not None else run(p, sc, profile)
         paper, sprung = monitor_verdicts(p, rec, False), monitor_verdicts(p, rec, True)
@@ -130,6 +132,8 @@ def table(p: FingerParams, label: str, profile: ForceProfile = ForceProfile(),
         back.append(float(np.max(np.abs(rec.released.q - rest)[free], initial=0.0)))
         back2.append(float(np.max(np.abs(rec.released.q[free, 1] - h.theta2), initial=0.0)))
         pressed += [f'{sc.name} (finger {i + 1})' for i in np.nonzero(~free)[0]]
+        if ov := finger_overlaps(link_segments(p, HandLayout(), st.q), LINK_THICKNESS):
+            meet.append(f'| {sc.name} | {len(ov)} | {overlap_text(ov[:2])} |')
         for i in range(3):
             fc = rec.first_contact[i]
             order = ' → '.join(f'S{k} {fc[k - 1]:.2f}' for k in rec.order(i + 1)) or '—'
@@ -143,6 +147,10 @@ def table(p: FingerParams, label: str, profile: ForceProfile = ForceProfile(),
               f'{max(back) * 1000:.2f} mrad (theta2 within {max(back2) * 1000:.2f} mrad of neutral) after '
               f'{profile.release:g} s' + (f'; the open hand touches the workpiece in {", ".join(pressed)}'
                                           if pressed else '') + '.']
+    lines += ['', 'Fingers meeting at the end of the hold: link axes of two fingers closer than the link thickness '
+              f'({LINK_THICKNESS * 1000:g} mm; hand_grasp.fingers). The quasi-static simulator has no finger-finger '
+              'contact: they pass through each other.', '',
+              '| workpiece | link pairs | the deepest two |', '|---|---|---|'] + (meet or ['| none | 0 | |'])
     return '\n'.join(lines)
 
 

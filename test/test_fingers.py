@@ -1,0 +1,58 @@
+"""hand_grasp.fingers: link distances (against brute force) and finger-finger interpenetration."""
+import numpy as np
+import pytest
+
+from hand_grasp import fingers as F
+from hand_grasp.hand import HandLayout
+from hand_grasp.model import load_params
+
+
+def _brute(a0, a1, b0, b1, n=801):
+    s = np.linspace(0, 1, n)
+    pa = a0[None] + s[:, None] * (a1 - a0)[None]
+    pb = b0[None] + s[:, None] * (b1 - b0)[None]
+    return np.min(np.linalg.norm(pa[:, None] - pb[None], axis=-1))
+
+
+def test_segment_distance_matches_brute_force_on_random_segments():
+    rng = np.random.default_rng(3)
+    pts = rng.normal(size=(200, 4, 3))
+    pts[:20, 3] = pts[:20, 2] + 2 * (pts[:20, 1] - pts[:20, 0])      # parallel pairs
+    pts[20:30, 1] = pts[20:30, 0]                                     # a point against a segment
+    d = F.segment_distance(pts[:, 0], pts[:, 1], pts[:, 2], pts[:, 3])
+    ref = np.array([_brute(*p) for p in pts])
+    assert np.all(d <= ref + 1e-12)                 # never more than a sampled pair of points
+    np.testing.assert_allclose(d, ref, atol=5e-3)   # and as close as the sampling can tell
+
+
+def test_segment_distance_cases_by_hand():
+    o, x, y, z = np.zeros(3), np.eye(3)[0], np.eye(3)[1], np.eye(3)[2]
+    assert F.segment_distance(-x, x, -y + z, y + z) == pytest.approx(1.0)          # crossing, 1 apart
+    assert F.segment_distance(o, x, 2 * x + y, 3 * x + y) == pytest.approx(np.sqrt(2))  # end to end
+    assert F.segment_distance(o, x, 0.5 * x + y, 1.5 * x + y) == pytest.approx(1.0)   # parallel, overlapping
+
+
+def test_the_open_hand_has_no_overlap_and_a_crossing_is_found_and_named():
+    p, hand = load_params('config/hand.yaml'), HandLayout()
+    from hand_grasp.model import home
+    q = np.tile(home(p).q, (3, 1))
+    seg = F.link_segments(p, hand, q)
+    assert F.finger_overlaps(seg, 0.008) == []
+    moved = seg.copy()
+    moved[1, 5] = moved[0, 5] + np.array([0.0, 0.002, 0.0])             # finger 2's distal 2 mm beside finger 1's
+    ov = F.finger_overlaps(moved, 0.008)
+    depth = {o[:4]: o.depth for o in ov}
+    assert depth[(1, 'distal', 2, 'distal')] == pytest.approx(0.006)
+    assert all(o.finger_a == 1 and o.finger_b == 2 for o in ov)          # nothing else touches
+    assert [o.depth for o in ov] == sorted(depth.values(), reverse=True)  # deepest first
+    assert 'finger 1 distal x finger 2 distal by 6.0 mm' in F.overlap_text(ov)
+
+
+def test_link_distances_sweep_many_configurations_at_once():
+    p, hand = load_params('config/hand.yaml'), HandLayout()
+    from hand_grasp.model import home
+    segs = np.stack([F.link_segments(p, hand, np.tile(home(p).q, (3, 1)) + 0.1 * k) for k in range(3)])
+    d = F.link_distances(segs)
+    assert d.shape == (3, 3, 6, 6)
+    for k in range(3):
+        np.testing.assert_array_equal(d[k], F.link_distances(segs[k]))
