@@ -103,3 +103,24 @@ def test_unequal_pushes_are_not_balanced_and_the_net_force_says_by_how_much():
 def test_no_contact():
     q = W.grasp_quality(np.empty((0, 3)), np.empty((0, 3)), np.empty(0), mu=0.5)
     assert not q.force_closure and not q.balanced and q.n_contacts == 0 and q.epsilon == 0.0
+
+
+def test_hand_grasp_quality_on_the_simulated_cylinder_equals_the_contacts_own():
+    """The simulator's contact points and directions (hand frame) are the model's: the quality from
+    q alone equals the one from the simulator's contact list."""
+    from hand_grasp.hand import HandLayout
+    from hand_grasp.model import load_params
+    from hand_grasp.sim.quasistatic import HandSim
+    from hand_grasp.sim.workpiece import Workpiece
+    p = load_params('config/hand.yaml')
+    sim = HandSim(p, workpiece=Workpiece.make('cylinder', [0.03, 0.12], []))
+    for _ in range(1500):
+        sim.step(np.full(3, 4.0), 1e-3)
+    st = sim.state
+    m = st.in_contact
+    assert m.sum() >= 4
+    direct = W.grasp_quality(st.position[m], st.normal[m], st.force[m], 0.5)
+    via_q = W.hand_grasp_quality(p, HandLayout(), st.q, m, st.force, 0.5, positions=st.position)
+    np.testing.assert_allclose(via_q.net_force, direct.net_force, atol=1e-9)
+    np.testing.assert_allclose(via_q.net_moment, direct.net_moment, atol=1e-9)
+    assert via_q.epsilon == pytest.approx(direct.epsilon, abs=1e-9)

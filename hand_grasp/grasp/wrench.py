@@ -144,3 +144,17 @@ def grasp_quality(p: np.ndarray, n: np.ndarray, fn: np.ndarray, mu: float, m: in
     eps = epsilon(primitive_wrenches(p, n, mu, m))
     sigma = float(np.linalg.svd(grasp_matrix(p, c, rho), compute_uv=False)[-1]) if len(p) >= 2 else 0.0
     return GraspQuality(force, moment, balanced(p, n, fn, mu, m), eps > 0.0, eps, sigma, rho, len(p))
+
+
+def hand_grasp_quality(p, hand, q: np.ndarray, closed: np.ndarray, f: np.ndarray, mu: float,
+                       positions: np.ndarray | None = None, m: int = CONE_EDGES) -> GraspQuality:
+    """The grasp of the three fingers of design ``p`` on ``hand`` at q (3, 4) rad: the contacts
+    ``closed`` (3, 4) bool with normal forces ``f`` (3, 4) N (negative ones count as 0: a finger
+    cannot pull), at ``positions`` (3, 4, 3) m in the hand frame where measured, else the model's
+    nominal contact points; the model's force directions (hand_grasp.fingers.nominal_contacts)."""
+    from hand_grasp.fingers import nominal_contacts
+    s, n = nominal_contacts(p, hand, q)
+    if positions is not None:
+        s = np.asarray(positions, float).reshape(3, 4, 3)
+    closed = np.asarray(closed, bool)
+    return grasp_quality(s[closed], n[closed], np.maximum(np.asarray(f, float)[closed], 0.0), mu, m)
