@@ -74,6 +74,21 @@ def test_loop_closures_at_home():
         params_from_mapping({'b1': 0.150})
 
 
+def test_a_bad_value_names_its_own_parameter():
+    """Issue 23: finger.l1: 0.5 in a full parameter file (every other value the Table's) failed naming
+    b1, the rod of the loop it no longer closes; it names l1 now, and still says which loop."""
+    from dataclasses import asdict
+    given = {**asdict(FingerParams()), 'l1': 0.5}
+    with pytest.raises(ParameterError, match=r"'l1': with this value, Loop 3 .*b1 = 0.058.*got 0.5") as e:
+        params_from_mapping(given)
+    assert e.value.name == 'l1' and e.value.value == 0.5
+    with pytest.raises(ParameterError, match="'l1'"):
+        params_from_mapping({'l1': 0.5})
+    with pytest.raises(ParameterError) as e:         # b1 itself wrong: b1, as before
+        params_from_mapping({**asdict(FingerParams()), 'b1': 0.150})
+    assert e.value.name == 'b1' and 'with this value' not in str(e.value)
+
+
 def test_bad_files(tmp_path):
     bad = tmp_path / 'bad.yaml'
     bad.write_text('finger: [1, 2')

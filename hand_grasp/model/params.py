@@ -108,6 +108,13 @@ class FingerParams:
 
 
 KEYS = tuple(f.name for f in fields(FingerParams))
+#: the angles among KEYS (rad); f10 is a force (N), every other key a length (m)
+ANGLES = ('delta7', 'alpha', 'eta')
+
+
+def unit(name: str) -> str:
+    """SI unit of the finger parameter ``name``: 'rad', 'N' or 'm' (e.g. for an axis label)."""
+    return 'rad' if name in ANGLES else 'N' if name == 'f10' else 'm'
 
 
 def params_from_mapping(values: Mapping[str, Any], *, base: FingerParams | None = None) -> FingerParams:
@@ -122,8 +129,29 @@ def params_from_mapping(values: Mapping[str, Any], *, base: FingerParams | None 
             raise ParameterError(k, 'must be a number in SI units', v)
         clean[k] = float(v)
     p = replace(base, **clean)
-    p.validate()
+    try:
+        p.validate()
+    except ParameterError as exc:
+        raise _culprit(exc, clean, base) from None
     return p
+
+
+def _culprit(exc: ParameterError, clean: Mapping[str, float], base: FingerParams) -> ParameterError:
+    """The error of a check that failed on a parameter left as in ``base`` (a loop that does not close,
+    named after its rod) renamed after the given parameter that caused it: the first changed one
+    without which the design is valid (``finger.l1: 0.5`` names l1, not b1); else ``exc`` itself."""
+    if clean.get(exc.name, getattr(base, exc.name, None)) != getattr(base, exc.name, None):
+        return exc                          # its own value was changed: rightly named
+    for k in KEYS:
+        if k not in clean or clean[k] == getattr(base, k):
+            continue
+        try:
+            replace(base, **{**clean, k: getattr(base, k)}).validate()
+        except ParameterError:
+            continue
+        return ParameterError(k, f'with this value, {exc.constraint} ({exc.name} = {getattr(base, exc.name)})',
+                              clean[k])
+    return exc
 
 
 def finger_section(doc: Mapping[str, Any], source: str = '<mapping>') -> Mapping[str, Any]:
