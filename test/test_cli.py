@@ -81,6 +81,28 @@ def test_design_sweep_finds_and_saves_a_stable_design(tmp_path, capsys):
     assert p.delta7 == 0.75 and p.c2 == 0.012
 
 
+def test_design_sweep_progress_lines_end_in_a_log_and_axes_have_units(tmp_path, capsys, monkeypatch):
+    """Issue 23: in a log (stderr not a terminal) 'design 1/30design 2/30...' ran together; the axes
+    said '(SI)'. Each progress line ends with a newline there (at most about 20 of them), and the axes
+    carry each parameter's unit."""
+    import matplotlib.pyplot as plt
+    saved = []
+    monkeypatch.setattr(plt.Figure, 'savefig', lambda fig, path, **kw: saved.append(
+        (fig.axes[0].get_xlabel(), fig.axes[0].get_ylabel())))
+    rc = design_sweep.main(['--sweep', 'delta7', '0.75', '1.5708', '3', '--sweep', 'c2', '0.012', '0.016', '2',
+                            '--window-n', '3', '--png', str(tmp_path / 'd.png')])
+    err = capsys.readouterr().err
+    assert rc == 0 and '\r' not in err
+    lines = [ln for ln in err.splitlines() if ln.startswith('design ')]
+    assert lines == [f'design {i}/6' for i in range(1, 7)], err
+    assert saved == [('delta7 (rad)', 'c2 (m)')]
+    for i in range(1, 101):                         # a long sweep: every twentieth, and the end
+        design_sweep.progress_line(i, 100, tty=False)
+    assert capsys.readouterr().err.split('\n')[:-1] == [f'design {i}/100' for i in range(5, 101, 5)]
+    design_sweep.progress_line(1, 2, tty=True)
+    assert capsys.readouterr().err == '\rdesign 1/2'
+
+
 def test_design_sweep_unknown_parameter():
     import pytest
     with pytest.raises(SystemExit, match='unknown parameter'):

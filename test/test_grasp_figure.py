@@ -119,6 +119,26 @@ def test_time_plots_margins_and_warning_spans_are_the_verdicts(golden):
     plt.close(fig)
 
 
+def test_time_plots_labels_inside_the_figure_and_clear_of_other_axes(golden):
+    """Issue 23: time_plots.png's y-labels were clipped (the twin f10 axes' labels under the next finger's
+    plots, tight_layout). Every axis label, drawn, lies inside the figure and overlaps no other axes."""
+    import matplotlib.pyplot as plt
+    rec, _, _ = golden
+    fig, _ = time_figure(rec)
+    fig.canvas.draw()
+    r = fig.canvas.get_renderer()
+    W, H = fig.bbox.width, fig.bbox.height
+    boxes = {ax: ax.get_window_extent(r) for ax in fig.axes}
+    labels = [(ax, t) for ax in fig.axes for t in (ax.yaxis.label, ax.xaxis.label) if t.get_text()]
+    assert any('f10' in t.get_text() for _, t in labels)
+    for ax, t in labels:
+        b = t.get_window_extent(r)
+        assert b.x0 >= 0 and b.y0 >= 0 and b.x1 <= W and b.y1 <= H, (t.get_text(), b)
+        others = [o for o in fig.axes if o is not ax and boxes[o].bounds != boxes[ax].bounds]
+        assert not [o for o in others if b.overlaps(boxes[o])], t.get_text()
+    plt.close(fig)
+
+
 def test_stability_map_path_is_the_grasp(golden):
     import matplotlib.pyplot as plt
     rec, _, _ = golden

@@ -18,7 +18,7 @@ import numpy as np
 import yaml
 
 from hand_grasp.model.maps import DesignResult, sweep_designs
-from hand_grasp.model.params import KEYS
+from hand_grasp.model.params import KEYS, unit
 
 from .common import load_or_exit
 
@@ -60,15 +60,24 @@ def write_png(results: list[DesignResult], names: list[str], path: Path) -> None
         y = np.array([r.values[names[1]] for r in results])
         sc = ax.scatter(x, y, c=s, cmap='viridis', s=60, marker='s', vmin=0)
         fig.colorbar(sc, ax=ax, label='stable fraction of the window')
-        ax.set_ylabel(names[1] + ' (SI)')
+        ax.set_ylabel(f'{names[1]} ({unit(names[1])})')
     else:
         ax.plot(x, s, 'o-')
         ax.set_ylabel('stable fraction of the window')
-    ax.set_xlabel(names[0] + ' (SI)')
+    ax.set_xlabel(f'{names[0]} ({unit(names[0])})')
     ax.set_title('design sweep: fraction of configurations with all f_i >= 0')
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
+
+
+def progress_line(i: int, n: int, tty: bool) -> None:
+    """'design i/n' on stderr: rewritten in place on a terminal; in a log (not a TTY) one line each,
+    every twentieth of the sweep and at its end, so that the lines do not run together."""
+    if tty:
+        print(f'\rdesign {i}/{n}', end='' if i < n else '\n', file=sys.stderr, flush=True)
+    elif i == n or i % max(1, n // 20) == 0:
+        print(f'design {i}/{n}', file=sys.stderr, flush=True)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -88,9 +97,11 @@ def main(argv: list[str] | None = None) -> int:
     ranges = parse_ranges(a.sweep, a.spec)
     names = list(ranges)
 
+    tty = sys.stderr.isatty()
+
     def progress(i: int, n: int) -> None:
         if not a.quiet:
-            print(f'\rdesign {i}/{n}', end='' if i < n else '\n', file=sys.stderr, flush=True)
+            progress_line(i, n, tty)
 
     results = sweep_designs(base, ranges, window_n=a.window_n, progress=progress)
     ok = [r for r in results if not r.error]

@@ -11,6 +11,7 @@ import numpy as np
 
 from hand_grasp.hand import HandLayout
 from hand_grasp.model import FingerParams, geometry
+from hand_grasp.model.params import unit
 
 from .grasp import PartResult
 from .parts import Part
@@ -96,13 +97,13 @@ def write_png(path: Path, results: Sequence[DesignResult], names: Sequence[str],
         if best is not None:
             ax.scatter([best.values[top[0]]], [best.values[top[1]]], marker='*', s=250, facecolors='none',
                        edgecolors='r', label='best')
-        ax.set_ylabel(f'{top[1]} (SI), |rank corr.| {infl[top[1]]:.2f}')
+        ax.set_ylabel(f'{top[1]} ({unit(top[1])}), |rank corr.| {infl[top[1]]:.2f}')
     else:
         sc = ax.scatter([r.values[top[0]] for r in ok], [r.score for r in ok], c=[r.score for r in ok],
                         cmap='viridis', vmin=0, vmax=1, s=30)
         ax.set_ylabel('score')
     fig.colorbar(sc, ax=ax, label='score (weighted fraction grasped)')
-    ax.set_xlabel(f'{top[0]} (SI), |rank corr.| {infl[top[0]]:.2f}')
+    ax.set_xlabel(f'{top[0]} ({unit(top[0])}), |rank corr.| {infl[top[0]]:.2f}')
     ax.set_title(title or f'{len(results)} designs')
     if best is not None or bad:
         ax.legend(fontsize=7, loc='best')

@@ -190,7 +190,9 @@ def time_figure(rec: Recording):
     h = home(rec.params).q
     spans = warning_spans(rec)
     ends = rec.grasp_ends()
-    fig, axes = plt.subplots(3, N_FINGERS, figsize=(13, 8.5), dpi=100, sharex=True)
+    # constrained layout makes room for every label, the twin axes' f10 labels included (tight_layout
+    # left them under the next finger's axes, the y-labels clipped)
+    fig, axes = plt.subplots(3, N_FINGERS, figsize=(13, 8.5), dpi=100, sharex=True, layout='constrained')
     for f in range(N_FINGERS):
         ax = axes[0, f]
         for j, name in enumerate(JOINT_NAMES):
@@ -227,5 +229,4 @@ def time_figure(rec: Recording):
     phases = ', '.join(f'{n} {t0:.2f}-{t1:.2f} s' for n, t0, t1 in rec.phases)
     fig.suptitle(f'{rec.name} ({rec.source}){": " + phases if phases else ""}; dotted: end of each grasp',
                  fontsize=9)
-    fig.tight_layout()
     return fig, spans
