@@ -113,3 +113,70 @@ def test_the_warm_up_compiles_every_kernel_the_node_calls(name):
     out = json.loads(r.stdout.strip().splitlines()[-1])
     assert out['dispatchers'] > 10 and out['calls'] > 20, out           # it saw the kernels and drove the node
     assert out['compiled_after_warm_up'] == {}, out
+
+
+@pytest.mark.parametrize('name,ros_args,words', [
+    ('hand_sim', ['-p', 'workpiece.typo:=cylinder'], ["unknown parameter 'workpiece.typo'", 'did you mean workpiece.type?']),
+    ('stability_monitor', ['-p', 'warn_margn:=0.1'], ["unknown parameter 'warn_margn'", 'did you mean warn_margin?']),
+    ('stability_monitor', ['-p', 'stability_monitor:hand.stifness:=[0.0, 0.0, 0.0, 0.0]'],
+     ["unknown parameter 'hand.stifness'", 'did you mean hand.stiffness?']),
+])
+def test_unknown_parameters_are_refused_with_the_closest_name(name, ros_args, words):
+    """Issue 23: -p workpiece.typo:=cylinder, warn_margn, ... ran with the defaults and said nothing."""
+    line = one_fatal_line(start_and_fail(name, *ros_args), name)
+    assert all(w in line for w in words), line
+
+
+@pytest.mark.parametrize('name', NODES)
+def test_unknown_and_bad_parameters_in_a_file_are_refused_naming_them(name, tmp_path):
+    """finger.l11 in a parameter file (its /** section, read by both nodes): refused, closest finger.l1;
+    finger.l1: 0.5 names finger.l1 (it named finger.b1, the rod of the loop it no longer closes)."""
+    typo, bad = tmp_path / 'typo.yaml', tmp_path / 'l1.yaml'
+    typo.write_text('/**:\n  ros__parameters:\n    finger:\n      l11: 0.05\n')
+    bad.write_text(hand_sim_file_with('l1: 0.5'))
+    line = one_fatal_line(start_and_fail(name, '--params-file', str(typo)), name)
+    assert "unknown parameter 'finger.l11' (did you mean finger.l1?)" in line, line
+    line = one_fatal_line(start_and_fail(name, '--params-file', str(bad)), name)
+    assert "parameter 'finger.l1': with this value, Loop 3" in line and '(got 0.5)' in line, line
+
+
+def hand_sim_file_with(line: str) -> str:
+    """config/hand.yaml with one finger line replaced (``l1: 0.5``)."""
+    import re
+    from pathlib import Path
+    text = (Path(__file__).resolve().parents[1] / 'config' / 'hand.yaml').read_text()
+    key = line.split(':')[0]
+    return re.sub(rf'^(\s+){key}: .*$', rf'\g<1>{line}', text, count=1, flags=re.M)
+
+
+def test_mixed_integer_lists_and_other_nodes_parameters_in_a_shared_file(tmp_path):
+    """A list of doubles with integer entries, [0, 0, 0.035, 1.5708, 0, 0], which rcl refuses ('Sequence
+    should be of same type'), from a file and from -p, and at run time as ros2cli sends it (a STRING:
+    it types a mixed list so); hand_sim's workpiece.* in the /** section the monitor reads too: accepted."""
+    from rcl_interfaces.msg import Parameter as ParameterMsg, ParameterValue
+    from rcl_interfaces.srv import SetParameters
+    f = tmp_path / 'cell.yaml'
+    f.write_text('/**:\n  ros__parameters:\n    workpiece:\n      type: cylinder\n'
+                 '      pose: [0, 0, 0.035, 1.5708, 0, 0]\n')
+    with NodeProcess('hand_sim', domain_id=domain(), params_file=str(f), args=['--ros-args', '-p', 'hand.gravity:=[0, 0, -9.81]'],
+                     params={'publish_rate': 20.0}) as sim, \
+            NodeProcess('stability_monitor', domain_id=domain(), params_file=str(f)) as mon, \
+            Collector({}, domain_id=domain()) as c:
+        names = ['workpiece.pose', 'hand.gravity']
+        res = c.call(GetParameters, '/hand_sim/get_parameters', GetParameters.Request(names=names), ready_timeout=30.0)
+        assert [list(v.double_array_value) for v in res.values] == [[0.0, 0.0, 0.035, 1.5708, 0.0, 0.0],
+                                                                   [0.0, 0.0, -9.81]], res
+        typed = ParameterValue(type=ParameterType.PARAMETER_STRING, string_value='[0,0,0.04,1.5708,0,0]')
+        r = c.call(SetParameters, '/hand_sim/set_parameters', SetParameters.Request(
+            parameters=[ParameterMsg(name='workpiece.pose', value=typed)]))
+        assert r.results[0].successful, r.results[0].reason
+        res = c.call(GetParameters, '/hand_sim/get_parameters', GetParameters.Request(names=['workpiece.pose']))
+        assert list(res.values[0].double_array_value) == [0.0, 0.0, 0.04, 1.5708, 0.0, 0.0]
+        typed.string_value = '[0, 0, "up"]'
+        r = c.call(SetParameters, '/hand_sim/set_parameters', SetParameters.Request(
+            parameters=[ParameterMsg(name='workpiece.pose', value=typed)]))
+        assert not r.results[0].successful and "'workpiece.pose'" in r.results[0].reason
+        c.call(GetParameters, '/stability_monitor/get_parameters', GetParameters.Request(names=['warn_margin']),
+               ready_timeout=30.0)
+        assert sim.alive() and mon.alive(), sim.output() + mon.output()
+        assert READY['stability_monitor'] in mon.output() and 'FATAL' not in mon.output() + sim.output()

@@ -78,6 +78,24 @@ def _coerce(param, default: Any):
         return Parameter(param.name, Parameter.Type.DOUBLE, float(param.value))
     if isinstance(default, list) and param.type_ == Parameter.Type.INTEGER_ARRAY:
         return Parameter(param.name, Parameter.Type.DOUBLE_ARRAY, [float(x) for x in param.value])
+    if isinstance(default, list) and param.type_ == Parameter.Type.STRING:
+        return _list_from_string(param)
+    return param
+
+
+def _list_from_string(param):
+    """``ros2 param set NODE workpiece.pose '[0, 0, 0.05, 0, 0, 0]'``: ros2cli sends a list mixing
+    integers and decimals as the STRING it was typed as; a list of numbers in it is that DOUBLE_ARRAY.
+    Any other string is returned unchanged (then refused, naming the parameter)."""
+    import yaml
+    from rclpy.parameter import Parameter
+    try:
+        value = yaml.safe_load(param.value)
+    except yaml.YAMLError:
+        return param
+    given = _given_value(value, [0.0])
+    if isinstance(given, list) and given and all(isinstance(x, float) for x in given):
+        return Parameter(param.name, Parameter.Type.DOUBLE_ARRAY, given)
     return param
 
 
@@ -91,29 +109,50 @@ def _type_problem(param, default: Any) -> str:
     return f"parameter '{param.name}': expected {want}, got {param.value!r}"
 
 
-def declare(node, specs: Sequence[Param], defaults: dict[str, Any] | None = None) -> dict[str, Any]:
-    """Declare every parameter with its description and range; raise StartupError naming a bad one.
+def _given_value(value: Any, default: Any) -> Any:
+    """A value given in --ros-args (YAML-parsed) as the declared type: integers as decimals for a
+    decimal parameter, a list of integers and decimals (``[0, 0, 0.05]``) as a list of decimals;
+    anything else unchanged (declare then names the parameter with the type it has)."""
+    def number(x: Any) -> bool:
+        return isinstance(x, (int, float)) and not isinstance(x, bool)
+    if isinstance(default, float) and not isinstance(value, bool) and isinstance(value, int):
+        return float(value)
+    if isinstance(default, list) and isinstance(value, list) and value and all(number(x) for x in value):
+        return [float(x) for x in value]
+    return value
 
-    ``defaults`` replaces some specs' defaults (e.g. ones derived from the namespace). An integer
-    given for a decimal parameter is taken as that number (``-p warn_margin:=0``).
+
+def declare(node, specs: Sequence[Param], defaults: dict[str, Any] | None = None) -> dict[str, Any]:
+    """Declare every parameter with its description and range; raise StartupError naming a bad one,
+    or a given parameter no node of the package declares (with the closest known name).
+
+    ``defaults`` replaces some specs' defaults (e.g. ones derived from the namespace); a callable
+    there is called with the values declared before it (``frame_id`` from ``joint_prefix``). An
+    integer given for a decimal parameter is taken as that number (``-p warn_margin:=0``), integers
+    in a list of decimals too. The values given are read from the ROS arguments (:func:`given_parameters`)
+    and declared with ``ignore_override`` (rclpy's public API; its own overrides are not read).
     """
     from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
     from rclpy.exceptions import ParameterException
 
-    # rclpy's --ros-args -p / --params-file values, before declaration turns them into parameters
-    overrides = getattr(node, '_parameter_overrides', {})
-    values = {}
-    for s in specs:
-        default = (defaults or {}).get(s.name, s.default)
-        if s.name in overrides:
-            overrides[s.name] = _coerce(overrides[s.name], default)
+    given, shared = given_parameters(node)
+    values: dict[str, Any] = {}
+    defaults = defaults or {}
+    later = [s for s in specs if callable(defaults.get(s.name))]       # derived from the others
+    for s in [s for s in specs if s not in later] + later:
+        default = defaults.get(s.name, s.default)
+        if callable(default):
+            default = default(values)
         d = ParameterDescriptor(description=s.description, read_only=s.read_only)
         if s.lo is not None and isinstance(default, float):
             d.floating_point_range = [FloatingPointRange(from_value=float(s.lo), to_value=float(s.hi), step=0.0)]
         elif s.lo is not None and isinstance(default, int) and not isinstance(default, bool):
             d.integer_range = [IntegerRange(from_value=int(s.lo), to_value=int(s.hi), step=1)]
         try:
-            p = node.declare_parameter(s.name, default, d)
+            if s.name in given:
+                p = node.declare_parameter(s.name, _given_value(given[s.name], default), d, ignore_override=True)
+            else:
+                p = node.declare_parameter(s.name, default, d)
         except ParameterException as exc:
             raise StartupError(f"parameter '{s.name}': {exc}") from None
         value = p.value
@@ -124,7 +163,169 @@ def declare(node, specs: Sequence[Param], defaults: dict[str, Any] | None = None
         elif type(value) is not type(default):
             raise StartupError(f"parameter '{s.name}': expected {type(default).__name__}, got {value!r}")
         values[s.name] = value
-    return values
+    declared = [s.name for s in specs] + [n for n in ('use_sim_time', *given) if node.has_parameter(n)]
+    problem = unknown_parameter(given, shared, declared)
+    if problem:
+        raise StartupError(problem)
+    return {s.name: values[s.name] for s in specs}
+
+
+#: the ROS arguments the node's process was started with (set by :func:`run`; else sys.argv)
+ROS_ARGV: list[str] | None = None
+#: modules of the package's nodes whose SPECS a parameter file's wildcard section (/**) may serve
+PACKAGE_NODES = ('hand_sim', 'stability_monitor')
+
+
+def ros_arguments(argv: Sequence[str]) -> list[str]:
+    """The tokens of every ``--ros-args ... [--]`` section of ``argv``."""
+    out, inside = [], False
+    for a in argv:
+        if a == '--ros-args':
+            inside = True
+        elif a == '--' and inside:
+            inside = False
+        elif inside:
+            out.append(a)
+    return out
+
+
+def _flatten(tree: dict, prefix: str = '') -> dict[str, Any]:
+    """{'finger': {'l1': 0.05}} -> {'finger.l1': 0.05} (a parameter file's nesting)."""
+    out: dict[str, Any] = {}
+    for k, v in tree.items():
+        if isinstance(v, dict):
+            out.update(_flatten(v, f'{prefix}{k}.'))
+        else:
+            out[f'{prefix}{k}'] = v
+    return out
+
+
+def node_key_matches(key: str, fqn: str) -> tuple[bool, bool]:
+    """(matches, wildcard): whether a parameter file's node key (``/**``, ``hand_sim``, ``/ns/hand_sim``,
+    ``/**/hand_sim``, ``/*/hand_sim``) selects the node of fully qualified name ``fqn``, as rcl matches
+    them, and whether it holds a wildcard (then it may serve several kinds of node)."""
+    import re
+    k = key if key.startswith('/') else '/' + key
+    pattern = ''.join('(?:/[^/]+)*' if part == '**' else '/[^/]+' if part == '*' else '/' + re.escape(part)
+                      for part in k.strip('/').split('/'))
+    return re.fullmatch(pattern or '/', fqn) is not None, '*' in k
+
+
+def given_parameters(node, argv: Sequence[str] | None = None) -> tuple[dict[str, Any], set[str]]:
+    """The parameters the ROS arguments give this node, in their order (a later one wins): the
+    sections of ``--params-file`` files whose key selects it and ``-p``/``--param NAME:=VALUE``
+    (``NODE:NAME:=VALUE`` for this node only), values YAML-parsed as rcl parses them. Also the names
+    given only through wildcard sections (``/**``: they may be another node's)."""
+    import yaml
+    ros = ros_arguments(sys.argv if argv is None and ROS_ARGV is None else (argv or ROS_ARGV))
+    fqn, name = node.get_fully_qualified_name(), node.get_name()
+    given: dict[str, Any] = {}
+    shared: set[str] = set()
+    for flag, arg in zip(ros, ros[1:]):
+        if flag == '--params-file':
+            try:
+                with open(arg, encoding='utf-8') as fh:
+                    doc = yaml.safe_load(fh) or {}
+            except (OSError, yaml.YAMLError):
+                continue                    # params_file_problem has said why
+            for key, section in doc.items():
+                matches, wildcard = node_key_matches(str(key), fqn)
+                params = _flatten(section.get('ros__parameters') or {}) if matches else {}
+                given.update(params)
+                shared = (shared | set(params)) if wildcard else shared - set(params)
+        elif flag in ('-p', '--param') and ':=' in arg:
+            lhs, text = arg.split(':=', 1)
+            node_part, _, pname = lhs.rpartition(':')
+            if node_part and node_part not in (name, fqn):
+                continue
+            try:
+                given[pname] = yaml.safe_load(text)
+            except yaml.YAMLError:
+                given[pname] = text
+            shared.discard(pname)
+    return given, shared
+
+
+def _mixed_numbers(value: Any) -> bool:
+    """A list of integers and decimals both (rcl refuses it: 'Sequence should be of same type')."""
+    return (isinstance(value, list) and all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in value)
+            and any(isinstance(x, int) for x in value) and any(isinstance(x, float) for x in value))
+
+
+def _as_decimals(tree: Any) -> tuple[Any, bool]:
+    """``tree`` (YAML data) with each list of integers and decimals made of decimals; whether any was."""
+    if isinstance(tree, dict):
+        out = {k: _as_decimals(v) for k, v in tree.items()}
+        return {k: v for k, (v, _) in out.items()}, any(c for _, c in out.values())
+    if _mixed_numbers(tree):
+        return [float(x) for x in tree], True
+    return tree, False
+
+
+def _private_dir(prog: str = 'hand_grasp') -> str:
+    """A directory of this process's own, removed at its exit."""
+    import atexit
+    import shutil
+    import tempfile
+    path = tempfile.mkdtemp(prefix=f'{prog}_params_')
+    atexit.register(shutil.rmtree, path, ignore_errors=True)
+    return path
+
+
+def decimal_lists(argv: Sequence[str], tmpdir: str | None = None) -> list[str]:
+    """``argv`` with every list mixing integers and decimals (``-p workpiece.pose:=[0, 0, 0.05, 0, 0, 0]``,
+    the same in a --params-file) given as decimals, which rcl would refuse ('Sequence should be of same
+    type'): a ``-p`` value rewritten, a parameter file copied so into ``tmpdir`` (default: a directory
+    removed at exit, made when needed). Others unchanged."""
+    import os
+    import yaml
+    out, section = list(argv), False
+    for i, a in enumerate(out):
+        section = (a == '--ros-args') or (section and a != '--')
+        if not section or i == 0 or out[i - 1] not in ('-p', '--param', '--params-file'):
+            continue
+        try:
+            if out[i - 1] == '--params-file':
+                with open(a, encoding='utf-8') as fh:
+                    doc, changed = _as_decimals(yaml.safe_load(fh))
+                if changed:
+                    tmpdir = tmpdir or _private_dir()
+                    out[i] = os.path.join(tmpdir, f'{i}_{os.path.basename(a)}')
+                    with open(out[i], 'w', encoding='utf-8') as fh:
+                        yaml.safe_dump(doc, fh)
+            elif ':=' in a:
+                lhs, text = a.split(':=', 1)
+                value = yaml.safe_load(text)
+                if _mixed_numbers(value):
+                    out[i] = f'{lhs}:=[{", ".join(repr(float(x)) for x in value)}]'
+        except (OSError, yaml.YAMLError):
+            continue                    # left as given: params_file_problem or rcl says why
+    return out
+
+
+def package_parameter_names() -> set[str]:
+    """Every parameter name some node of the package declares (for a wildcard section of a file)."""
+    import importlib
+    return {s.name for m in PACKAGE_NODES for s in importlib.import_module(f'hand_grasp.nodes.{m}').SPECS}
+
+
+def unknown_parameter(given: dict[str, Any], shared: set[str], declared: Sequence[str]) -> str:
+    """Why a given parameter is refused ('' when none is): one the node does not declare, or, given
+    only in a wildcard section, one that no node of the package declares; with the closest known name."""
+    import difflib
+    declared = set(declared)
+    unknown = [n for n in given if n not in declared]
+    if not unknown:
+        return ''
+    everyone = package_parameter_names() | declared if any(n in shared for n in unknown) else set()
+    for n in unknown:
+        known = everyone if n in shared else declared
+        if n in known:
+            continue
+        close = difflib.get_close_matches(n, sorted(known), n=1, cutoff=0.6)
+        hint = f' (did you mean {close[0]}?)' if close else ''
+        return f"unknown parameter '{n}'{hint}: not declared by this node, nothing reads it"
+    return ''
 
 
 def watch_parameters(node, specs: Sequence[Param], on_change: Callable[[dict[str, Any]], str],
@@ -176,6 +377,12 @@ def watch_parameters(node, specs: Sequence[Param], on_change: Callable[[dict[str
 
     node.add_pre_set_parameters_callback(pre_set)
     node.add_on_set_parameters_callback(on_set)
+
+
+def default_frame(values: dict[str, Any]) -> str:
+    """frame_id's default, ``<joint_prefix>hand`` (``left_hand`` for ``left_``): two hands in one viewer
+    are in two frames, as their joints are two sets of names."""
+    return f"{values['joint_prefix']}hand"
 
 
 def namespace_prefix(node) -> str:
@@ -341,6 +548,9 @@ def run(prog: str, summary: str, specs: Sequence[Param], topics: str, make_node:
     import rclpy
     from rclpy.signals import SignalHandlerOptions
 
+    global ROS_ARGV
+    argv = decimal_lists(argv)      # rcl refuses [0, 0, 0.05]: a list of decimals for it
+    ROS_ARGV = list(argv)           # the node's parameters as given (declare reads them)
     try:
         rclpy.init(args=argv, signal_handler_options=SignalHandlerOptions.NO)
     except Exception as exc:        # rcl's argument parsing (RCLError): one line, not a traceback
