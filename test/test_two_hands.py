@@ -1,5 +1,7 @@
 """Two hands side by side in one domain (issue 13): hand_sim and stability_monitor under /left_hand and
-/right_hand, with joint prefixes, keep their commands, states, verdicts and diagnostics apart."""
+/right_hand, with joint prefixes, keep their commands, states, verdicts and diagnostics apart; and in
+one viewer (issue 23) they are two hands: each in its own frame (<joint_prefix>hand by default), its
+marker namespaces prefixed, no (frame, namespace, id) of a marker in common."""
 from __future__ import annotations
 
 from contextlib import ExitStack
@@ -7,6 +9,7 @@ from contextlib import ExitStack
 from diagnostic_msgs.msg import DiagnosticArray
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
+from visualization_msgs.msg import MarkerArray
 
 from hand_grasp.testing.ros import Collector, NodeProcess, suite_domain
 from hand_grasp_msgs.msg import GraspStability
@@ -31,6 +34,8 @@ def test_two_namespaced_hands_keep_apart():
     for side in SIDES:
         topics[f'/{side}_hand/joint_states'] = JointState
         topics[f'/{side}_hand/grasp_stability'] = GraspStability
+        topics[f'/{side}_hand/markers'] = MarkerArray
+        topics[f'/{side}_hand/stability_markers'] = MarkerArray
     with ExitStack() as stack:
         procs = {}
         for side in SIDES:
@@ -115,4 +120,18 @@ def test_two_namespaced_hands_keep_apart():
             matched = [r for r in replies if r in own]
             assert matched and not [r for r in replies if r in theirs and r not in own], \
                 (side, len(matched), len(replies), len(own), replies[-3:], sorted(own)[-3:])
+        # in one viewer: two frames, prefixed namespaces, nothing in common (markers and stability markers)
+        assert c.wait(lambda: all(c.count(f'/{side}_hand/{t}') for side in SIDES
+                                  for t in ('markers', 'stability_markers')), 30), out()
+        seen = {}
+        for side in SIDES:
+            marks = [m for t in ('markers', 'stability_markers') for a in c.messages[f'/{side}_hand/{t}']
+                     for m in a.markers]
+            assert {m.header.frame_id for m in marks} == {f'{side}_hand'}, side
+            assert all(m.ns.startswith(f'{side}_') for m in marks), {m.ns for m in marks}
+            assert {f'{side}_palm', f'{side}_finger_1', f'{side}_stability_text'} <= {m.ns for m in marks}
+            for msg in c.messages[f'/{side}_hand/joint_states']:
+                assert msg.header.frame_id == f'{side}_hand'
+            seen[side] = {(m.header.frame_id, m.ns, m.id) for m in marks} | {(m.ns, m.id) for m in marks}
+        assert not seen['left'] & seen['right'], sorted(seen['left'] & seen['right'])[:5]
         assert all(p.alive() for p in procs.values()), out()

@@ -24,6 +24,7 @@ from hand_grasp_msgs.msg import ContactForces, FingerContact
 
 from .common import (Param, StartupError, declare, finger_params, finger_params_spec, hand_params_spec, run,
                      watch_parameters, with_namespace)
+from .common import default_frame
 from . import warmup
 from .markers import marker_array
 
@@ -49,8 +50,8 @@ _PHYS = PhysicsConfig()
 SPECS = [
     Param('sim_rate', 1000.0, 'Hz, simulation steps per second of simulated time', 10.0, 20000.0, read_only=True),
     Param('publish_rate', 100.0, 'Hz, joint_states and contact_forces', 1.0, 1000.0, read_only=True),
-    Param('frame_id', 'hand', 'frame of the contact positions and normals and of the markers (hand frame)',
-          read_only=True),
+    Param('frame_id', 'hand', 'frame of the contact positions and normals and of the markers (hand frame); '
+          "default '<joint_prefix>hand'", read_only=True),
     Param('marker_rate', MARKER_RATE, 'Hz, most markers per second (0: no markers)', 0.0, 1000.0),
     Param('marker_force_scale', FORCE_SCALE, 'm/N, length of a contact force arrow per newton', 0.0, 1.0),
     Param('hardware_id', 'hand_sim', "hardware_id of the diagnostic status (default 'hand_sim', under a "
@@ -115,7 +116,7 @@ def make_engine(v: dict, params, cfg: SimConfig, hand: HandLayout, wp: Workpiece
 class HandSimNode(Node):
     def __init__(self) -> None:
         super().__init__('hand_sim')
-        v = declare(self, SPECS, {'hardware_id': with_namespace(self, 'hand_sim')})
+        v = declare(self, SPECS, {'hardware_id': with_namespace(self, 'hand_sim'), 'frame_id': default_frame})
         self.v = v
         params = finger_params(v)
         try:
@@ -286,7 +287,7 @@ class HandSimNode(Node):
         wp = self.sim.workpiece
         specs = hand_markers(self.sim.params, self.sim.hand, st.q, st.force, st.in_contact, st.position, st.normal,
                              (wp.type, wp.size, wp.pose), link_thickness=self.sim.config.link_thickness,
-                             force_scale=self.v['marker_force_scale'])
+                             force_scale=self.v['marker_force_scale'], prefix=self.v['joint_prefix'])
         self.pub_markers.publish(marker_array(specs, self.v['frame_id'], stamp))
 
     def publish_diagnostics(self) -> None:

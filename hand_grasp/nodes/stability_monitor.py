@@ -22,6 +22,7 @@ from hand_grasp_msgs.msg import ContactForces, FingerStability, GraspStability
 
 from .common import (Param, StartupError, declare, finger_params, finger_params_spec, hand_params_spec, run,
                      watch_parameters, with_namespace)
+from .common import default_frame
 from . import warmup
 from .markers import marker_array
 
@@ -65,7 +66,8 @@ SPECS = [
           read_only=True),
     Param('max_actuator_force', MAX_ACTUATOR_FORCE, 'N, largest actuator_force accepted as f10 (above it a '
           'command is ignored, with a warning)', 0.0, 1000.0),
-    Param('frame_id', 'hand', 'frame of the stability markers (the hand frame of contact_forces)', read_only=True),
+    Param('frame_id', 'hand', "frame of the stability markers (the hand frame of contact_forces); default "
+          "'<joint_prefix>hand'", read_only=True),
     Param('marker_rate', MARKER_RATE, 'Hz, most stability_markers per second (0: none)', 0.0, 1000.0),
     Param('marker_force_scale', FORCE_SCALE, 'm/N, length of an f_i arrow per newton', 0.0, 1.0),
 ] + hand_params_spec() + finger_params_spec()
@@ -90,7 +92,7 @@ class StabilityMonitorNode(Node):
 
     def __init__(self) -> None:
         super().__init__('stability_monitor')
-        v = declare(self, SPECS, {'hardware_id': with_namespace(self, 'hand_grasp')})
+        v = declare(self, SPECS, {'hardware_id': with_namespace(self, 'hand_grasp'), 'frame_id': default_frame})
         self.v = v
         self.params = finger_params(v)
         try:
@@ -230,7 +232,7 @@ class StabilityMonitorNode(Node):
             return
         self.last_markers = now
         specs = stability_markers(self.params, self.hand, res.fingers, positions,
-                                  force_scale=self.v['marker_force_scale'])
+                                  force_scale=self.v['marker_force_scale'], prefix=self.v['joint_prefix'])
         self.pub_markers.publish(marker_array(specs, self.v['frame_id'], stamp))
 
     def stale_for(self, now: float) -> float | None:

@@ -4,7 +4,7 @@ A :class:`MarkerSpec` is one visualization_msgs/Marker without the message: name
 so a viewer updates it in place), kind, pose, size, colour, points, text, all SI in the hand frame.
 The nodes turn a list of them into a MarkerArray (hand_grasp.nodes.markers).
 
-hand_sim's markers (namespace: ids):
+hand_sim's markers (namespace: ids; each namespace after the node's joint_prefix, e.g. ``left_palm``):
 
 * ``palm``: 0, a disc of 4 mm whose top face is the palm plane z_H = 0, reaching 10 mm beyond the
   fingers' flexion axes O1;
@@ -20,7 +20,7 @@ hand_sim's markers (namespace: ids):
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import lru_cache
 from typing import Sequence
 
@@ -139,10 +139,11 @@ def workpiece_marker(type_: str, size: Sequence[float], pose: Sequence[float]) -
 
 def hand_markers(p: FingerParams, hand: HandLayout, q: np.ndarray, force: np.ndarray, in_contact: np.ndarray,
                  position: np.ndarray, normal: np.ndarray, workpiece: tuple[str, Sequence[float], Sequence[float]],
-                 *, link_thickness: float, force_scale: float = FORCE_SCALE) -> list[MarkerSpec]:
+                 *, link_thickness: float, force_scale: float = FORCE_SCALE, prefix: str = '') -> list[MarkerSpec]:
     """hand_sim's markers of one state (module docstring): q (3, 4) rad; force (3, 4) N; in_contact
     (3, 4) bool; position (3, 4, 3) m and normal (3, 4, 3) unit (force on the workpiece), hand frame;
-    workpiece (type, size m, pose m/rad); link_thickness m; force_scale m/N."""
+    workpiece (type, size m, pose m/rad); link_thickness m; force_scale m/N; ``prefix`` (the
+    joint_prefix) before every namespace (:func:`with_prefix`)."""
     palm = 2 * palm_radius(p, hand)
     out = [MarkerSpec('palm', 0, 'cylinder', (0.0, 0.0, -PALM_THICKNESS / 2), scale=(palm, palm, PALM_THICKNESS),
                       color=PALM_COLOUR)]
@@ -161,7 +162,16 @@ def hand_markers(p: FingerParams, hand: HandLayout, q: np.ndarray, force: np.nda
                                  CONTACT_COLOUR))
             else:
                 out.append(MarkerSpec('contact_forces', cid, 'delete'))
-    return out
+    return with_prefix(out, prefix)
+
+
+def with_prefix(specs: list[MarkerSpec], prefix: str) -> list[MarkerSpec]:
+    """``specs`` with ``prefix`` before each namespace (``left_`` gives ``left_finger_1``), so that two
+    hands in one viewer (joint prefixes left_, right_) have no marker namespace in common; a DELETEALL
+    (namespace '') is left as it is: it clears its topic's markers whatever their namespace."""
+    if not prefix:
+        return specs
+    return [s if s.kind == 'deleteall' else replace(s, ns=prefix + s.ns) for s in specs]
 
 
 def delete_all() -> list[MarkerSpec]:

@@ -1,6 +1,6 @@
 """What stability_monitor shows on its ``stability_markers`` topic, as plain data (numpy only, no ROS).
 
-Namespaces and ids:
+Namespaces (after the node's joint_prefix, e.g. ``left_stability_forces``) and ids:
 
 * ``stability_forces``: 4 (i - 1) + (k - 1) for contact S_k of finger i, at each contact the monitor
   considers: the model's f_k as an arrow from the contact point along the force direction n_k, f_k
@@ -27,7 +27,7 @@ from hand_grasp.monitor.core import (S_CLOSING, S_EJECTION_RISK, S_NO_CONTACT, S
                                      S_UNDEFINED)
 
 from .links import nominal_contacts
-from .markers import FORCE_SCALE, RGBA, MarkerSpec, arrow, contact_id
+from .markers import FORCE_SCALE, RGBA, MarkerSpec, arrow, contact_id, with_prefix
 
 STATUS_NAMES = {S_OK: 'OK', S_EJECTION_RISK: 'EJECTION_RISK', S_SINGULAR: 'SINGULAR', S_UNDEFINED: 'UNDEFINED',
                 S_NO_DATA: 'NO_DATA', S_CLOSING: 'CLOSING', S_NO_CONTACT: 'NO_CONTACT'}
@@ -59,9 +59,11 @@ def status_colour(status: int) -> RGBA:
 
 
 def stability_markers(p: FingerParams, hand: HandLayout, fingers: Sequence[FingerVerdict],
-                      positions: np.ndarray | None = None, *, force_scale: float = FORCE_SCALE) -> list[MarkerSpec]:
+                      positions: np.ndarray | None = None, *, force_scale: float = FORCE_SCALE,
+                      prefix: str = '') -> list[MarkerSpec]:
     """The monitor's markers of one evaluation (module docstring). positions: the measured contact
-    points (3, 4, 3) m, hand frame, where the monitor used contact_forces, else None (nominal S_k)."""
+    points (3, 4, 3) m, hand frame, where the monitor used contact_forces, else None (nominal S_k);
+    ``prefix`` (the joint_prefix) before every namespace."""
     G, _ = hand.bases(p)
     usable = [r.q is not None for r in fingers]
     q = np.stack([np.asarray(r.q, float) if r.q is not None else np.zeros(4) for r in fingers])
@@ -85,4 +87,4 @@ def stability_markers(p: FingerParams, hand: HandLayout, fingers: Sequence[Finge
                               (1.5 * float(G[i, 0]), 1.5 * float(G[i, 1]), top), scale=(0.0, 0.0, TEXT_HEIGHT),
                               color=colour, text=f'finger {r.finger}: {STATUS_NAMES.get(r.status, r.status)}, '
                                                  f'margin {r.margin:+.3f} N'))
-    return out
+    return with_prefix(out, prefix)
