@@ -1,11 +1,17 @@
 """hand_sim and stability_monitor (and bag_recorder with record:=true) for a full ROS 2 Jazzy install.
 
     ros2 launch hand_grasp hand_grasp.launch.py [params_file:=FILE] [workpiece:=cylinder]
-        [namespace:=left_hand] [joint_prefix:=left_] [record:=true] [bag:=DIR]
+        [namespace:=left_hand] [joint_prefix:=left_] [frame_id:=FRAME] [record:=true] [bag:=DIR]
 
 Both nodes read the same parameter file (default: the package's config/hand.yaml, the paper's Table)
 and joint_prefix; in a namespace their topics are the namespace's (/left_hand/joint_states, ...) and
-their /diagnostics statuses and hardware_id carry it ('left_hand/hand_grasp: grasp stability').
+their /diagnostics statuses and hardware_id carry it ('left_hand/hand_grasp: grasp stability'). Their
+frame_id is '<joint_prefix>hand' unless frame_id:= says otherwise.
+
+With record:=true bag_recorder starts first, and the nodes only once it said it is ready (its READY
+line), so that what they publish from then on is in the bag; it is required: its exit ends the launch.
+A node that exits with an error (e.g. a bad params_file: exit 2) ends the launch with that reason and
+a non-zero status of `ros2 launch`.
 """
 from __future__ import annotations
 
@@ -13,12 +19,14 @@ import os
 
 from ament_index_python.packages import get_package_share_directory
 from launch import LaunchDescription
-from launch.actions import DeclareLaunchArgument, OpaqueFunction
+from launch.actions import DeclareLaunchArgument, OpaqueFunction, RegisterEventHandler, Shutdown
+from launch.event_handlers import OnProcessExit, OnProcessIO
 from launch.substitutions import LaunchConfiguration
 from launch_ros.actions import Node
 
 PACKAGE = 'hand_grasp'
 WORKPIECES = ('none', 'sphere', 'cylinder', 'box')
+READY = b'bag_recorder: ready'          # hand_grasp.nodes.bag_recorder.READY, on its stdout
 
 
 def arguments() -> list[DeclareLaunchArgument]:
@@ -34,27 +42,71 @@ def arguments() -> list[DeclareLaunchArgument]:
                                           '(/diagnostics stays global)'),
         DeclareLaunchArgument('joint_prefix', default_value='',
                               description='prefix of the joint names on joint_states, e.g. left_'),
+        DeclareLaunchArgument('frame_id', default_value='',
+                              description="frame of the contacts and markers of both nodes ('': <joint_prefix>hand)"),
         DeclareLaunchArgument('record', default_value='false', description='true: bag_recorder records too'),
-        DeclareLaunchArgument('bag', default_value='hand_grasp_bag',
-                              description='bag directory of bag_recorder (record:=true); must not exist'),
+        DeclareLaunchArgument('bag', default_value='',
+                              description="bag directory of bag_recorder (record:=true); must not exist "
+                                          "('': hand_grasp_YYYY_MM_DD-hh_mm_ss, as rosbag2 names its bags)"),
     ]
 
 
-def nodes(context) -> list[Node]:
-    """The nodes, from the evaluated arguments."""
+class ExitError(RuntimeError):
+    """A launched process exited with an error: raised from its exit handler, launch logs it, shuts
+    everything down with it as the reason and `ros2 launch` returns 1 (a Shutdown action alone gives 0)."""
+
+
+def exit_actions(name: str, returncode: int | None, required: bool, shutting_down: bool) -> list:
+    """What the launch does when process ``name`` exits: nothing while it shuts down anyway (Ctrl-C);
+    an ExitError on a non-zero status; a Shutdown with the reason when a required process ends."""
+    if shutting_down:
+        return []
+    if returncode:
+        raise ExitError(f'{name} exited with status {returncode} (its output above says why): stopping the launch')
+    if required:
+        return [Shutdown(reason=f'{name} (a required process) exited: stopping the launch')]
+    return []
+
+
+def on_exit_of(name: str, required: bool = False):
+    def handler(event, context) -> list:
+        return exit_actions(name, event.returncode, required, context.is_shutdown)
+    return handler
+
+
+def when_ready(actions: list):
+    """An on_stdout handler that returns ``actions`` once, on the recorder's READY line."""
+    started = []
+
+    def handler(event) -> list | None:
+        if started or READY not in event.text:
+            return None
+        started.append(True)
+        return actions
+    return handler
+
+
+def nodes(context) -> list:
+    """The nodes and their exit handlers, from the evaluated arguments."""
     arg = {name: LaunchConfiguration(name).perform(context)
-           for name in ('params_file', 'workpiece', 'namespace', 'joint_prefix', 'record', 'bag')}
+           for name in ('params_file', 'workpiece', 'namespace', 'joint_prefix', 'frame_id', 'record', 'bag')}
     if arg['workpiece'] not in ('',) + WORKPIECES:
         raise RuntimeError(f"workpiece:={arg['workpiece']}: must be one of {', '.join(WORKPIECES)}")
     ns = arg['namespace'].strip('/')
-    shared = [arg['params_file'], {'joint_prefix': arg['joint_prefix']}]
-    sim = dict(shared[1], **({'workpiece.type': arg['workpiece']} if arg['workpiece'] else {}))
-    out = [Node(package=PACKAGE, executable='hand_sim', namespace=ns, parameters=[shared[0], sim], output='screen'),
-           Node(package=PACKAGE, executable='stability_monitor', namespace=ns, parameters=shared, output='screen')]
-    if arg['record'].lower() in ('true', '1', 'yes'):
-        out.append(Node(package=PACKAGE, executable='bag_recorder', namespace=ns, arguments=['-o', arg['bag']],
-                        output='screen'))
-    return out
+    common = {'joint_prefix': arg['joint_prefix'], **({'frame_id': arg['frame_id']} if arg['frame_id'] else {})}
+    sim = dict(common, **({'workpiece.type': arg['workpiece']} if arg['workpiece'] else {}))
+    hand = [Node(package=PACKAGE, executable='hand_sim', namespace=ns, parameters=[arg['params_file'], sim],
+                 output='screen'),
+            Node(package=PACKAGE, executable='stability_monitor', namespace=ns,
+                 parameters=[arg['params_file'], common], output='screen')]
+    exits = [RegisterEventHandler(OnProcessExit(target_action=n, on_exit=on_exit_of(e)))
+             for n, e in zip(hand, ('hand_sim', 'stability_monitor'))]
+    if arg['record'].lower() not in ('true', '1', 'yes'):
+        return hand + exits
+    rec = Node(package=PACKAGE, executable='bag_recorder', namespace=ns,
+               arguments=['-o', arg['bag']] if arg['bag'] else [], output='screen')
+    return [*exits, RegisterEventHandler(OnProcessExit(target_action=rec, on_exit=on_exit_of('bag_recorder', True))),
+            RegisterEventHandler(OnProcessIO(target_action=rec, on_stdout=when_ready(hand))), rec]
 
 
 def generate_launch_description() -> LaunchDescription:

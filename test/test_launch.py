@@ -1,7 +1,9 @@
 """launch/hand_grasp.launch.py: installed where `ros2 launch hand_grasp hand_grasp.launch.py` finds it,
 declares the arguments the README lists, and, where launch and launch_ros are importable (a full ROS 2
 install; not on the package index here), starts hand_sim and stability_monitor in a namespace and stops
-them on Ctrl-C with every process exiting cleanly."""
+them on Ctrl-C with every process exiting cleanly, and exits non-zero with the reason when a node fails.
+Everywhere, the file is also run against stand-ins of launch's classes (the entities it returns and its
+event handlers' decisions: the recorder first, the nodes on its ready line, exits ending the launch)."""
 from __future__ import annotations
 
 import ast
@@ -16,7 +18,7 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-ARGUMENTS = ['params_file', 'workpiece', 'namespace', 'joint_prefix', 'record', 'bag']
+ARGUMENTS = ['params_file', 'workpiece', 'namespace', 'joint_prefix', 'frame_id', 'record', 'bag']
 HAVE_LAUNCH = all(importlib.util.find_spec(m) is not None for m in ('launch', 'launch_ros'))
 
 # what `ros2 launch FILE ARG:=VALUE ...` does (ros2launch), without ros2cli
@@ -84,3 +86,97 @@ def test_launch_starts_both_nodes_in_a_namespace_and_ctrl_c_stops_them_cleanly(t
         assert rc == 0, out
         assert 'process has died' not in out and 'Traceback' not in out, out
         assert out.count('process has finished cleanly') == 2, out
+
+
+class _Entity:
+    """Stand-in of a launch entity: keeps its arguments."""
+
+    def __init__(self, *args, **kwargs) -> None:
+        self.args, self.kwargs = args, kwargs
+        self.__dict__.update(kwargs)          # an event's fields (text, returncode)
+
+
+class _Config(_Entity):
+    def perform(self, context: dict) -> str:
+        return context[self.args[0]]
+
+
+@pytest.fixture()
+def launch_file(monkeypatch):
+    """The launch file's module, run against stand-ins of launch / launch_ros (none is installed here)."""
+    import runpy
+    import types
+    names = {'launch': ['LaunchDescription'], 'launch.actions': ['DeclareLaunchArgument', 'OpaqueFunction',
+                                                                 'RegisterEventHandler', 'Shutdown'],
+             'launch.event_handlers': ['OnProcessExit', 'OnProcessIO'], 'launch.substitutions': [],
+             'launch_ros': [], 'launch_ros.actions': ['Node']}
+    for mod, classes in names.items():
+        m = types.ModuleType(mod)
+        for c in classes:
+            setattr(m, c, type(c, (_Entity,), {}))
+        monkeypatch.setitem(sys.modules, mod, m)
+    sys.modules['launch.substitutions'].LaunchConfiguration = _Config
+    return types.SimpleNamespace(**runpy.run_path(str(ROOT / 'launch' / 'hand_grasp.launch.py')))
+
+
+def evaluated(launch_file, **given) -> list:
+    ld = launch_file.generate_launch_description()
+    defaults = {a.args[0]: a.kwargs['default_value'] for a in ld.args[0][:-1]}
+    return ld.args[0][-1].kwargs['function']({**defaults, **given})
+
+
+def kind(e) -> str:
+    return type(e).__name__
+
+
+def test_launch_record_starts_the_recorder_first_and_the_nodes_on_its_ready_line(launch_file):
+    from hand_grasp.nodes.bag_recorder import READY
+    assert launch_file.READY == READY.encode()
+    out = evaluated(launch_file, record='true', joint_prefix='left_')
+    started = [e for e in out if kind(e) == 'Node']
+    assert [e.kwargs['executable'] for e in started] == ['bag_recorder'] and started[0].kwargs['arguments'] == []
+    io = [e.args[0] for e in out if kind(e) == 'RegisterEventHandler' and kind(e.args[0]) == 'OnProcessIO']
+    assert len(io) == 1 and io[0].kwargs['target_action'] is started[0]
+    on_stdout = io[0].kwargs['on_stdout']
+    assert on_stdout(_Entity(text=b'[INFO] recording /joint_states')) is None
+    nodes = on_stdout(_Entity(text=READY.encode() + b': recording 0 topic(s) to x\n'))
+    assert [n.kwargs['executable'] for n in nodes] == ['hand_sim', 'stability_monitor']
+    assert on_stdout(_Entity(text=READY.encode())) is None                 # once
+    for n in nodes:                     # frame_id left to the nodes' default, <joint_prefix>hand
+        assert n.kwargs['parameters'][1]['joint_prefix'] == 'left_' and 'frame_id' not in n.kwargs['parameters'][1]
+    named = evaluated(launch_file, record='true', bag='my_bag', frame_id='cell_hand')
+    assert [e.kwargs['arguments'] for e in named if kind(e) == 'Node'] == [['-o', 'my_bag']]
+    without = evaluated(launch_file, frame_id='cell_hand')
+    assert [e.kwargs['executable'] for e in without if kind(e) == 'Node'] == ['hand_sim', 'stability_monitor']
+    assert all(e.kwargs['parameters'][1]['frame_id'] == 'cell_hand' for e in without if kind(e) == 'Node')
+
+
+def test_launch_ends_with_an_error_when_a_node_fails_and_when_the_recorder_exits(launch_file):
+    out = evaluated(launch_file, record='true', bag='exists')
+    handlers = {}
+    for e in out:
+        if kind(e) == 'RegisterEventHandler' and kind(e.args[0]) == 'OnProcessExit':
+            h = e.args[0].kwargs
+            handlers[h['target_action'].kwargs['executable']] = h['on_exit']
+    assert sorted(handlers) == ['bag_recorder', 'hand_sim', 'stability_monitor']
+    running, stopping = _Entity(), _Entity()
+    running.is_shutdown, stopping.is_shutdown = False, True
+    for name, on_exit in handlers.items():
+        with pytest.raises(launch_file.ExitError, match=f'{name} exited with status 2'):
+            on_exit(_Entity(returncode=2), running)          # e.g. 'output directory exists', a bad params_file
+        assert on_exit(_Entity(returncode=1), stopping) == []  # Ctrl-C: the launch is ending anyway
+    assert handlers['hand_sim'](_Entity(returncode=0), running) == []
+    shutdown = handlers['bag_recorder'](_Entity(returncode=0), running)
+    assert [kind(a) for a in shutdown] == ['Shutdown'] and 'bag_recorder' in shutdown[0].kwargs['reason']
+
+
+@pytest.mark.skipif(not HAVE_LAUNCH, reason='launch and launch_ros are not importable (a full ROS 2 install has '
+                                            'them; they are not on the package index here)')
+def test_launch_exits_non_zero_with_the_reason_when_its_nodes_fail(tmp_path):
+    from hand_grasp.testing.ros import ros_env, suite_domain
+    bad = tmp_path / 'bad.yaml'
+    bad.write_text('/**:\n  ros__parameters:\n    warn_margn: 0.1\n')
+    r = subprocess.run([sys.executable, '-c', RUNNER, str(installed()), f'params_file:={bad}'],
+                       env=ros_env(suite_domain(3)), capture_output=True, text=True, timeout=120)
+    assert r.returncode != 0, r.stdout + r.stderr
+    assert 'exited with status 2' in r.stdout + r.stderr and 'did you mean warn_margin' in r.stdout + r.stderr

@@ -1,6 +1,6 @@
 """bag_recorder: record topics to a rosbag2 MCAP bag (serialized messages, QoS matched to the publishers).
 
-    bag_recorder -o DIR [--topics T ...] [--all] [--max-duration S] [--max-size BYTES]
+    bag_recorder [-o DIR] [--topics T ...] [--all] [--max-duration S] [--max-size BYTES]
                  [--compression none|zstd|lz4] [--flush-interval S] [--use-sim-time]
     bag_recorder --repair DIR
 
@@ -45,10 +45,31 @@ WAIT_TIMEOUT_NS = 50_000_000
 MISSING_WARN_AFTER = 2.0    # s of waiting before a topic asked for without a publisher is warned about
 
 
+DEFAULT_PREFIX = 'hand_grasp'
+#: the line printed (stdout, flushed) once the recorder is subscribed to the topics that have publishers
+#: and records any that appears from then on: what a launch file or a script waits for before publishing
+READY = 'bag_recorder: ready'
+
+
+def default_output(now: float | None = None) -> str:
+    """The bag directory without -o: ``hand_grasp_YYYY_MM_DD-hh_mm_ss`` at ``now`` (s since the epoch,
+    default the current time), local time, as rosbag2's ``rosbag2_YYYY_MM_DD-hh_mm_ss``."""
+    return time.strftime(f'{DEFAULT_PREFIX}_%Y_%m_%d-%H_%M_%S', time.localtime(now))
+
+
+def report_ready(rec, output: str) -> None:
+    """One discovery (subscribed to every wanted topic that has a publisher now), then :data:`READY`
+    on stdout: a publisher that appears after it is recorded from its first message on, provided it
+    waits for the recorder's subscription as ``ros2 topic pub --once -w N`` does (N counting the recorder)."""
+    rec.discover()
+    print(f'{READY}: recording {len(rec.topics)} topic(s) to {output}, and each new one as it appears', flush=True)
+
+
 def parse(argv: list[str]) -> argparse.Namespace:
     ap = argparse.ArgumentParser(prog='bag_recorder', description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument('-o', '--output', help='bag directory to create (must not exist or be empty)')
+    ap.add_argument('-o', '--output', help='bag directory to create (must not exist or be empty; default '
+                    f'{DEFAULT_PREFIX}_YYYY_MM_DD-hh_mm_ss, local time, as rosbag2 names its bags)')
     ap.add_argument('--topics', nargs='+', default=None, help=f'topics (default: {" ".join(DEFAULT_TOPICS)})')
     ap.add_argument('--all', action='store_true', help='every topic discovered')
     ap.add_argument('--max-duration', type=float, default=0.0, help='s per file before splitting (0: none)')
@@ -59,7 +80,7 @@ def parse(argv: list[str]) -> argparse.Namespace:
     ap.add_argument('--repair', metavar='DIR', help='repair a bag left by a crash and exit')
     a = ap.parse_args(argv)
     if not a.repair and not a.output:
-        ap.error('-o DIR is required (or --repair DIR)')
+        a.output = default_output()
     if a.flush_interval <= 0:
         ap.error('--flush-interval must be > 0 s')
     if a.max_duration < 0 or a.max_size < 0:
@@ -301,6 +322,7 @@ def main(argv: list[str] | None = None) -> int:
     signal.signal(signal.SIGTERM, stop)
     started = time.monotonic()
     try:
+        report_ready(rec, a.output)
         rec.spin()
     finally:
         rec.drain_all()
