@@ -11,7 +11,8 @@
 #   ./run.sh mutate [ARGS]    setup, requirements-dev.txt (cosmic-ray), then mutation testing of the core
 #                             packages (mutation/mutate.py; ARGS: packages or paths, --sample N, --timeout T)
 #   ./run.sh exec CMD [ARGS]  setup, then CMD in the built environment (e.g. an installed executable)
-#   ./run.sh shell            setup, then an interactive shell in the built environment
+#   ./run.sh shell            setup, then an interactive shell in the built environment (.venv's python
+#                             first on PATH, after ~/.bashrc ran)
 #
 # Every step is idempotent: with nothing changed, setup takes a few seconds. Nothing outside the
 # repository is written. The first failing step stops the script with a message naming it.
@@ -190,6 +191,15 @@ case "$cmd" in
     cd "$ROOT"
     exec python mutation/mutate.py "$@" ;;
   exec) setup; exec "$@" ;;
-  shell) setup; exec bash -i ;;
+  shell)
+    setup
+    # ~/.bashrc runs after this script's environment (pyenv, conda, ... put their python first): an rcfile
+    # that sources it, then puts .venv's bin back in front, so that python is .venv's and rclpy imports
+    mkdir -p "$ROOT/log"
+    rc="$ROOT/log/shell.bashrc"
+    { echo '[ -f "$HOME/.bashrc" ] && . "$HOME/.bashrc"'
+      printf 'export PATH=%q:"$PATH"\n' "$VENV/bin"
+      echo 'PS1="(hand_grasp) ${PS1-}"'; } > "$rc"
+    exec bash --rcfile "$rc" -i ;;
   *) echo "usage: ./run.sh {setup|test|demo|bench|mutate|exec|shell} [ARGS]" >&2; exit 2 ;;
 esac

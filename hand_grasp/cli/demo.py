@@ -18,6 +18,7 @@ from __future__ import annotations
 import argparse
 import sys
 from pathlib import Path
+from typing import Callable
 
 from hand_grasp.model import default_params_path, home, load_params
 from hand_grasp.scenario import ScenarioError, load_scenario, scenarios_dir, shipped_scenarios
@@ -126,7 +127,8 @@ def ros_session(scn, bag: Path) -> None:
     from hand_grasp.rosproc import Collector, NodeProcess, executable, isolated_domain_id, ros_env
 
     shutil.rmtree(bag, ignore_errors=True)
-    domain = isolated_domain_id(77)
+    domain, whose = demo_domain(lambda: isolated_domain_id(77))
+    print(f'ROS_DOMAIN_ID {domain} ({whose})', flush=True)
     params_file = str(scn.params_file)
     with NodeProcess('hand_sim', domain_id=domain, params_file=params_file,
                      params={**scn.hand_sim_parameters(), 'publish_rate': PUBLISH_RATE}), \
@@ -221,6 +223,18 @@ def ros_session(scn, bag: Path) -> None:
                   f'per finger {list(considered)}')
         if len(runs) > 12:
             print(f'  ... {len(runs) - 12} more changes')
+
+
+def demo_domain(isolated: Callable[[], int]) -> tuple[int, str]:
+    """(domain id, whose): the user's ROS_DOMAIN_ID when set (so that their tools see the session),
+    else ``isolated()``, a free one of this process's own."""
+    import os
+    given = os.environ.get('ROS_DOMAIN_ID', '').strip()
+    if given:
+        if not given.isdigit() or not 0 <= int(given) <= 232:
+            raise SystemExit(f'demo: ROS_DOMAIN_ID={given!r}: an integer in [0, 232] (or unset: a free one)')
+        return int(given), 'your ROS_DOMAIN_ID'
+    return isolated(), 'a free one; set ROS_DOMAIN_ID to choose it'
 
 
 def main(argv: list[str] | None = None) -> int:
