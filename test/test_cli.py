@@ -109,6 +109,18 @@ def test_design_sweep_unknown_parameter():
         design_sweep.main(['--sweep', 'zz', '0', '1', '2'])
 
 
+def test_demo_takes_the_users_ros_domain_id(monkeypatch):
+    """Issue 23: the demo picked its own domain even when the user had set ROS_DOMAIN_ID."""
+    from hand_grasp.cli import demo
+    monkeypatch.setenv('ROS_DOMAIN_ID', '42')
+    assert demo.demo_domain(lambda: 7) == (42, 'your ROS_DOMAIN_ID')
+    monkeypatch.setenv('ROS_DOMAIN_ID', 'x')
+    with pytest.raises(SystemExit, match='ROS_DOMAIN_ID'):
+        demo.demo_domain(lambda: 7)
+    monkeypatch.delenv('ROS_DOMAIN_ID')
+    assert demo.demo_domain(lambda: 7)[0] == 7
+
+
 @pytest.fixture(scope='module')
 def demo_run(tmp_path_factory):
     """``demo --out DIR`` once for the tests below: (DIR, the finished process)."""

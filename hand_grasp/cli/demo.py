@@ -7,7 +7,7 @@ run in the simulation core and judged by the monitor's logic, with progress line
 figures in out/scenario_<name>/ (grasp_figure); a design sweep around the Table; the criterion against
 MuJoCo on 40 configurations of hand_stable.yaml (physics_check: out/physics_check.csv, .png); then (unless
 --no-ros) the cylinder scenario (or the first --scenario) over ROS 2: the hand_sim and
-stability_monitor nodes on an isolated domain, the force profile published as it runs, everything
+stability_monitor nodes on ROS_DOMAIN_ID when set (else a free domain), the force profile published as it runs, everything
 recorded by bag_recorder to out/demo_bag (markers included: it opens in Foxglove; play it again
 with `bag_player out/demo_bag`) and drawn from the bag into out/demo_bag_figures/. Every scenario
 file is checked before anything starts (exit 2 naming the field). Prints the figures, and at the
