@@ -249,3 +249,20 @@ def test_stability_markers_of_the_monitor_at_the_measured_contacts(cylinder):
                 np.testing.assert_allclose(start, st.position[r.finger - 1, k], atol=0)
                 assert np.linalg.norm(end - start) == pytest.approx(SCALE * abs(r.f[k]), rel=1e-9)
                 assert a.color == status_colour(r.status)
+
+
+def test_a_joint_prefix_prefixes_every_namespace_but_deleteall(cylinder):
+    """Issue 23: two hands in one viewer: with joint_prefix 'left_' every namespace starts with it, the
+    rest of each marker unchanged; a DELETEALL (namespace '') clears its topic whatever the namespaces."""
+    from hand_grasp.viz.markers import delete_all, with_prefix
+    sim, st = cylinder
+    wp = sim.workpiece
+    plain = markers_of(sim, st)
+    left = hand_markers(P, HAND, st.q, st.force, st.in_contact, st.position, st.normal, (wp.type, wp.size, wp.pose),
+                        link_thickness=sim.config.link_thickness, force_scale=SCALE, prefix='left_')
+    assert [m.ns for m in left] == ['left_' + m.ns for m in plain]
+    assert [m.__class__(**{**vars(m), 'ns': m.ns[5:]}) for m in left] == plain
+    fingers = [Verdict(i, np.full(4, 0.1), np.ones(4, bool), 0.1, S_OK, home(P).q) for i in (1, 2, 3)]
+    assert {m.ns for m in stability_markers(P, HAND, fingers, prefix='right_')} == {'right_stability_forces',
+                                                                                    'right_stability_text'}
+    assert with_prefix(delete_all(), 'left_') == delete_all()
