@@ -7,7 +7,7 @@ run in the simulation core and judged by the monitor's logic, with progress line
 figures in out/scenario_<name>/ (grasp_figure); a design sweep around the Table; the criterion against
 MuJoCo on 40 configurations of hand_stable.yaml (physics_check: out/physics_check.csv, .png); then (unless
 --no-ros) the cylinder scenario (or the first --scenario) over ROS 2: the hand_sim and
-stability_monitor nodes on an isolated domain, the force profile published as it runs, everything
+stability_monitor nodes on ROS_DOMAIN_ID when set (else a free domain), the force profile published as it runs, everything
 recorded by bag_recorder to out/demo_bag (markers included: it opens in Foxglove; play it again
 with `bag_player out/demo_bag`) and drawn from the bag into out/demo_bag_figures/. Every scenario
 file is checked before anything starts (exit 2 naming the field). Prints the figures, and at the
@@ -18,6 +18,7 @@ from __future__ import annotations
 import argparse
 import sys
 from pathlib import Path
+from typing import Callable
 
 from hand_grasp.model import default_params_path, home, load_params
 from hand_grasp.scenario import ScenarioError, load_scenario, scenarios_dir, shipped_scenarios
@@ -126,7 +127,8 @@ def ros_session(scn, bag: Path) -> None:
     from hand_grasp.rosproc import Collector, NodeProcess, executable, isolated_domain_id, ros_env
 
     shutil.rmtree(bag, ignore_errors=True)
-    domain = isolated_domain_id(77)
+    domain, whose = demo_domain(lambda: isolated_domain_id(77))
+    print(f'ROS_DOMAIN_ID {domain} ({whose})', flush=True)
     params_file = str(scn.params_file)
     with NodeProcess('hand_sim', domain_id=domain, params_file=params_file,
                      params={**scn.hand_sim_parameters(), 'publish_rate': PUBLISH_RATE}), \
@@ -221,6 +223,18 @@ def ros_session(scn, bag: Path) -> None:
                   f'per finger {list(considered)}')
         if len(runs) > 12:
             print(f'  ... {len(runs) - 12} more changes')
+
+
+def demo_domain(isolated: Callable[[], int]) -> tuple[int, str]:
+    """(domain id, whose): the user's ROS_DOMAIN_ID when set (so that their tools see the session),
+    else ``isolated()``, a free one of this process's own."""
+    import os
+    given = os.environ.get('ROS_DOMAIN_ID', '').strip()
+    if given:
+        if not given.isdigit() or not 0 <= int(given) <= 232:
+            raise SystemExit(f'demo: ROS_DOMAIN_ID={given!r}: an integer in [0, 232] (or unset: a free one)')
+        return int(given), 'your ROS_DOMAIN_ID'
+    return isolated(), 'a free one; set ROS_DOMAIN_ID to choose it'
 
 
 def main(argv: list[str] | None = None) -> int:
