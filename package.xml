@@ -42,6 +42,8 @@
   <test_depend>builtin_interfaces</test_depend>
   <test_depend>python3-catkin-pkg</test_depend>
   <test_depend>python3-hypothesis</test_depend>
+  <!-- a pip rule (rosdistro rosdep/python.yaml): the URDF's tests parse it with yourdfpy -->
+  <test_depend>python3-yourdfpy-pip</test_depend>
 
   <export>
     <build_type>ament_python</build_type>

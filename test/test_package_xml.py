@@ -20,6 +20,7 @@ PYTHON_KEYS = {
     'tqdm': 'python3-tqdm',
     'hypothesis': 'python3-hypothesis',
     'mujoco': 'python3-mujoco-pip',            # a pip rule
+    'yourdfpy': 'python3-yourdfpy-pip',        # a pip rule (the robot description's tests)
 }
 # declared although nothing imports them yet, and why
 PLANNED: dict[str, str] = {}
