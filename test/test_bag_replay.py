@@ -121,8 +121,8 @@ def test_replay_reproduces_recorded_outputs_exactly_and_twice(golden):
     cf_msg = [m for m in inputs[:last_js] if m.topic == '/contact_forces'][-1]
     j = deserialize_message(inputs[last_js].data, JointState)
     cf = deserialize_message(cf_msg.data, ContactForces)
-    q = np.array(j.position).reshape(3, 5)[:, :4]
-    f10 = np.array(j.effort).reshape(3, 5)[:, 4]
+    q = np.array(j.position[:15]).reshape(3, 5)[:, :4]
+    f10 = np.array(j.effort[:15]).reshape(3, 5)[:, 4]
     closed = np.array([x.in_contact for x in cf.contacts]).reshape(3, 4)
     pts = np.array([(x.position.x, x.position.y, x.position.z) for x in cf.contacts]).reshape(3, 4, 3)
     from hand_grasp.hand import SPRING_REST_OFFSET, SPRING_STIFFNESS

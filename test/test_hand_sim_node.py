@@ -15,8 +15,9 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 from std_srvs.srv import Trigger
 
+from hand_grasp.description import joint_names, tree_joint_values
 from hand_grasp.hand import MAX_ACTUATOR_FORCE
-from hand_grasp.model import FingerParams
+from hand_grasp.model import FingerParams, geometry
 from hand_grasp.sim.quasistatic import HandSim
 from hand_grasp.testing.ros import WAIT_TIMEOUT, Collector, NodeProcess, suite_domain
 from hand_grasp_msgs.msg import ContactForces
@@ -51,7 +52,7 @@ def test_closing_on_cylinder_publishes_joint_states_and_contacts(sim):
                                                                  c.messages['contact_forces'][-1].contacts), 20), \
         proc.output()
     js = c.messages['joint_states'][-1]
-    assert len(js.name) == 15 and len(js.position) == len(js.velocity) == len(js.effort) == 15
+    assert js.name == joint_names() and len(js.position) == len(js.velocity) == len(js.effort) == 48
     assert js.name[:5] == ['finger_1_theta1', 'finger_1_theta2', 'finger_1_theta6', 'finger_1_theta7',
                            'finger_1_actuator']
     assert js.effort[4] == 2.0 and 0.05 < js.position[4] < 0.2          # f10 (N), d0 (m)
@@ -64,6 +65,36 @@ def test_closing_on_cylinder_publishes_joint_states_and_contacts(sim):
     assert [(x.finger, x.contact) for x in cf.contacts] == [(i, k) for i in (1, 2, 3) for k in (1, 2, 3, 4)]
     assert any(s in (ContactForces.STATUS_CONTACT, ContactForces.STATUS_STALLED) for s in cf.finger_status)
 
+
+
+def test_joint_states_carry_every_joint_of_the_robot_description(sim):
+    """The passive joints after the 15 (hand_grasp.description), at the values of the published q, and
+    the URDF's forward kinematics (yourdfpy) with the published values puts O3, O4 (the spherical
+    loop's cut), O7 and P8 (Loop 2's cut) where the model puts them for that q -- over DDS, once."""
+    import io
+
+    import yourdfpy
+
+    from hand_grasp.description.urdf import hand_urdf
+    from hand_grasp.hand import HandLayout
+    proc, c, pub = sim
+    p, hand = FingerParams(), HandLayout()
+    n = c.count('joint_states')
+    pub.publish(Float64MultiArray(data=[1.0]))
+    assert c.wait(lambda: c.count('joint_states') > n + 2, 20), proc.output()
+    js = c.messages['joint_states'][-1]
+    assert js.name == joint_names() and all(e == 0.0 for e in js.effort[15:])
+    q = np.array(js.position[:15]).reshape(3, 5)[:, :4]
+    np.testing.assert_allclose(np.array(js.position[15:]).reshape(3, -1), tree_joint_values(p, hand, q)[:, 5:],
+                               rtol=0, atol=1e-12)
+    robot = yourdfpy.URDF.load(io.StringIO(hand_urdf(p, hand)), load_meshes=False)
+    robot.update_cfg(dict(zip(js.name, js.position)))
+    g = geometry(p, q)
+    for i in range(3):
+        G, R = hand.base(i + 1, p)
+        for k, point in enumerate(('O3', 'O4', 'O7', 'P8')):
+            frame = robot.get_transform(f'finger_{i + 1}_{point}', 'hand')
+            np.testing.assert_allclose(frame[:3, 3], G + R @ getattr(g, point).value()[i], rtol=0, atol=1e-9)
 
 
 def test_each_contact_position_is_on_its_own_link(sim):
@@ -86,7 +117,7 @@ def test_each_contact_position_is_on_its_own_link(sim):
             break
     assert js, 'no joint_states with the stamp of a contact_forces message'
     js = js[-1]
-    q = np.array(js.position).reshape(3, 5)[:, :4]
+    q = np.array(js.position[:15]).reshape(3, 5)[:, :4]
     p = FingerParams()
     mon = Monitor(p, MonitorConfig())
     links = links_from_points(p, kernel.run(mon._block, q, full=True)[0])
@@ -293,7 +324,8 @@ def test_the_mujoco_engine_publishes_the_same_topics_and_fields():
         assert command(c, pub, [5.0], closed, 60), proc.output()
         js = c.messages['joint_states'][-1]
         names = [f'finger_{i}_{j}' for i in (1, 2, 3) for j in ('theta1', 'theta2', 'theta6', 'theta7', 'actuator')]
-        assert js.name == names and len(js.position) == len(js.velocity) == len(js.effort) == 15
+        assert js.name[:15] == names and js.name == joint_names()
+        assert len(js.position) == len(js.velocity) == len(js.effort) == 48
         assert [js.effort[k] for k in (4, 9, 14)] == [5.0] * 3 and 0.05 < js.position[4] < 0.2
         assert all(math.isfinite(x) for x in js.position + js.velocity + js.effort)
         rest = HandSim(FingerParams()).q_rest                        # closed: the fingers left the open posture

@@ -63,8 +63,8 @@ def test_with_stability_monitor_the_monitor_follows_the_model():
             js = by_stamp.get(stamp)
             if js is None:
                 continue
-            q = np.array(js.position).reshape(3, 5)[:, :4]
-            f10 = np.array(js.effort).reshape(3, 5)[:, 4]
+            q = np.array(js.position[:15]).reshape(3, 5)[:, :4]
+            f10 = np.array(js.effort[:15]).reshape(3, 5)[:, 4]
             got = np.array([fs.f for fs in g.fingers])
             cons_got = np.array([fs.contact_considered for fs in g.fingers])
 

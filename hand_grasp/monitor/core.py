@@ -17,13 +17,16 @@ from hand_grasp.model import FingerParams, home, kernel, reason_name
 from hand_grasp.model.criterion import _PREFERRED_TABLE, COND_MAX
 from hand_grasp.model.geometry import block, layout
 from hand_grasp.model.links import lengths, links_from_points, locate
+from hand_grasp.description.tree import ACTIVE, PASSIVE
 from hand_grasp.model.limits import JOINT_NAMES, joint_limits
 from hand_grasp.model.reasons import SINGULAR_MASK
 from hand_grasp.hand import N_FINGERS, THETA2_SIGNS, HandLayout
 
 from . import step
 
-_JOINTS = r'finger_(\d+)_(theta1|theta2|theta6|theta7|actuator)$'
+# the hand's joints: the judged ones and (hand_grasp.description) the passive joints of the tree that
+# hand_sim publishes too, for robot_state_publisher: known, not judged
+_JOINTS = r'finger_(\d+)_(' + '|'.join((*ACTIVE, *PASSIVE)) + r')$'
 
 # Levels, as diagnostic_msgs/DiagnosticStatus.
 OK, WARN, ERROR, STALE = 0, 1, 2, 3

@@ -14,6 +14,7 @@ from std_msgs.msg import Float64MultiArray
 from std_srvs.srv import Trigger
 from visualization_msgs.msg import MarkerArray
 
+from hand_grasp.description.tree import PASSIVE, passive_joint_state
 from hand_grasp.hand import MAX_ACTUATOR_FORCE, N_FINGERS, HandLayout, actuator_force_problem
 from hand_grasp.physics.config import PhysicsConfig
 from hand_grasp.sim.pacing import StepPacer
@@ -33,7 +34,9 @@ TOPICS = """topics:
              1 value for all fingers or 3; acts on the simulation at once
   publishes  joint_states (sensor_msgs/msg/JointState): <joint_prefix>finger_<i>_theta1|theta2|theta6|theta7
              (rad, rad/s, effort = contact torque J^T f in N m) and <joint_prefix>finger_<i>_actuator
-             (position d0 in m, velocity in m/s, effort f10 in N); at most publish_rate
+             (position d0 in m, velocity in m/s, effort f10 in N), then the passive joints of the robot
+             description (hand_grasp.description: coupler, alpha_b, psi1, ...; rad from home, effort 0);
+             at most publish_rate
   publishes  contact_forces (hand_grasp_msgs/msg/ContactForces): all 12 contacts, finger_status; with joint_states
   publishes  markers (visualization_msgs/msg/MarkerArray): palm, every link, the workpiece, an arrow per
              closed contact (marker_force_scale m/N) in frame_id, stamped as joint_states; at most marker_rate
@@ -260,6 +263,7 @@ class HandSimNode(Node):
             js.position.append(float(st.d0[i]))
             js.velocity.append(float(st.d0dot[i]))
             js.effort.append(float(st.f10[i]))
+        self.add_passive_joints(js, st, prefix)
         self.pub_js.publish(js)
         cf = ContactForces()
         cf.header.stamp = stamp
@@ -275,6 +279,16 @@ class HandSimNode(Node):
                     normal=Vector3(x=float(n[0]), y=float(n[1]), z=float(n[2]))))
         self.pub_cf.publish(cf)
         self.publish_markers(st, stamp)
+
+    def add_passive_joints(self, js: JointState, st: HandState, prefix: str) -> None:
+        """The tree's passive joints after the 15 above (hand_grasp.description: the spherical mechanism's
+        coupler, the transmission; rad, rad/s), so that robot_state_publisher places every link of the URDF;
+        effort 0: no actuator, no spring on them."""
+        pos, vel = passive_joint_state(self.sim.params, self.sim.hand, st.q, st.qdot)
+        js.name.extend(f'{prefix}finger_{i}_{j}' for i in range(1, N_FINGERS + 1) for j in PASSIVE)
+        js.position.extend(pos.ravel().tolist())
+        js.velocity.extend(vel.ravel().tolist())
+        js.effort.extend([0.0] * pos.size)
 
     def publish_markers(self, st: HandState, stamp) -> None:
         """The markers of ``st`` (hand_grasp.viz.markers), stamped as its joint_states, if a period of

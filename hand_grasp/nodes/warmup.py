@@ -43,7 +43,9 @@ def monitor_paths(p: FingerParams | None = None) -> None:
 
 
 def sim_paths(p: FingerParams | None = None) -> None:
-    """hand_sim's calls: HandSim on every workpiece type, stepped, reset; hand_markers of a state."""
+    """hand_sim's calls: HandSim on every workpiece type, stepped, reset; hand_markers and the passive
+    joints of a state."""
+    from hand_grasp.description.tree import passive_joint_state
     from hand_grasp.sim.quasistatic import HandSim, SimConfig, workpiece_problem
     from hand_grasp.sim.workpiece import TYPES, Workpiece
     from hand_grasp.viz.markers import hand_markers
@@ -59,6 +61,7 @@ def sim_paths(p: FingerParams | None = None) -> None:
             st = sim.step(np.full(N_FINGERS, p.f10), 1e-3)
         hand_markers(p, hand, st.q, st.force, st.in_contact, st.position, st.normal, (wp.type, wp.size, wp.pose),
                      link_thickness=cfg.link_thickness)
+        passive_joint_state(p, hand, st.q, st.qdot)           # joint_states' passive joints (description)
         sim.reset()
 
 
