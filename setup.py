@@ -33,6 +33,7 @@ setup(
         (f'share/{PACKAGE}/config/scenarios/lift', glob('config/scenarios/lift/*.yaml')),
         (f'share/{PACKAGE}/config/parts', glob('config/parts/*.yaml')),
         (f'share/{PACKAGE}/launch', glob('launch/*.launch.py')),
+        (f'share/{PACKAGE}/urdf', glob('urdf/*.urdf')),          # the Table's (hand_description --out)
     ],
     install_requires=['setuptools'],
     zip_safe=False,
