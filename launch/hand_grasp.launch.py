@@ -6,6 +6,9 @@
 Both nodes read the same parameter file (default: the package's config/hand.yaml, the paper's Table)
 and joint_prefix; in a namespace their topics are the namespace's (/left_hand/joint_states, ...) and
 their /diagnostics statuses and hardware_id carry it ('left_hand/hand_grasp: grasp stability').
+Where robot_state_publisher is installed, it runs in the same namespace with the hand's URDF generated
+from params_file and joint_prefix (hand_grasp.description), so TF has every link of the hand under
+<joint_prefix>hand; otherwise the launch says so and goes on without it.
 """
 from __future__ import annotations
 
@@ -13,7 +16,7 @@ import os
 
 from ament_index_python.packages import get_package_share_directory
 from launch import LaunchDescription
-from launch.actions import DeclareLaunchArgument, OpaqueFunction
+from launch.actions import DeclareLaunchArgument, LogInfo, OpaqueFunction
 from launch.substitutions import LaunchConfiguration
 from launch_ros.actions import Node
 
@@ -54,7 +57,21 @@ def nodes(context) -> list[Node]:
     if arg['record'].lower() in ('true', '1', 'yes'):
         out.append(Node(package=PACKAGE, executable='bag_recorder', namespace=ns, arguments=['-o', arg['bag']],
                         output='screen'))
-    return out
+    return out + robot_state_publisher(arg['params_file'], arg['joint_prefix'], ns)
+
+
+def robot_state_publisher(params_file: str, prefix: str, ns: str) -> list:
+    """robot_state_publisher with the hand's URDF (TF of every link from hand_sim's joint_states), or a
+    message when the package is not installed."""
+    from ament_index_python.packages import PackageNotFoundError
+    try:
+        get_package_share_directory('robot_state_publisher')
+    except PackageNotFoundError:
+        return [LogInfo(msg='robot_state_publisher is not installed: no TF of the hand '
+                            '(apt install ros-jazzy-robot-state-publisher)')]
+    from hand_grasp.description.urdf import urdf_from_file
+    return [Node(package='robot_state_publisher', executable='robot_state_publisher', namespace=ns,
+                 parameters=[{'robot_description': urdf_from_file(params_file, prefix)}], output='screen')]
 
 
 def generate_launch_description() -> LaunchDescription:

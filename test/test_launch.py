@@ -49,6 +49,19 @@ def test_launch_file_is_installed_and_declares_its_arguments():
     assert 'ros2 launch hand_grasp hand_grasp.launch.py' in readme and all(f'`{a}' in readme for a in ARGUMENTS)
 
 
+def test_launch_starts_robot_state_publisher_with_the_generated_urdf_when_installed():
+    """The robot_state_publisher block: the URDF of params_file with joint_prefix, in the namespace, and a
+    message instead where the package is missing (what it passes is tested in test_description.py)."""
+    tree = ast.parse((ROOT / 'launch' / 'hand_grasp.launch.py').read_text())
+    fn = next(n for n in tree.body if isinstance(n, ast.FunctionDef) and n.name == 'robot_state_publisher')
+    src = ast.unparse(fn)
+    assert "get_package_share_directory('robot_state_publisher')" in src and 'except PackageNotFoundError' in src
+    assert "LogInfo(msg='robot_state_publisher is not installed" in src
+    assert "'robot_description': urdf_from_file(params_file, prefix)" in src and 'namespace=ns' in src
+    nodes = next(n for n in tree.body if isinstance(n, ast.FunctionDef) and n.name == 'nodes')
+    assert "robot_state_publisher(arg['params_file'], arg['joint_prefix'], ns)" in ast.unparse(nodes)
+
+
 @pytest.mark.skipif(not HAVE_LAUNCH, reason='launch and launch_ros are not importable (a full ROS 2 install has '
                                             'them; they are not on the package index here)')
 def test_launch_starts_both_nodes_in_a_namespace_and_ctrl_c_stops_them_cleanly(tmp_path):
