@@ -107,6 +107,7 @@ def case(request):
 def test_urdf_parses_with_every_published_joint_and_the_hand_frame_as_root(case):
     name, prefix, p, hand, cfg, text, robot = case
     assert root_link(robot) == f'{prefix}hand'
+    assert yourdfpy.URDF.load(io.StringIO(text), load_meshes=False).validate()      # yourdfpy's own checks
     movable = [j.name for j in robot.robot.joints if j.type != 'fixed']
     assert sorted(movable) == sorted(joint_names(prefix)) and len(movable) == N_FINGERS * (len(ACTIVE) + len(PASSIVE))
     assert joint_names(prefix)[:5] == [f'{prefix}finger_1_{j}' for j in ('theta1', 'theta2', 'theta6', 'theta7',

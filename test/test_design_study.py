@@ -323,7 +323,7 @@ def test_saved_design_grasps_a_part_of_the_family_in_hand_sim_over_ros(optimised
 
         def at_rest() -> bool:                   # the study's rest: every joint slower than 1e-3 rad/s
             m = c.messages['joint_states']
-            if not m or list(m[-1].effort[4::5]) != [2.0] * 3:
+            if not m or list(m[-1].effort[4:15:5]) != [2.0] * 3:
                 return False
             return all(abs(v) < 1e-3 for n, v in zip(m[-1].name, m[-1].velocity) if not n.endswith('actuator'))
         assert c.wait(at_rest, 90), sim.output()
