@@ -7,6 +7,9 @@ Both nodes read the same parameter file (default: the package's config/hand.yaml
 and joint_prefix; in a namespace their topics are the namespace's (/left_hand/joint_states, ...) and
 their /diagnostics statuses and hardware_id carry it ('left_hand/hand_grasp: grasp stability'). Their
 frame_id is '<joint_prefix>hand' unless frame_id:= says otherwise.
+Where robot_state_publisher is installed, it runs in the same namespace with the hand's URDF generated
+from params_file and joint_prefix (hand_grasp.description), so TF has every link of the hand under
+<joint_prefix>hand; otherwise the launch says so and goes on without it.
 
 With record:=true bag_recorder starts first, and the nodes only once it said it is ready (its READY
 line), so that what they publish from then on is in the bag; it is required: its exit ends the launch.
@@ -19,7 +22,7 @@ import os
 
 from ament_index_python.packages import get_package_share_directory
 from launch import LaunchDescription
-from launch.actions import DeclareLaunchArgument, OpaqueFunction, RegisterEventHandler, Shutdown
+from launch.actions import DeclareLaunchArgument, LogInfo, OpaqueFunction, RegisterEventHandler, Shutdown
 from launch.event_handlers import OnProcessExit, OnProcessIO
 from launch.substitutions import LaunchConfiguration
 from launch_ros.actions import Node
@@ -101,12 +104,27 @@ def nodes(context) -> list:
                  parameters=[arg['params_file'], common], output='screen')]
     exits = [RegisterEventHandler(OnProcessExit(target_action=n, on_exit=on_exit_of(e)))
              for n, e in zip(hand, ('hand_sim', 'stability_monitor'))]
+    rsp = robot_state_publisher(arg['params_file'], arg['joint_prefix'], ns)
     if arg['record'].lower() not in ('true', '1', 'yes'):
-        return hand + exits
+        return hand + exits + rsp
     rec = Node(package=PACKAGE, executable='bag_recorder', namespace=ns,
                arguments=['-o', arg['bag']] if arg['bag'] else [], output='screen')
     return [*exits, RegisterEventHandler(OnProcessExit(target_action=rec, on_exit=on_exit_of('bag_recorder', True))),
-            RegisterEventHandler(OnProcessIO(target_action=rec, on_stdout=when_ready(hand))), rec]
+            RegisterEventHandler(OnProcessIO(target_action=rec, on_stdout=when_ready(hand + rsp))), rec]
+
+
+def robot_state_publisher(params_file: str, prefix: str, ns: str) -> list:
+    """robot_state_publisher with the hand's URDF (TF of every link from hand_sim's joint_states), or a
+    message when the package is not installed."""
+    from ament_index_python.packages import PackageNotFoundError
+    try:
+        get_package_share_directory('robot_state_publisher')
+    except PackageNotFoundError:
+        return [LogInfo(msg='robot_state_publisher is not installed: no TF of the hand '
+                            '(apt install ros-jazzy-robot-state-publisher)')]
+    from hand_grasp.description.urdf import urdf_from_file
+    return [Node(package='robot_state_publisher', executable='robot_state_publisher', namespace=ns,
+                 parameters=[{'robot_description': urdf_from_file(params_file, prefix)}], output='screen')]
 
 
 def generate_launch_description() -> LaunchDescription:
