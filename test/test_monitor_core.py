@@ -257,3 +257,35 @@ def test_config_defaults_are_the_nodes():
     assert (cfg.warn_margin, cfg.hysteresis, cfg.debounce, cfg.stale_timeout) == \
         (declared['warn_margin'], declared['hysteresis'], declared['debounce'], declared['stale_timeout']) == \
         (0.0, 0.01, 1, 1.0)
+
+
+@pytest.mark.parametrize('extra,ignore', [(['finger_2_theta6'], False), (['wrist_joint'] * 2, True),
+                                          (['left_finger_1_actuator'] * 2, False)])
+def test_a_joint_named_twice_refuses_the_whole_state_naming_it(extra, ignore):
+    """Which of the two values would count? Neither: every finger is refused (ERROR, no verdict), the
+    message names the joint, even an ignored one; the same state without the repeat is judged OK."""
+    names, pos, vel, eff = joint_state_arrays([Q_OK] * 3)
+    once = sorted(set(extra) - set(names))
+    ok = parse_joint_state(names + once, pos + [0.0] * len(once), vel + [0.0] * len(once), eff + [0.0] * len(once),
+                           actuator_force=None, nominal_f10=1.0, ignore_unknown=True)
+    assert Monitor(P, MonitorConfig()).evaluate(ok).level == OK
+    z = [0.0] * len(extra)
+    st = parse_joint_state(names + extra, pos + z, vel + z, eff + z, actuator_force=None, nominal_f10=1.0,
+                           ignore_unknown=ignore)
+    assert all(fi.q is None and extra[0] in fi.error for fi in st.fingers)
+    r = Monitor(P, MonitorConfig()).evaluate(st)
+    assert r.level == ERROR and not r.stable and f'duplicate joint names: {extra[0]}' in r.message
+    assert all(f.status == S_NO_DATA and f.level == ERROR and not f.stable for f in r.fingers)
+
+
+def test_parse_joint_name_is_joint_names_inverse_and_refuses_other_names():
+    from hand_grasp.monitor.core import JointName, joint_name, parse_joint_name
+    for prefix in ('', 'left_', 'finger_1_'):
+        for k in (1, 2, 3):
+            for j in ('theta1', 'theta2', 'theta6', 'theta7', 'actuator'):
+                assert parse_joint_name(joint_name(k, j, prefix), prefix) == JointName(prefix, k, j)
+                assert parse_joint_name(joint_name(k, j, prefix), None) == JointName(prefix, k, j)
+    for name, prefix in (('finger_4_theta1', ''), ('finger_0_theta1', ''), ('finger_1_theta3', ''),
+                         ('left_finger_1_theta1', ''), ('finger_1_theta1', 'left_'), ('finger_1_theta1x', None),
+                         ('xfinger_1_theta1', 'left_'), ('finger_1_', None), ('', None)):
+        assert parse_joint_name(name, prefix) is None, name

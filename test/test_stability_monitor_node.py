@@ -117,11 +117,17 @@ def _missing(n, p, v, e):
     return n[1:], p[1:], v[1:], e[1:]
 
 
+def _twice(n, p, v, e):
+    return n + ['finger_1_theta1'], p + [0.0], v + [0.0], e + [0.0]
+
+
 @pytest.mark.parametrize('mangle,where,words', [
     (_drop_velocity, 'hand_grasp: grasp stability', 'velocity has 2 values'),
     (_nan, 'hand_grasp: finger 1 stability', 'non-finite position of finger_1_theta1'),
     (_unknown, 'hand_grasp: grasp stability', 'unknown joint names: finger_9_theta1'),
     (_missing, 'hand_grasp: finger 1 stability', 'missing joint(s) finger_1_theta1'),
+    (_twice, 'hand_grasp: grasp stability', 'duplicate joint names: finger_1_theta1'),
+    (_twice, 'hand_grasp: finger 3 stability', 'duplicate joint names: finger_1_theta1'),
 ])
 def test_malformed_joint_states_are_errors_and_node_survives(monitor, mangle, where, words):
     proc, c, pub = monitor

@@ -24,6 +24,7 @@ from hand_grasp.hand import N_FINGERS, THETA2_SIGNS, HandLayout
 from . import step
 
 _JOINTS = r'finger_(\d+)_(theta1|theta2|theta6|theta7|actuator)$'
+_JOINT_NAME = re.compile(r'^(.*)' + _JOINTS)
 
 # Levels, as diagnostic_msgs/DiagnosticStatus.
 OK, WARN, ERROR, STALE = 0, 1, 2, 3
@@ -45,6 +46,24 @@ _reason_word = functools.lru_cache(maxsize=1024)(reason_name)       # by reason 
 def joint_name(finger: int, joint: str, prefix: str = '') -> str:
     """Joint name as hand_sim publishes it, e.g. finger_2_theta6 (with prefix left_: left_finger_2_theta6)."""
     return f'{prefix}finger_{finger}_{joint}'
+
+
+class JointName(NamedTuple):
+    """A hand joint's name taken apart: ``prefix + finger_<finger>_<joint>``."""
+
+    prefix: str
+    finger: int                     # 1..N_FINGERS
+    joint: str                      # theta1, theta2, theta6, theta7 or actuator
+
+
+def parse_joint_name(name: str, prefix: str | None = '') -> JointName | None:
+    """The inverse of :func:`joint_name`: None for a name that is not one of the hand's joints (another
+    prefix than ``prefix``, a finger outside 1..N_FINGERS, another joint); ``prefix`` None: any prefix.
+    The one parser of joint names (the monitor's layouts, the bag figures of viz.recording)."""
+    m = _JOINT_NAME.match(name)
+    if m is None or (prefix is not None and m.group(1) != prefix) or not 1 <= int(m.group(2)) <= N_FINGERS:
+        return None
+    return JointName(m.group(1), int(m.group(2)), m.group(3))
 
 
 @dataclass
@@ -73,6 +92,7 @@ class _Layout:
     """Where each finger's joints are in a JointState's arrays, for one list of names (resolved once)."""
 
     problem: str                        # duplicate and (unless ignored) unknown names; '' when none
+    duplicate: str                      # 'duplicate joint names: ...' (the message is refused) or ''
     index: dict                         # (finger, joint) -> position in the arrays, as the regex found it
     q_index: tuple                      # per finger: int array (4,) into position/velocity, or None if missing
     missing: tuple                      # per finger: 'missing joint(s) ...' or ''
@@ -95,18 +115,22 @@ def joint_layout(names: Sequence[str], prefix: str = '', ignore_unknown: bool = 
     return lay
 
 
+def _duplicates(names: Sequence[str]) -> str:
+    """'duplicate joint names: a, b' (each named once, sorted), or '' when every name is distinct."""
+    if len(set(names)) == len(names):
+        return ''
+    return f'duplicate joint names: {", ".join(sorted({x for x in names if names.count(x) > 1}))}'
+
+
 def _resolve(names: tuple[str, ...], prefix: str, ignore_unknown: bool) -> _Layout:
-    pattern = re.compile('^' + re.escape(prefix) + _JOINTS)
-    problems: list[str] = []
-    if len(set(names)) != len(names):
-        dup = sorted({x for x in names if names.count(x) > 1})
-        problems.append(f'duplicate joint names: {", ".join(dup)}')
+    duplicate = _duplicates(names)
+    problems = [duplicate] if duplicate else []
     index: dict[tuple[int, str], int] = {}
     unknown = []
     for i, name in enumerate(names):
-        m = pattern.match(name)
-        if m and 1 <= int(m.group(1)) <= N_FINGERS:
-            index[(int(m.group(1)), m.group(2))] = i
+        j = parse_joint_name(name, prefix)
+        if j is not None:
+            index[(j.finger, j.joint)] = i
         else:
             unknown.append(name)
     if unknown and not ignore_unknown:
@@ -117,7 +141,7 @@ def _resolve(names: tuple[str, ...], prefix: str, ignore_unknown: bool) -> _Layo
         missing.append(f'missing joint(s) {", ".join(gone)}' if gone else '')
         q_index.append(None if gone else np.array([index[(k, j)] for j in JOINT_NAMES]))
     block = np.array([np.zeros(4, int) if i is None else i for i in q_index])
-    return _Layout('; '.join(problems), index, tuple(q_index), tuple(missing), block)
+    return _Layout('; '.join(problems), duplicate, index, tuple(q_index), tuple(missing), block)
 
 
 def _bad_lengths(n: int, position: Sequence[float], velocity: Sequence[float], effort: Sequence[float]) -> str:
@@ -137,12 +161,15 @@ def parse_joint_state(names: Sequence[str], position: Sequence[float], velocity:
     ``actuator_force`` is the last valid command (1 or 3 values) used when the state carries no
     actuator effort; without either the parameters' nominal f10 is used (and said so). The hand's
     joints are named ``prefix + finger_<i>_<joint>``; other names are unknown joints. The names'
-    layout is resolved once per distinct list (:func:`joint_layout`).
+    layout is resolved once per distinct list (:func:`joint_layout`). A state with mismatched array
+    lengths or naming a joint twice (which value would count?) is refused: every finger unusable.
     """
     bad = _bad_lengths(len(names), position, velocity, effort)
     if bad:
         return ParsedState([FingerInput(None, 0.0, 'none', 'mismatched lengths') for _ in range(N_FINGERS)], bad)
     lay = joint_layout(names, prefix, ignore_unknown)
+    if lay.duplicate:
+        return ParsedState([FingerInput(None, 0.0, 'none', lay.duplicate) for _ in range(N_FINGERS)], lay.problem)
     q_all = np.asarray(position, dtype=float)[lay.block]
     qdot_all = np.asarray(velocity, dtype=float)[lay.block] if len(velocity) else None
     finite = np.isfinite(q_all).all(axis=1).tolist()
@@ -157,7 +184,7 @@ def parse_joint_state(names: Sequence[str], position: Sequence[float], velocity:
             bad_j = [joint_name(k, j, prefix) for j, v in zip(JOINT_NAMES, q) if not math.isfinite(v)]
             fingers.append(FingerInput(None, 0.0, 'none', f'non-finite position of {", ".join(bad_j)}'))
             continue
-        f10, source = _f10(k, lay.index, effort, actuator_force, nominal_f10)
+        f10, source = finger_f10(k, lay.index, effort, actuator_force, nominal_f10)
         if not (math.isfinite(f10) and f10 >= 0.0):
             fingers.append(FingerInput(None, 0.0, source, f'invalid actuator force {f10!r} N ({source})'))
             continue
@@ -165,8 +192,10 @@ def parse_joint_state(names: Sequence[str], position: Sequence[float], velocity:
     return ParsedState(fingers, lay.problem, q_all, qdot_all)
 
 
-def _f10(k: int, index: dict, effort: Sequence[float], command: Sequence[float] | None,
-         nominal: float) -> tuple[float, str]:
+def finger_f10(k: int, index: dict, effort: Sequence[float], command: Sequence[float] | None,
+               nominal: float) -> tuple[float, str]:
+    """(f10 N, source) of finger k: its actuator joint's effort, else the command (1 or N_FINGERS
+    values), else ``nominal``; ``index`` maps (finger, joint) to positions in ``effort``."""
     i = index.get((k, 'actuator'))
     if i is not None and len(effort) > i:
         return float(effort[i]), 'effort'

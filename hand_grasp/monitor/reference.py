@@ -19,7 +19,7 @@ from hand_grasp.model.limits import JOINT_NAMES, out_of_range
 from hand_grasp.model.reasons import SINGULAR_MASK, Reason
 
 from .core import (_JOINTS, ERROR, OK, S_NO_DATA, S_SINGULAR, S_UNDEFINED, WARN, FingerInput, GraspResult, Monitor,
-                   ParsedState, _f10, grasp_verdict, joint_name)
+                   ParsedState, finger_f10, grasp_verdict, joint_name)
 
 
 def parse_joint_state_reference(names: Sequence[str], position: Sequence[float], velocity: Sequence[float],
@@ -29,7 +29,8 @@ def parse_joint_state_reference(names: Sequence[str], position: Sequence[float],
 
     ``actuator_force`` is the last valid command (1 or 3 values) used when the state carries no
     actuator effort; without either the parameters' nominal f10 is used (and said so). The hand's
-    joints are named ``prefix + finger_<i>_<joint>``; other names are unknown joints.
+    joints are named ``prefix + finger_<i>_<joint>``; other names are unknown joints. Its own regex,
+    not monitor.core.parse_joint_name: the oracle stays independent of the code it checks.
     """
     pattern = re.compile('^' + re.escape(prefix) + _JOINTS)
     n = len(names)
@@ -41,7 +42,8 @@ def parse_joint_state_reference(names: Sequence[str], position: Sequence[float],
         if len(arr) not in (0, n):
             return ParsedState([FingerInput(None, 0.0, 'none', 'mismatched lengths') for _ in range(N_FINGERS)],
                                f'{label} has {len(arr)} values for {n} names')
-    if len(set(names)) != n:
+    refused = len(set(names)) != n
+    if refused:
         dup = sorted({x for x in names if list(names).count(x) > 1})
         problems.append(f'duplicate joint names: {", ".join(dup)}')
     index: dict[tuple[int, str], int] = {}
@@ -54,6 +56,9 @@ def parse_joint_state_reference(names: Sequence[str], position: Sequence[float],
             unknown.append(name)
     if unknown and not ignore_unknown:
         problems.append(f'unknown joint names: {", ".join(unknown[:5])}' + (' ...' if len(unknown) > 5 else ''))
+    if refused:                     # which of the two values would count? The whole state is refused
+        return ParsedState([FingerInput(None, 0.0, 'none', problems[0]) for _ in range(N_FINGERS)],
+                           '; '.join(problems))
     fingers = []
     for k in range(1, N_FINGERS + 1):
         missing = [joint_name(k, j, prefix) for j in JOINT_NAMES if (k, j) not in index]
@@ -65,7 +70,7 @@ def parse_joint_state_reference(names: Sequence[str], position: Sequence[float],
         if bad:
             fingers.append(FingerInput(None, 0.0, 'none', f'non-finite position of {", ".join(bad)}'))
             continue
-        f10, source = _f10(k, index, effort, actuator_force, nominal_f10)
+        f10, source = finger_f10(k, index, effort, actuator_force, nominal_f10)
         if not (math.isfinite(f10) and f10 >= 0.0):
             fingers.append(FingerInput(None, 0.0, source, f'invalid actuator force {f10!r} N ({source})'))
             continue
@@ -104,42 +109,42 @@ class ReferenceMonitor(Monitor):
         else:
             crit = evaluate(self.params, q, f10)           # one vectorized call for the three fingers
         oor = out_of_range(self.params, q)
+        loc = ('contact locations from contact_forces' if positions is not None and contacts is not None else
+               'nominal contact locations' + ('' if contacts is not None else ', all four contacts (no contact_forces)'))
         results = []
         for i, fi in enumerate(state.fingers):
-            k = i + 1
-            cons = considered[i]
-            src = f'f10 from {fi.f10_source}'
-            loc = ('contact locations from contact_forces' if positions is not None and contacts is not None else
-                   'nominal contact locations' + ('' if contacts is not None else
-                                                  ', all four contacts (no contact_forces)'))
-            if not usable[i]:
-                res = self._result(k, np.zeros(4), cons, S_NO_DATA, ERROR, f'finger {k}: invalid input: {fi.error}',
-                                   None, fi.f10)
-            elif oor[i].any():
-                names = [f'{joint_name(k, j)} = {q[i, n]:.4f} rad outside [{self._limits[n, 0]:.4f}, '
-                         f'{self._limits[n, 1]:.4f}]' for n, j in enumerate(JOINT_NAMES) if oor[i, n]]
-                res = self._result(k, np.zeros(4), cons, S_UNDEFINED, ERROR,
-                                   f'finger {k}: out-of-range angle: {"; ".join(names)}', q[i], fi.f10)
-            elif int(crit.reason[i]) == Reason.STOP_LOADED:
-                stops = [joint_name(k, j) for n, j in enumerate(JOINT_NAMES) if not free[i, n]]
-                res = self._result(k, np.zeros(4), cons, S_UNDEFINED, WARN,
-                                   f'finger {k}: the workpiece presses it onto its stop ({", ".join(stops)}): '
-                                   f'the stop takes the load of a closed contact, whose force is not determined; {loc}',
-                                   q[i], fi.f10)
-            elif not crit.valid[i]:
-                code = int(crit.reason[i])
-                status = S_SINGULAR if code & SINGULAR_MASK and not code & ~SINGULAR_MASK else S_UNDEFINED
-                word = 'singular' if status == S_SINGULAR else 'undefined'
-                res = self._result(k, np.zeros(4), cons, status, ERROR,
-                                   f'finger {k}: {word} configuration ({reason_name(code)})', q[i], fi.f10)
-            else:
-                f = crit.f[i]
-                moving = fi.qdot is not None and float(np.max(np.abs(fi.qdot))) > self.config.rest_speed
-                res = self._judge(i, f, cons, q[i], fi.f10, f'{src}; {loc}',
-                                  known=contacts is not None, moving=moving)
+            res = self._finger_reference(i, fi, considered[i], q[i], crit, free[i], oor[i], loc, contacts is not None)
             res.level = self._report(i, res.level)
             results.append(res)
         stable, level, message = grasp_verdict(results, state.error)
         self._grasp_level = level
         after = [t.level for t in self._tracks] + [self._grasp_level]
         return GraspResult(results, stable, self.grasp_mode(q, usable), level, message, before != after)
+
+    def _finger_reference(self, i: int, fi, cons: np.ndarray, q: np.ndarray, crit, free: np.ndarray,
+                          oor: np.ndarray, loc: str, known: bool):
+        """Finger i's result (before debounce) from the criterion ``crit`` of the three fingers."""
+        k = i + 1
+        if fi.q is None:
+            return self._result(k, np.zeros(4), cons, S_NO_DATA, ERROR, f'finger {k}: invalid input: {fi.error}',
+                                None, fi.f10)
+        if oor.any():
+            names = [f'{joint_name(k, j)} = {q[n]:.4f} rad outside [{self._limits[n, 0]:.4f}, '
+                     f'{self._limits[n, 1]:.4f}]' for n, j in enumerate(JOINT_NAMES) if oor[n]]
+            return self._result(k, np.zeros(4), cons, S_UNDEFINED, ERROR,
+                                f'finger {k}: out-of-range angle: {"; ".join(names)}', q, fi.f10)
+        if int(crit.reason[i]) == Reason.STOP_LOADED:
+            stops = [joint_name(k, j) for n, j in enumerate(JOINT_NAMES) if not free[n]]
+            return self._result(k, np.zeros(4), cons, S_UNDEFINED, WARN,
+                                f'finger {k}: the workpiece presses it onto its stop ({", ".join(stops)}): '
+                                f'the stop takes the load of a closed contact, whose force is not determined; {loc}',
+                                q, fi.f10)
+        if not crit.valid[i]:
+            code = int(crit.reason[i])
+            status = S_SINGULAR if code & SINGULAR_MASK and not code & ~SINGULAR_MASK else S_UNDEFINED
+            word = 'singular' if status == S_SINGULAR else 'undefined'
+            return self._result(k, np.zeros(4), cons, status, ERROR,
+                                f'finger {k}: {word} configuration ({reason_name(code)})', q, fi.f10)
+        moving = fi.qdot is not None and float(np.max(np.abs(fi.qdot))) > self.config.rest_speed
+        return self._judge(i, crit.f[i], cons, q, fi.f10, f'f10 from {fi.f10_source}; {loc}', known=known,
+                           moving=moving)

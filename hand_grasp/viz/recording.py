@@ -8,7 +8,6 @@ hand_grasp.monitor as the nodes would (the monitor given the closed contacts and
 """
 from __future__ import annotations
 
-import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable
@@ -20,7 +19,6 @@ from hand_grasp.model import FingerParams
 from hand_grasp.model.limits import JOINT_NAMES
 from hand_grasp.sim.workpiece import Workpiece
 
-_JOINT = re.compile(r'finger_(\d+)_(theta1|theta2|theta6|theta7|actuator)$')
 #: the bag topics read (relative to --namespace)
 TOPICS = ('joint_states', 'contact_forces', 'grasp_stability', 'actuator_force', 'markers')
 
@@ -164,8 +162,28 @@ def workpiece_from_markers(markers) -> Workpiece | None:
     return None
 
 
+def _hand_sample(msg, prefix: str | None, command: list | None) -> tuple[np.ndarray, np.ndarray]:
+    """q (3, 4) rad and f10 (3,) N of a JointState ``msg``, its joints named as the monitor parses them
+    (monitor.core.parse_joint_name, ``prefix`` None: any); f10 as the monitor takes it (finger_f10:
+    the actuator's effort, else ``command``, the last actuator_force before it, else 0); joints absent 0."""
+    from hand_grasp.monitor.core import finger_f10, parse_joint_name
+    q = np.zeros((N_FINGERS, 4))
+    index = {}
+    for j, name in enumerate(msg.name):
+        jn = parse_joint_name(name, prefix)
+        if jn is None:
+            continue
+        index[(jn.finger, jn.joint)] = j
+        if jn.joint != 'actuator':
+            q[jn.finger - 1, JOINT_NAMES.index(jn.joint)] = msg.position[j]
+    if command is not None and len(command) not in (1, N_FINGERS):
+        command = None                  # a malformed command: ignored, as the monitor ignores it
+    f10 = [finger_f10(k, index, msg.effort, command, 0.0)[0] for k in range(1, N_FINGERS + 1)]
+    return q, np.array(f10)
+
+
 def from_bag(bag_dir: str | Path, params: FingerParams, hand: HandLayout, *, namespace: str = '',
-             workpiece: Workpiece | None = None) -> Recording:
+             workpiece: Workpiece | None = None, prefix: str | None = None) -> Recording:
     """Read a bag recorded from hand_sim and stability_monitor (``namespace``: their namespace).
 
     params, hand: the design and layout the bag was recorded with (not in the bag; they place the
@@ -173,7 +191,7 @@ def from_bag(bag_dir: str | Path, params: FingerParams, hand: HandLayout, *, nam
     gets the contact_forces of its own stamp (hand_sim stamps both alike); when the bag holds
     contact_forces, a joint state without the one of its stamp (recorded before the recorder
     subscribed to contact_forces, or after it stopped) is left out. workpiece: else the last one shown
-    on markers, else None.
+    on markers, else None. prefix: the joints' prefix (hand_sim's joint_prefix); None: any.
     """
     from rclpy.serialization import deserialize_message
     from sensor_msgs.msg import JointState
@@ -216,24 +234,9 @@ def from_bag(bag_dir: str | Path, params: FingerParams, hand: HandLayout, *, nam
     for r, (log_time, msg) in enumerate(js):
         stamp = _stamp(msg.header)
         t[r] = (stamp - t0) * 1e-9
-        have_effort = np.zeros(N_FINGERS, bool)
-        for j, name in enumerate(msg.name):
-            mt = _JOINT.search(name)
-            if not mt or not 1 <= int(mt.group(1)) <= N_FINGERS:
-                continue
-            i = int(mt.group(1)) - 1
-            if mt.group(2) == 'actuator':
-                if len(msg.effort) > j:
-                    f10[r, i] = msg.effort[j]
-                    have_effort[i] = True
-            else:
-                q[r, i, JOINT_NAMES.index(mt.group(2))] = msg.position[j]
-        if not have_effort.all():          # f10 from the last command received before this state
-            while ci < len(commands) and commands[ci][0] <= log_time:
-                ci += 1
-            if ci:
-                data = commands[ci - 1][1]
-                f10[r, ~have_effort] = np.broadcast_to(np.asarray(data, float), (N_FINGERS,))[~have_effort]
+        while ci < len(commands) and commands[ci][0] <= log_time:
+            ci += 1
+        q[r], f10[r] = _hand_sample(msg, prefix, commands[ci - 1][1] if ci else None)
         for c in cf[stamp].contacts if cf else []:
             if 1 <= c.finger <= N_FINGERS and 1 <= c.contact <= 4:
                 i, kk = c.finger - 1, c.contact - 1
