@@ -8,18 +8,94 @@ for the design studies (hand_grasp.design). docs/sim.md has the law.
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 
 from hand_grasp.model.dualmath import CACHE, njit
-from hand_grasp.model.kernel import OUT_LINKS, Ang, Pt, finger
+from hand_grasp.model.kernel import OUT_LINKS, Ang, Block, Pt, finger
 
-from .workpiece import sdf_points
+from .workpiece import SdfArrays, sdf_points
 
 N_FINGERS = 3
 N_SAMPLES = 33                # points per link face where the gap is sampled (refined by a parabola)
 SCREEN_STRIDE = 8             # a grasp's steps first sample every 8th point of a face (_screened_gaps)
 ACTIVE_GAP = 0.004            # m: contacts closer than this enter the complementarity problem
+
+
+# The kernels' parameter blocks, by name (numba takes these named tuples as arguments; a field read
+# by name cannot be swapped with its neighbour as a positional argument could).
+class Hand(NamedTuple):
+    """The three fingers' constants for :func:`hand_links`."""
+
+    block: Block               # the model's parameter block (model.geometry.block)
+    G: np.ndarray              # m, (3, 3): the finger bases' origins, hand frame
+    R: np.ndarray              # (3, 3, 3): the finger bases' rotations
+    L: np.ndarray              # m, (4,): the links' lengths
+    half: float                # m: half the link thickness (the faces' offset along the force directions)
+    k_nominal: np.ndarray      # m, (4,): the nominal contact locations k1..k4
+    actuator_sign: float       # model.geometry.layout(p).actuator_sign
+
+
+class Joints(NamedTuple):
+    """The joints' constants for :func:`hand_step` (docs/sim.md), per joint theta1, 2, 6, 7."""
+
+    K: np.ndarray              # N m/rad, (4,): spring stiffness
+    q_free: np.ndarray         # rad, (4,): the springs' free angles
+    Cinv: np.ndarray           # rad/(N m s), (4,): 1 / damping
+    lim: np.ndarray            # rad, (4, 2): joint stops
+
+
+class Links(NamedTuple):
+    """What :func:`hand_links` writes, per finger (3 first): the links at q, hand frame, SI."""
+
+    gap: np.ndarray            # m, (3, 4): each link face's distance to the workpiece
+    k: np.ndarray              # m, (3, 4): contact locations along the links
+    point: np.ndarray          # m, (3, 4, 3): contact points
+    nominal: np.ndarray        # m, (3, 4, 3): the links' nominal points
+    normal: np.ndarray         # (3, 4, 3): force directions (unit)
+    J: np.ndarray              # m, (3, 4, 4): J at the contact locations
+    g: np.ndarray              # m/rad, (3, 4): the actuator row
+    d0: np.ndarray             # m, (3,): actuator lengths
+    dd0: np.ndarray            # m/rad, (3, 4): dd0/dq
+    reason: np.ndarray         # uint16 (3,): the model's reason bits
+
+
+class Closing(NamedTuple):
+    """How :func:`grasp_to_rest` closes the hand (s, N, rad/s, rad)."""
+
+    dt: float                  # s: the ramp's step, the hold's shortest
+    hold: float                # N: f10 held
+    ramp: float                # s: f10 ramped from 0 to hold
+    max_hold: float            # s: the hold's bound
+    rest_speed: float          # rad/s: every joint slower: at rest
+    dt_max: float              # s: the hold's longest step (dt: fixed steps)
+    step_motion: float         # rad: a joint's travel per hold step at the last rates
+    screen: bool               # the far faces sampled coarsely during the steps
+
+
+class Rest(NamedTuple):
+    """What :func:`grasp_to_rest` writes: the rest state (3 fingers first), SI, hand frame."""
+
+    first: np.ndarray          # s, (3, 4): each contact's first closing (nan: never)
+    q: np.ndarray              # rad, (3, 4)
+    force: np.ndarray          # N, (3, 4)
+    k: np.ndarray              # m, (3, 4)
+    gap: np.ndarray            # m, (3, 4)
+    position: np.ndarray       # m, (3, 4, 3): contact point where closed, nominal point where open
+
+
+def new_links(n_fingers: int = N_FINGERS) -> Links:
+    """Empty :class:`Links` for n fingers."""
+    return Links(np.empty((n_fingers, 4)), np.empty((n_fingers, 4)), np.empty((n_fingers, 4, 3)),
+                 np.empty((n_fingers, 4, 3)), np.empty((n_fingers, 4, 3)), np.empty((n_fingers, 4, 4)),
+                 np.empty((n_fingers, 4)), np.empty(n_fingers), np.empty((n_fingers, 4)),
+                 np.empty(n_fingers, np.uint16))
+
+
+def new_rest(n_fingers: int = N_FINGERS) -> Rest:
+    """Empty :class:`Rest` for n fingers."""
+    return Rest(*(np.empty((n_fingers, 4)) for _ in range(5)), np.empty((n_fingers, 4, 3)))
 
 
 @njit(cache=CACHE)
@@ -207,35 +283,36 @@ def _link_lines(pts, L, base, d, n):
 
 
 @njit(cache=CACHE)
-def hand_links(b, q, G, R, L, half, k_nominal, actuator_sign, wk, wc, wr, ws, wpts, buf, gap, k, point, nominal,
-               normal, J, g, d0, dd0, reason, screen=False):
-    """The links of the three fingers at q (3, 4): their gaps to the workpiece, the contact locations k,
-    points, nominal points and normals (hand frame), J (3, 4, 4) there, the actuator row g (3, 4), d0 (3,),
-    dd0 (3, 4) and the model's reason (3,). b: the model's Block; G (3, 3), R (3, 3, 3) the finger bases;
-    wk, wc, wr, ws, wpts: the workpiece (workpiece.Workpiece.arrays); buf: scratch (:func:`buffers`).
-    screen: the links far from the workpiece sampled coarsely (:func:`_screened_gaps`): their gap, k,
-    point and J rows are then approximate, but they are out of the next step's contact problem."""
+def hand_links(hand, wp, q, buf, out, screen=False):
+    """The links of the three fingers at q (3, 4) into ``out`` (:class:`Links`): their gaps to the
+    workpiece, the contact locations k, points, nominal points and normals (hand frame), J (3, 4, 4)
+    there, the actuator row g (3, 4), d0 (3,), dd0 (3, 4) and the model's reason (3,). hand:
+    :class:`Hand`; wp: the workpiece (workpiece.SdfArrays); buf: scratch (:func:`buffers`). screen: the
+    links far from the workpiece sampled coarsely (:func:`_screened_gaps`): their gap, k, point and J
+    rows are then approximate, but they are out of the next step's contact problem."""
+    G, R, L, half = hand.G, hand.R, hand.L, hand.half
+    kind, centre, rot, size, balls = wp.kind, wp.centre, wp.rot, wp.size, wp.balls
     pts, ang, jt, base, d, n, samples, sdf = buf
-    finger(b, q, OUT_LINKS, pts, ang, jt, reason)
+    finger(hand.block, q, OUT_LINKS, pts, ang, jt, out.reason)
     _link_lines(pts, L, base, d, n)
     if screen:
-        _screened_gaps(base, d, n, L, half, G, R, wk, wc, wr, ws, wpts, samples, sdf)
+        _screened_gaps(base, d, n, L, half, G, R, kind, centre, rot, size, balls, samples, sdf)
     else:
         _face_samples(base, d, n, L, half, G, R, samples)
-        sdf_points(wk, wc, wr, ws, wpts, samples.reshape(-1, 3), sdf.reshape(-1))
-    _closest(base, d, n, L, half, G, R, sdf, k_nominal, k, point, nominal, normal, J)
+        sdf_points(kind, centre, rot, size, balls, samples.reshape(-1, 3), sdf.reshape(-1))
+    _closest(base, d, n, L, half, G, R, sdf, hand.k_nominal, out.k, out.point, out.nominal, out.normal, out.J)
     at = np.empty(1)
     for f in range(q.shape[0]):
         for c in range(4):
-            sdf_points(wk, wc, wr, ws, wpts, point[f, c].reshape(1, 3), at)
+            sdf_points(kind, centre, rot, size, balls, out.point[f, c].reshape(1, 3), at)
             m = at[0]
             for s in range(samples.shape[2]):
                 m = min(m, sdf[f, c, s])
-            gap[f, c] = m
-        d0[f] = ang[f, Ang.d0, 0]
+            out.gap[f, c] = m
+        out.d0[f] = ang[f, Ang.d0, 0]
         for j in range(4):
-            dd0[f, j] = ang[f, Ang.d0, 1 + j]
-            g[f, j] = -actuator_sign * ang[f, Ang.d0, 1 + j]
+            out.dd0[f, j] = ang[f, Ang.d0, 1 + j]
+            out.g[f, j] = -hand.actuator_sign * ang[f, Ang.d0, 1 + j]
 
 
 def buffers(n_fingers: int = N_FINGERS) -> tuple:
@@ -247,10 +324,31 @@ def buffers(n_fingers: int = N_FINGERS) -> tuple:
 
 
 @njit(cache=CACHE)
-def hand_step(q, f10, K, q_free, Cinv, lim, dt, g, J, gap, q_new, qdot, force):
+def _contact_problem(J, gap, tau, Cinv, dt, JC, A, bb):
+    """One finger's LCP of :func:`hand_step`: A = dt J C^-1 J^T, bb = gap - dt J C^-1 tau."""
+    for c in range(4):
+        for j in range(4):
+            JC[c, j] = J[c, j] * Cinv[j]
+    for r in range(4):
+        acc = 0.0
+        for j in range(4):
+            acc += JC[r, j] * tau[j]
+        bb[r] = gap[r] - dt * acc
+        for c in range(4):
+            acc = 0.0
+            for j in range(4):
+                acc += JC[r, j] * J[c, j]
+            A[r, c] = dt * acc
+
+
+@njit(cache=CACHE)
+def hand_step(joints, links, q, f10, dt, q_new, qdot, force):
     """One quasi-static step of dt s (docs/sim.md): C qdot = f10 g - K (q - q_free) - J^T f with the
     contact forces f of the linear complementarity problem of the links within ACTIVE_GAP, then the
-    joint stops lim (4, 2). Writes q_new, qdot (the rate after the stops) and force (3, 4)."""
+    joint stops. joints: :class:`Joints`; links: :class:`Links` at q (3, 4). Writes q_new, qdot (the
+    rate after the stops) and force (3, 4)."""
+    K, q_free, Cinv, lim = joints.K, joints.q_free, joints.Cinv, joints.lim
+    g, J, gap = links.g, links.J, links.gap
     A = np.empty((4, 4))
     bb = np.empty(4)
     tau = np.empty(4)
@@ -266,19 +364,7 @@ def hand_step(q, f10, K, q_free, Cinv, lim, dt, g, J, gap, q_new, qdot, force):
             any_active = any_active or active[c]
             fi[c] = 0.0
         if any_active:
-            for c in range(4):
-                for j in range(4):
-                    JC[c, j] = J[i, c, j] * Cinv[j]
-            for r in range(4):
-                acc = 0.0
-                for j in range(4):
-                    acc += JC[r, j] * tau[j]
-                bb[r] = gap[i, r] - dt * acc
-                for c in range(4):
-                    acc = 0.0
-                    for j in range(4):
-                        acc += JC[r, j] * J[i, c, j]
-                    A[r, c] = dt * acc
+            _contact_problem(J[i], gap[i], tau, Cinv, dt, JC, A, bb)
             solve_lcp(A, bb, active, fi)
         for j in range(4):
             acc = 0.0
@@ -293,13 +379,53 @@ def hand_step(q, f10, K, q_free, Cinv, lim, dt, g, J, gap, q_new, qdot, force):
 
 
 @njit(cache=CACHE)
-def grasp_to_rest(b, q0, G, R, L, half, k_nominal, actuator_sign, wk, wc, wr, ws, wpts, K, q_free, Cinv, lim,
-                  dt, hold, ramp, max_hold, rest_speed, buf, first, q_out, force_out, k_out, gap_out, position_out,
-                  dt_max, step_motion, screen):
-    """f10 ramped from 0 to ``hold`` N in ``ramp`` s, then held until every finger is at rest (all joint
-    rates below rest_speed) or for ``max_hold`` s, from q0 (3, 4) at rest. Returns the time (s);
-    writes first (3, 4): each contact's first closing (s, nan: never), and the final q, force, k, gap and
-    position (3, 4, 3) m, hand frame: the contact point where closed, the link's nominal point where open.
+def _hold_step(qdot, plan, t, t_end):
+    """The hold's next step (s): as long as a joint moves by plan.step_motion rad at the rates qdot,
+    between plan.dt and plan.dt_max, and not past t_end."""
+    speed = 0.0
+    for i in range(qdot.shape[0]):
+        for j in range(4):
+            speed = max(speed, abs(qdot[i, j]))
+    h = plan.dt_max if speed * plan.dt_max <= plan.step_motion else max(plan.dt, plan.step_motion / speed)
+    return min(h, t_end - t)
+
+
+@njit(cache=CACHE)
+def _note_contacts(force, qdot, t, rest_speed, first):
+    """first[i, c] := t for each contact closing for the first time; True when every joint is slower
+    than rest_speed."""
+    rest = True
+    for i in range(force.shape[0]):
+        for c in range(4):
+            if force[i, c] > 0.0 and math.isnan(first[i, c]):
+                first[i, c] = t
+        for j in range(4):
+            if abs(qdot[i, j]) >= rest_speed:
+                rest = False
+    return rest
+
+
+@njit(cache=CACHE)
+def _write_rest(q, force, links, out):
+    """The rest state into ``out`` (:class:`Rest`; its ``first`` already written)."""
+    out.q[:] = q
+    out.force[:] = force
+    out.k[:] = links.k
+    out.gap[:] = links.gap
+    for i in range(q.shape[0]):
+        for c in range(4):
+            src = links.point if force[i, c] > 0.0 else links.nominal
+            for a in range(3):
+                out.position[i, c, a] = src[i, c, a]
+
+
+@njit(cache=CACHE)
+def grasp_to_rest(hand, wp, joints, plan, q0, buf, links, out):
+    """f10 ramped from 0 to ``plan.hold`` N in ``plan.ramp`` s, then held until every finger is at
+    rest (all joint rates below plan.rest_speed) or for ``plan.max_hold`` s, from q0 (3, 4) at rest.
+    Returns the time (s); writes ``out`` (:class:`Rest`): each contact's first closing (s, nan: never),
+    and the final q, force, k, gap and position. hand, wp, buf: as :func:`hand_links`; joints: as
+    :func:`hand_step`; plan: :class:`Closing`; links: scratch :class:`Links`.
 
     Steps of dt s during the ramp; during the hold each step is as long as a joint may move by
     ``step_motion`` rad at the last step's rates, between dt and ``dt_max`` s (dt_max = dt: fixed steps,
@@ -308,71 +434,34 @@ def grasp_to_rest(b, q0, G, R, L, half, k_nominal, actuator_sign, wk, wc, wr, ws
     fixed step's (test_design_core); step_motion keeps a link's travel per step well below ACTIVE_GAP.
     screen: the steps sample the faces far from the workpiece coarsely (hand_links), the same numbers."""
     nf = q0.shape[0]
+    dt, hold, ramp = plan.dt, plan.hold, plan.ramp
     q = q0.copy()
     q_new = np.empty_like(q)
     qdot = np.zeros_like(q)
     force = np.zeros((nf, 4))
-    gap = np.empty((nf, 4))
-    k = np.empty((nf, 4))
-    point = np.empty((nf, 4, 3))
-    nominal = np.empty((nf, 4, 3))
-    normal = np.empty((nf, 4, 3))
-    J = np.empty((nf, 4, 4))
-    g = np.empty((nf, 4))
-    d0 = np.empty(nf)
-    dd0 = np.empty((nf, 4))
-    reason = np.empty(nf, np.uint16)
     f10 = np.empty(nf)
-    for f in range(nf):
-        for c in range(4):
-            first[f, c] = math.nan
-    hand_links(b, q, G, R, L, half, k_nominal, actuator_sign, wk, wc, wr, ws, wpts, buf, gap, k, point, nominal,
-               normal, J, g, d0, dd0, reason)
+    out.first[:] = math.nan
+    hand_links(hand, wp, q, buf, links)
     n_ramp = int(round(ramp / dt))
-    t_end = (n_ramp + int(round(max_hold / dt))) * dt
+    t_end = (n_ramp + int(round(plan.max_hold / dt))) * dt
     t = 0.0
     s = 0
-    h = dt
     while t < t_end - 0.5 * dt:
         if s < n_ramp:
             f = hold * min(1.0, (s + 0.5) * dt / ramp) if ramp > 0 else hold
             h = dt
         else:
             f = hold
-            speed = 0.0
-            for i in range(nf):
-                for j in range(4):
-                    speed = max(speed, abs(qdot[i, j]))
-            h = dt_max if speed * dt_max <= step_motion else max(dt, step_motion / speed)
-            h = min(h, t_end - t)
-        for i in range(nf):
-            f10[i] = f
-        hand_step(q, f10, K, q_free, Cinv, lim, h, g, J, gap, q_new, qdot, force)
+            h = _hold_step(qdot, plan, t, t_end)
+        f10[:] = f
+        hand_step(joints, links, q, f10, h, q_new, qdot, force)
         q[:] = q_new
         t = (s + 1) * dt if s < n_ramp else t + h
-        hand_links(b, q, G, R, L, half, k_nominal, actuator_sign, wk, wc, wr, ws, wpts, buf, gap, k, point,
-                   nominal, normal, J, g, d0, dd0, reason, screen)
-        rest = True
-        for i in range(nf):
-            for c in range(4):
-                if force[i, c] > 0.0 and math.isnan(first[i, c]):
-                    first[i, c] = t
-            for j in range(4):
-                if abs(qdot[i, j]) >= rest_speed:
-                    rest = False
-        if rest and s >= n_ramp:
+        hand_links(hand, wp, q, buf, links, plan.screen)
+        if _note_contacts(force, qdot, t, plan.rest_speed, out.first) and s >= n_ramp:
             break
         s += 1
-    if screen:      # the rest state's links exactly (the force of the last step is the same either way)
-        hand_links(b, q, G, R, L, half, k_nominal, actuator_sign, wk, wc, wr, ws, wpts, buf, gap, k, point,
-                   nominal, normal, J, g, d0, dd0, reason, False)
-    q_out[:] = q
-    force_out[:] = force
-    k_out[:] = k
-    gap_out[:] = gap
-    for i in range(nf):
-        for c in range(4):
-            src = point if force[i, c] > 0.0 else nominal
-            for a in range(3):
-                position_out[i, c, a] = src[i, c, a]
+    if plan.screen:      # the rest state's links exactly (the force of the last step is the same either way)
+        hand_links(hand, wp, q, buf, links, False)
+    _write_rest(q, force, links, out)
     return t

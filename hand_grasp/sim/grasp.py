@@ -152,13 +152,14 @@ def grasp_to_rest(sim: HandSim, hold: float, ramp: float, max_hold: float = 2.0,
     dt_max (s, default dt: fixed steps): during the hold, steps grow up to dt_max as long as no joint
     moves by more than ``step_motion`` rad in one (engine.grasp_to_rest). screen: the faces far from the
     workpiece sampled coarsely during the steps (engine._screened_gaps; the same states, faster)."""
-    from .engine import grasp_to_rest as run
+    from .engine import Closing, new_links, new_rest, grasp_to_rest as run
     nf = sim.q.shape[0]
-    first, q, force, k, gap = (np.empty((nf, 4)) for _ in range(5))
-    position = np.empty((nf, 4, 3))
-    t = run(sim._block, np.ascontiguousarray(sim.q), sim.G, sim.R, sim._L, sim.config.link_thickness / 2,
-            sim._k_nominal, sim._lay.actuator_sign, *sim._wp, sim.K, sim.q_free, sim.Cinv, sim.limits, dt, hold,
-            ramp, max_hold, sim.config.rest_speed if rest_speed is None else rest_speed, sim._buf, first, q, force,
-            k, gap, position, dt if dt_max is None else max(dt, dt_max), step_motion, bool(screen))
+    plan = Closing(dt=float(dt), hold=float(hold), ramp=float(ramp), max_hold=float(max_hold),
+                   rest_speed=float(sim.config.rest_speed if rest_speed is None else rest_speed),
+                   dt_max=float(dt if dt_max is None else max(dt, dt_max)), step_motion=float(step_motion),
+                   screen=bool(screen))
+    out = new_rest(nf)
+    t = run(sim.engine_hand, sim._wp, sim.engine_joints, plan, np.ascontiguousarray(sim.q), sim._buf, new_links(nf), out)
     n_ramp, n_hold = int(round(ramp / dt)), int(round(max_hold / dt))
-    return RestState(float(t), q, force, k, gap, first, position, bool(t < (n_ramp + n_hold - 0.5) * dt))
+    return RestState(float(t), out.q, out.force, out.k, out.gap, out.first, out.position,
+                     bool(t < (n_ramp + n_hold - 0.5) * dt))

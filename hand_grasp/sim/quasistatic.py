@@ -24,7 +24,7 @@ from hand_grasp.model.geometry import block
 from hand_grasp.model.limits import joint_limits
 from hand_grasp.model.links import lengths
 
-from .engine import ACTIVE_GAP, N_SAMPLES, buffers, hand_links, hand_step
+from .engine import ACTIVE_GAP, N_SAMPLES, Hand, Joints, buffers, hand_links, hand_step, new_links
 from .workpiece import Workpiece
 
 __all__ = ['ACTIVE_GAP', 'N_SAMPLES', 'CLOSED_EMPTY', 'CONTACT', 'HandSim', 'HandState', 'MOVING', 'OPEN', 'STALLED',
@@ -124,6 +124,10 @@ class HandSim:
         self.Cinv = 1.0 / np.asarray(config.damping, float)
         self.q_free = self.home.q + np.asarray(config.rest_offset)       # the springs' free angles (preload)
         self.q_rest = np.clip(self.q_free, self.limits[:, 0], self.limits[:, 1])   # where they hold the open hand
+        #: the compiled engine's parameter blocks (engine.Hand, engine.Joints)
+        self.engine_hand = Hand(self._block, self.G, self.R, self._L, float(config.link_thickness) / 2,
+                                self._k_nominal, float(self._lay.actuator_sign))
+        self.engine_joints = Joints(self.K, self.q_free, self.Cinv, self.limits)
         self.reset()
 
     # -- state ---------------------------------------------------------------------------------
@@ -153,13 +157,10 @@ class HandSim:
     # -- geometry of the links in the hand frame -----------------------------------------------------
     def _links(self, q: np.ndarray) -> dict:
         """Contact faces of the 4 links of each finger, their gaps and J at the closest points (engine.hand_links)."""
-        out = dict(gap=np.empty((N_FINGERS, 4)), k=np.empty((N_FINGERS, 4)), point=np.empty((N_FINGERS, 4, 3)),
-                   nominal=np.empty((N_FINGERS, 4, 3)), normal=np.empty((N_FINGERS, 4, 3)),
-                   J=np.empty((N_FINGERS, 4, 4)), g=np.empty((N_FINGERS, 4)), d0=np.empty(N_FINGERS),
-                   dd0=np.empty((N_FINGERS, 4)), reason=np.empty(N_FINGERS, np.uint16))
-        hand_links(self._block, np.ascontiguousarray(q, float), self.G, self.R, self._L, self.config.link_thickness / 2,
-                   self._k_nominal, self._lay.actuator_sign, *self._wp, self._buf, out['gap'], out['k'], out['point'],
-                   out['nominal'], out['normal'], out['J'], out['g'], out['d0'], out['dd0'], out['reason'])
+        lk = new_links(N_FINGERS)
+        hand_links(self.engine_hand, self._wp, np.ascontiguousarray(q, float), self._buf, lk)
+        out = lk._asdict()
+        out['links'] = lk                          # as the next hand_step takes them
         out['valid'] = out['reason'] == 0
         return out
 
@@ -170,8 +171,7 @@ class HandSim:
         f10 = np.full(N_FINGERS, float(f10)) if f10.ndim == 0 else np.broadcast_to(f10, (N_FINGERS,)).copy()
         lk = self._lk                               # links at the current q (computed by the last step)
         q_new, qdot, force = np.empty((N_FINGERS, 4)), np.empty((N_FINGERS, 4)), np.empty((N_FINGERS, 4))
-        hand_step(self.q, f10, self.K, self.q_free, self.Cinv, self.limits, dt, lk['g'], lk['J'], lk['gap'],
-                  q_new, qdot, force)
+        hand_step(self.engine_joints, lk['links'], self.q, f10, dt, q_new, qdot, force)
         self.qdot = qdot
         self.q = q_new
         self.t += dt

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Sequence
+from typing import NamedTuple, Sequence
 
 import numpy as np
 
@@ -31,6 +31,16 @@ def default_pose(type_: str, size: Sequence[float]) -> tuple[float, ...]:
         return (0.0,) * 6
     half = size[2] / 2 if type_ == 'box' else size[0]       # the lying cylinder's radius, the sphere's
     return (0.0, 0.0, half + PALM_CLEARANCE, *DEFAULT_RPY[type_])
+
+
+class SdfArrays(NamedTuple):
+    """A workpiece as the compiled :func:`sdf_points` takes it (its first five arguments, in order)."""
+
+    kind: int                  # TYPES index, or SPHERES
+    centre: np.ndarray         # m, (3,), hand frame
+    rot: np.ndarray            # (3, 3): the workpiece's axes in the hand frame
+    size: np.ndarray           # m, (3,): the type's sizes, zero-padded
+    balls: np.ndarray          # m, (M, 3): a Spheres workpiece's centres ((0, 3) otherwise)
 
 
 class WorkpieceError(ValueError):
@@ -73,12 +83,12 @@ class Workpiece:
     def rotation(self) -> np.ndarray:
         return rpy_matrix(*self.pose[3:])
 
-    def arrays(self) -> tuple[int, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """(kind, centre (3,), rotation (3, 3), size (3,), points (M, 3)) for the compiled :func:`sdf_points`."""
+    def arrays(self) -> SdfArrays:
+        """The workpiece for the compiled :func:`sdf_points`."""
         size = np.zeros(3)
         size[:len(self.size)] = self.size
-        return (TYPES.index(self.type), np.asarray(self.pose[:3], float), np.ascontiguousarray(self.rotation), size,
-                np.zeros((0, 3)))
+        return SdfArrays(TYPES.index(self.type), np.asarray(self.pose[:3], float), np.ascontiguousarray(self.rotation),
+                         size, np.zeros((0, 3)))
 
     def sdf(self, points: np.ndarray) -> np.ndarray:
         """m, signed distance of points (..., 3) in the hand frame to the surface (+inf for none)."""
@@ -98,9 +108,10 @@ class Spheres:
     radius: float              # m
     type: str = 'spheres'
 
-    def arrays(self) -> tuple[int, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        return (SPHERES, np.zeros(3), np.eye(3), np.array([self.radius, 0.0, 0.0]),
-                np.ascontiguousarray(np.asarray(self.centres, float).reshape(-1, 3)))
+    def arrays(self) -> SdfArrays:
+        """The union of spheres for the compiled :func:`sdf_points`."""
+        return SdfArrays(SPHERES, np.zeros(3), np.eye(3), np.array([self.radius, 0.0, 0.0]),
+                         np.ascontiguousarray(np.asarray(self.centres, float).reshape(-1, 3)))
 
     def sdf(self, points: np.ndarray) -> np.ndarray:
         points = np.asarray(points, dtype=float)
