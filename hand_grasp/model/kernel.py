@@ -595,16 +595,17 @@ def run_forces(b: Block, q: np.ndarray, f10: np.ndarray, actuator_sign: float, c
 
 
 @njit(cache=CACHE)
-def _lu(A, m, piv):
+def lu_factor(A, m, piv, tiny=0.0):
     """LU factorisation with partial pivoting of A[:m, :m] in place (piv: the row swaps); False when a
-    pivot is zero (singular)."""
+    pivot's magnitude is ``tiny`` or less (0: singular). The one small dense solver of the core, with
+    :func:`lu_solve` (here: the closed contacts' forces; sim.engine: the contacts' LCP)."""
     for c in range(m):
         p = c
         for r in range(c + 1, m):
             if abs(A[r, c]) > abs(A[p, c]):
                 p = r
         piv[c] = p
-        if A[p, c] == 0.0:
+        if abs(A[p, c]) <= tiny:
             return False
         if p != c:
             for k in range(m):
@@ -617,8 +618,8 @@ def _lu(A, m, piv):
 
 
 @njit(cache=CACHE)
-def _lu_solve(LU, m, piv, x):
-    """x[:m] := A^-1 x[:m] with the factors of :func:`_lu`."""
+def lu_solve(LU, m, piv, x):
+    """x[:m] := A^-1 x[:m] with the factors of :func:`lu_factor`."""
     for c in range(m):
         p = piv[c]
         if p != c:
@@ -630,6 +631,26 @@ def _lu_solve(LU, m, piv, x):
         for k in range(r + 1, m):
             x[r] -= LU[r, k] * x[k]
         x[r] /= LU[r, r]
+
+
+@njit(cache=CACHE)
+def _cond1(A, LU, m, piv, x):
+    """cond_1(A[:m, :m]) = |A|_1 |A^-1|_1 with the factors LU of :func:`lu_factor` (x: scratch (>= m,))."""
+    n_a = 0.0
+    n_inv = 0.0
+    for b in range(m):
+        col = 0.0
+        for a in range(m):
+            col += abs(A[a, b])
+        n_a = max(n_a, col)
+        for a in range(m):             # column b of A^-1
+            x[a] = 1.0 if a == b else 0.0
+        lu_solve(LU, m, piv, x)
+        col = 0.0
+        for a in range(m):
+            col += abs(x[a])
+        n_inv = max(n_inv, col)
+    return n_a * n_inv
 
 
 @njit(cache=CACHE)
@@ -697,30 +718,13 @@ def closed_contacts(J, rhs, closed, free, preferred, cond_max, f, cond, held, re
             for b in range(m):
                 A[a, b] = J[i, ci[b], held[i, ci[a]]]
                 LU[a, b] = A[a, b]
-        ok = _lu(LU, m, piv)
-        c1 = math.inf
-        if ok:
-            n_a = 0.0
-            n_inv = 0.0
-            for b in range(m):
-                col = 0.0
-                for a in range(m):
-                    col += abs(A[a, b])
-                n_a = max(n_a, col)
-                for a in range(m):             # column b of A^-1
-                    x[a] = 1.0 if a == b else 0.0
-                _lu_solve(LU, m, piv, x)
-                col = 0.0
-                for a in range(m):
-                    col += abs(x[a])
-                n_inv = max(n_inv, col)
-            c1 = n_a * n_inv
+        c1 = _cond1(A, LU, m, piv, x) if lu_factor(LU, m, piv) else math.inf
         cond[i] = c1
         for a in range(m):
             x[a] = rhs[i, held[i, ci[a]]]
         if not (c1 < cond_max):
             reason[i] |= SINGULAR_J
         else:
-            _lu_solve(LU, m, piv, x)
+            lu_solve(LU, m, piv, x)
         for b in range(m):
             f[i, ci[b]] = x[b]

@@ -13,7 +13,7 @@ from typing import NamedTuple
 import numpy as np
 
 from hand_grasp.model.dualmath import CACHE, njit
-from hand_grasp.model.kernel import OUT_LINKS, Ang, Block, Pt, finger
+from hand_grasp.model.kernel import OUT_LINKS, Ang, Block, Pt, finger, lu_factor, lu_solve
 
 from .workpiece import SdfArrays, sdf_points
 
@@ -21,6 +21,7 @@ N_FINGERS = 3
 N_SAMPLES = 33                # points per link face where the gap is sampled (refined by a parabola)
 SCREEN_STRIDE = 8             # a grasp's steps first sample every 8th point of a face (_screened_gaps)
 ACTIVE_GAP = 0.004            # m: contacts closer than this enter the complementarity problem
+LCP_PIVOT_MIN = 1e-18         # a subset of contacts whose elimination meets a pivot this small is skipped
 
 
 # The kernels' parameter blocks, by name (numba takes these named tuples as arguments; a field read
@@ -99,11 +100,29 @@ def new_rest(n_fingers: int = N_FINGERS) -> Rest:
 
 
 @njit(cache=CACHE)
+def _violation(A, b, active, x):
+    """How far x (4,) is from w = A x + b >= 0, x >= 0 over the active entries (w's part weighted 1e3)."""
+    viol = 0.0
+    for i in range(4):
+        if not active[i]:
+            continue
+        if x[i] < 0.0:
+            viol += -x[i]
+        w = b[i]
+        for k in range(4):
+            w += A[i, k] * x[k]
+        if w < 0.0:
+            viol += -w * 1e3
+    return viol
+
+
+@njit(cache=CACHE)
 def solve_lcp(A, b, active, f):
     """min-free LCP w = A f + b >= 0, f >= 0, f.w = 0 over the active entries, by enumeration.
 
     A (4, 4) symmetric positive semi-definite, b (4,); f (4,) output (0 off the active set).
     Returns False when no subset gives a solution (degenerate A), f then holds the best found.
+    Each subset's equations by the model's dense solver (model.kernel.lu_factor / lu_solve).
     """
     idx = np.zeros(4, np.int64)
     n = 0
@@ -115,7 +134,9 @@ def solve_lcp(A, b, active, f):
     best = 1e300
     fbest = np.zeros(4)
     sel = np.zeros(4, np.int64)          # scratch, allocated once: this runs 3 times a step
-    M = np.zeros((4, 5))
+    M = np.zeros((4, 4))
+    piv = np.zeros(4, np.int64)
+    y = np.zeros(4)
     x = np.zeros(4)
     for mask in range(1 << n):
         m = 0
@@ -123,45 +144,17 @@ def solve_lcp(A, b, active, f):
             if mask >> j & 1:
                 sel[m] = idx[j]
                 m += 1
-        # solve A[sel, sel] x = -b[sel] by Gaussian elimination with partial pivoting
-        for r in range(m):
+        for r in range(m):               # A[sel, sel] y = -b[sel]
             for c in range(m):
                 M[r, c] = A[sel[r], sel[c]]
-            M[r, m] = -b[sel[r]]
-        ok = True
-        for c in range(m):
-            piv = c
-            for r in range(c + 1, m):
-                if abs(M[r, c]) > abs(M[piv, c]):
-                    piv = r
-            if abs(M[piv, c]) < 1e-18:
-                ok = False
-                break
-            if piv != c:
-                for k in range(m + 1):
-                    M[c, k], M[piv, k] = M[piv, k], M[c, k]
-            for r in range(m):
-                if r != c:
-                    fac = M[r, c] / M[c, c]
-                    for k in range(c, m + 1):
-                        M[r, k] -= fac * M[c, k]
-        if not ok:
+            y[r] = -b[sel[r]]
+        if not lu_factor(M, m, piv, LCP_PIVOT_MIN):
             continue
+        lu_solve(M, m, piv, y)
         x[:] = 0.0
         for r in range(m):
-            x[sel[r]] = M[r, m] / M[r, r]
-        # violation of the complementarity conditions
-        viol = 0.0
-        for i in range(4):
-            if not active[i]:
-                continue
-            if x[i] < 0.0:
-                viol += -x[i]
-            w = b[i]
-            for k in range(4):
-                w += A[i, k] * x[k]
-            if w < 0.0:
-                viol += -w * 1e3
+            x[sel[r]] = y[r]
+        viol = _violation(A, b, active, x)
         if viol < best:
             best = viol
             fbest[:] = x
