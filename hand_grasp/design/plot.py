@@ -106,7 +106,17 @@ def write_png(path: Path, results: Sequence[DesignResult], names: Sequence[str],
     ax.set_title(title or f'{len(results)} designs')
     if best is not None or bad:
         ax.legend(fontsize=7, loc='best')
-    ax2 = fig.add_subplot(gs[0, 2:])
+    _best_text(fig.add_subplot(gs[0, 2:]), best)
+    if best_params is not None:
+        for j, (res, part) in enumerate(zip(grasps, parts)):
+            _grasp_panels(fig, gs, 1 + 2 * (j // cols), j % cols, best_params, hand, res, part)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def _best_text(ax2, best: DesignResult | None) -> None:
+    """The best design's score, values and parts grasped, as text on ``ax2``."""
     ax2.axis('off')
     if best is not None:
         grasped = textwrap.wrap(', '.join(best.grasped) or 'none', 60)
@@ -114,28 +124,28 @@ def write_png(path: Path, results: Sequence[DesignResult], names: Sequence[str],
                 *(f'  {k} = {v:.6g}' for k, v in best.values.items()),
                 f'grasped ({best.parts_grasped}):', *(f'  {ln}' for ln in grasped)]
         ax2.text(0.0, 1.0, '\n'.join(text), va='top', family='monospace', fontsize=8)
-    if best_params is not None:
-        for j, (res, part) in enumerate(zip(grasps, parts)):
-            r0, c0 = 1 + 2 * (j // cols), j % cols
-            lines = finger_polylines(best_params, hand, res.q)
-            ext = 0.5 * max(0.12, 2.2 * max(part.workpiece.size))
-            for row, (axes, lab) in enumerate((((0, 1), ('x_H', 'y_H')), ((0, 2), ('x_H', 'z_H')))):
-                a = fig.add_subplot(gs[r0 + row, c0])
-                X, Y, D = silhouette(part, axes, ext)
-                a.contourf(X * 1e3, Y * 1e3, D, levels=[-1.0, 0.0], colors=['0.85'])
-                a.contour(X * 1e3, Y * 1e3, D, levels=[0.0], colors=['0.4'], linewidths=0.8)
-                for i in range(3):
-                    a.plot(lines[i, :, axes[0]] * 1e3, lines[i, :, axes[1]] * 1e3, '-o', color=f'C{i}', ms=2.5, lw=1.6)
-                    pts = res.position[i][res.in_contact[i]]
-                    a.plot(pts[:, axes[0]] * 1e3, pts[:, axes[1]] * 1e3, 'k*', ms=7)
-                a.set_aspect('equal')
-                a.tick_params(labelsize=6)
-                a.set_xlabel(f'{lab[0]} (mm)', fontsize=6)
-                a.set_ylabel(f'{lab[1]} (mm)', fontsize=6)
-                if row == 0:
-                    verdict = 'grasped' if res.grasped else 'not grasped'
-                    m = '' if math.isnan(res.margin) else f', margin {res.margin:.3g} N'
-                    a.set_title(f'{res.part}: {verdict}{m}\ncontacts {list(res.contacts)}, {res.mode}', fontsize=7)
-    fig.tight_layout()
-    fig.savefig(path)
-    plt.close(fig)
+
+
+def _grasp_panels(fig, gs, r0: int, c0: int, params: FingerParams, hand: HandLayout, res: PartResult,
+                  part: Part) -> None:
+    """The grasp ``res`` of ``part`` seen from above (x_H, y_H) at gs[r0, c0] and from the side (x_H,
+    z_H) below it: the part's silhouette, the fingers, the closed contacts (mm)."""
+    lines = finger_polylines(params, hand, res.q)
+    ext = 0.5 * max(0.12, 2.2 * max(part.workpiece.size))
+    for row, (axes, lab) in enumerate((((0, 1), ('x_H', 'y_H')), ((0, 2), ('x_H', 'z_H')))):
+        a = fig.add_subplot(gs[r0 + row, c0])
+        X, Y, D = silhouette(part, axes, ext)
+        a.contourf(X * 1e3, Y * 1e3, D, levels=[-1.0, 0.0], colors=['0.85'])
+        a.contour(X * 1e3, Y * 1e3, D, levels=[0.0], colors=['0.4'], linewidths=0.8)
+        for i in range(3):
+            a.plot(lines[i, :, axes[0]] * 1e3, lines[i, :, axes[1]] * 1e3, '-o', color=f'C{i}', ms=2.5, lw=1.6)
+            pts = res.position[i][res.in_contact[i]]
+            a.plot(pts[:, axes[0]] * 1e3, pts[:, axes[1]] * 1e3, 'k*', ms=7)
+        a.set_aspect('equal')
+        a.tick_params(labelsize=6)
+        a.set_xlabel(f'{lab[0]} (mm)', fontsize=6)
+        a.set_ylabel(f'{lab[1]} (mm)', fontsize=6)
+        if row == 0:
+            verdict = 'grasped' if res.grasped else 'not grasped'
+            m = '' if math.isnan(res.margin) else f', margin {res.margin:.3g} N'
+            a.set_title(f'{res.part}: {verdict}{m}\ncontacts {list(res.contacts)}, {res.mode}', fontsize=7)
