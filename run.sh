@@ -9,7 +9,8 @@
 #   ./run.sh demo [ARGS]      setup, then the demo (hand_grasp.cli.demo)
 #   ./run.sh bench [NAME]     setup, then the benchmarks under bench/ (all, or bench/NAME.py)
 #   ./run.sh mutate [ARGS]    setup, requirements-dev.txt (cosmic-ray), then mutation testing of the core
-#                             packages (mutation/mutate.py; ARGS: packages or paths, --sample N, --timeout T)
+#                             packages (mutation/mutate.py; ARGS: packages or paths, --sample N, --timeout T,
+#                             --also TEST)
 #   ./run.sh exec CMD [ARGS]  setup, then CMD in the built environment (e.g. an installed executable)
 #   ./run.sh shell            setup, then an interactive shell in the built environment
 #

@@ -1,6 +1,6 @@
 """Mutation testing of hand_grasp's core packages with cosmic-ray (`./run.sh mutate`).
 
-    ./run.sh mutate [PKG|PATH ...] [--sample N] [--seed S] [--timeout T] [--fresh] [-v]
+    ./run.sh mutate [PKG|PATH ...] [--sample N] [--seed S] [--timeout T] [--also TEST ...] [--fresh] [-v]
 
 PKG is one of model, monitor, sim, bag (all four when none is given); a PATH (a file or folder of a
 package, e.g. hand_grasp/model/criterion.py) mutates only that part, with its package's tests.
@@ -11,7 +11,16 @@ run never leaves a mutant in the work tree, everything runs in a copy of the rep
 puts the working directory first on sys.path). Per package the test command is the package's fast,
 ROS-free unit tests (PACKAGES below), run with --noconftest (no ROS domains, no kernel warm-up) and
 -x. The numba kernels (model/kernel.py, model/dualmath.py, sim/engine.py, sim/workpiece.py) are
-mutated like any code: a mutant there is compiled by numba for its run, which costs seconds.
+mutated like any code: a mutant there is compiled by numba for its run (every kernel the tests call:
+the cache is keyed by the digest of all compiled modules, dualmath.COMPILED_SOURCES), which costs
+tens of seconds. So the tests' time is measured twice before the mutants: with the numba cache warm
+(the timeout of a mutant elsewhere) and with an empty cache (the timeout of a mutant of a compiled
+module); a mutant is "killed by timeout" only past 3 x its baseline + 30 s (at least 60 s), or --timeout.
+
+--also TEST (repeatable) adds chosen tests to every package's command, e.g. integration tests that
+start the nodes (test/test_sim_monitor_integration.py): the command then runs with the suite's
+conftest (ROS domains, the kernel warm-up) and PYTHONPATH naming the work copy first, so that the
+node processes import the mutant too.
 
 Not counted: removing a numba decorator (@njit...) - it changes compilation, not behaviour; and any
 mutant inside an annotation of a module with `from __future__ import annotations` - never evaluated.
@@ -90,10 +99,51 @@ def copy_sources() -> None:
         shutil.copy2(src, dst)
 
 
-def test_command(pkg: Package) -> str:
-    tests = [t for t in pkg.tests if (WORK / t).exists()]
-    return ' '.join([sys.executable, '-m', 'pytest', '--noconftest', '-p', 'no:cacheprovider', '-x', '-q',
+def test_command(pkg: Package, also: list[str] = ()) -> str:
+    """The package's test command; with ``also`` (more test files) the suite's conftest is used."""
+    tests = [t for t in (*pkg.tests, *also) if (WORK / t).exists()]
+    conftest = [] if also else ['--noconftest']
+    return ' '.join([sys.executable, '-m', 'pytest', *conftest, '-p', 'no:cacheprovider', '-x', '-q',
                      '--no-header', '-o', 'addopts=', *tests])
+
+
+def compiled_sources() -> set[str]:
+    """The modules numba compiles (hand_grasp/model/dualmath.py's COMPILED_SOURCES), repository paths."""
+    import ast
+    tree = ast.parse((ROOT / 'hand_grasp' / 'model' / 'dualmath.py').read_text())
+    for n in tree.body:
+        if isinstance(n, ast.Assign) and any(getattr(t, 'id', '') == 'COMPILED_SOURCES' for t in n.targets):
+            return {f'hand_grasp/{m}' for m in ast.literal_eval(n.value)}
+    raise SystemExit('hand_grasp/model/dualmath.py: no COMPILED_SOURCES')
+
+
+def baselines(pkg: Package, cmd: str, compiled: bool) -> tuple[float, float]:
+    """(warm, cold) s of the unmutated tests: with the session's numba cache, and (when the package
+    has compiled modules) with an empty one, as a mutant of a compiled module runs; cold = warm else."""
+    def timed(env: dict) -> float:
+        t0 = time.monotonic()
+        r = subprocess.run(cmd.split(), cwd=WORK, capture_output=True, text=True, env=env)
+        if r.returncode != 0:
+            raise SystemExit(f'{pkg.name}: the tests fail without a mutant:\n{r.stdout[-3000:]}{r.stderr[-2000:]}')
+        return time.monotonic() - t0
+    warm = timed(test_env())
+    if not compiled:
+        return warm, warm
+    cold_dir = STATE / f'numba-cold-{os.getpid()}'
+    shutil.rmtree(cold_dir, ignore_errors=True)
+    try:
+        cold = timed({**test_env(), 'NUMBA_CACHE_DIR': str(cold_dir)})
+    finally:
+        shutil.rmtree(cold_dir, ignore_errors=True)
+    return warm, max(warm, cold)
+
+
+def mutant_timeout(path: str, warm: float, cold: float, compiled: set[str], fixed: float = 0.0) -> float:
+    """s a mutant of ``path`` may run: ``fixed`` when given, else 3 x the baseline of its kind (cold for
+    a compiled module: its mutant recompiles the kernels) + 30, at least 60."""
+    if fixed:
+        return fixed
+    return max(60.0, 3 * (cold if path in compiled else warm) + 30)
 
 
 def digest(files, extra: str = '') -> str:
@@ -167,22 +217,22 @@ def run_package(pkg: Package, paths: list[str], args) -> dict:
     from cosmic_ray.work_db import WorkDB, use_db
     from cosmic_ray.work_item import TestOutcome, WorkerOutcome, WorkResult
 
-    cmd = test_command(pkg)
+    cmd = test_command(pkg, args.also)
     session = STATE / f'{pkg.name}.sqlite'
     sidecar = STATE / f'{pkg.name}.json'
     src_key = digest(paths, json.dumps([paths, args.sample, args.seed]))
-    test_key = digest(list(pkg.tests) + ['test/monitor_cases.py', 'test/data/hand_monitor_cases.yaml'])
+    test_key = digest(list(pkg.tests) + list(args.also) + ['test/monitor_cases.py', 'test/data/hand_monitor_cases.yaml'])
     old = json.loads(sidecar.read_text()) if sidecar.exists() else {}
     resume = not args.fresh and session.exists() and old.get('src') == src_key
     rerun_survivors = resume and old.get('tests') != test_key
 
     t0 = time.monotonic()
-    r = subprocess.run(cmd.split(), cwd=WORK, capture_output=True, text=True, env=test_env())
-    base = time.monotonic() - t0
-    if r.returncode != 0:
-        raise SystemExit(f'{pkg.name}: the tests fail without a mutant:\n{r.stdout[-3000:]}{r.stderr[-2000:]}')
-    timeout = args.timeout or max(60.0, 3 * base + 30)
-    log(f'{pkg.name}: baseline {base:.1f} s, timeout {timeout:.0f} s: {cmd}')
+    compiled = compiled_sources()
+    warm, cold = baselines(pkg, cmd, any(p in compiled for p in paths))
+    base = warm
+    log(f'{pkg.name}: baseline {warm:.1f} s (numba cache warm), {cold:.1f} s (cold); timeout '
+        f'{mutant_timeout("", warm, cold, compiled, args.timeout):.0f} s, a compiled module\'s mutant '
+        f'{mutant_timeout(next(iter(compiled)), warm, cold, compiled, args.timeout):.0f} s: {cmd}')
 
     if not resume:
         session.unlink(missing_ok=True)
@@ -224,6 +274,7 @@ def run_package(pkg: Package, paths: list[str], args) -> dict:
             total_pending = len(pending)
             for i, w in enumerate(pending, 1):
                 t1 = time.monotonic()
+                timeout = mutant_timeout(str(w.mutations[0].module_path), warm, cold, compiled, args.timeout)
                 res = mutate_and_test(w.mutations, cmd, timeout)
                 db.set_result(w.job_id, res)
                 m = w.mutations[0]
@@ -272,15 +323,17 @@ def run_package(pkg: Package, paths: list[str], args) -> dict:
                      f'occurrence {m.occurrence}\n{res.diff}\n')
         for m, res in errors:
             fh.write(f'=== ERROR {m.module_path}:{m.start_pos[0]} {m.operator_name}\n{res.output}\n')
-    return {'package': pkg.name, **counts, 'total': total, 'score': score, 'baseline_s': base,
+    return {'package': pkg.name, **counts, 'total': total, 'score': score, 'baseline_s': base, 'cold_s': cold,
             'run_s': time.monotonic() - t0, 'report': str(report.relative_to(ROOT)), 'resumed': resume}
 
 
 def test_env() -> dict[str, str]:
+    """The tests' environment: the mutation session's numba cache; the work copy first on PYTHONPATH
+    (the node processes that tests added by --also start import the mutant, not the repository)."""
     env = dict(os.environ)
-    env.setdefault('NUMBA_CACHE_DIR', str(STATE / 'numba'))
     env['NUMBA_CACHE_DIR'] = str(STATE / 'numba')
     env['HYPOTHESIS_STORAGE_DIRECTORY'] = str(STATE / 'hypothesis')
+    env['PYTHONPATH'] = os.pathsep.join(filter(None, (str(WORK), env.get('PYTHONPATH'))))
     return env
 
 
@@ -307,7 +360,10 @@ def main(argv=None) -> int:
     ap.add_argument('--sample', type=int, default=0, help='test a random subset of N mutants per package')
     ap.add_argument('--seed', type=int, default=14, help='seed of --sample (default 14)')
     ap.add_argument('--timeout', type=float, default=0.0,
-                    help='seconds per mutant (default: 3 x the baseline + 30, at least 60)')
+                    help='seconds per mutant (default: 3 x the baseline + 30, at least 60; the baseline with an '
+                         'empty numba cache for a mutant of a compiled module)')
+    ap.add_argument('--also', action='append', default=[], metavar='TEST',
+                    help='a test file run besides the package\'s unit tests (repeatable), e.g. an integration test')
     ap.add_argument('--fresh', action='store_true', help='begin the sessions anew')
     ap.add_argument('-v', '--verbose', action='store_true', help='print every mutant\'s outcome')
     args = ap.parse_args(argv)
