@@ -27,14 +27,15 @@ def domain(k: int) -> int:
 
 
 def record(tmp_path: Path, k: int, *, rate=1000.0, seconds=2.0, stop=signal.SIGINT, args=(), hold=False,
-           before_stop=None):
+           before_stop=None, rec_env=None):
     """Recorder + load publisher; once the recorder has acknowledged every message (all are in its queue),
-    ``before_stop(bag dir, messages sent)`` if given, then stop the recorder with ``stop``.
-    Returns (bag dir, recorder output, sent, recorder exit code)."""
+    ``before_stop(bag dir, messages sent)`` if given, then stop the recorder with ``stop``. rec_env:
+    more environment of the recorder. Returns (bag dir, recorder output, sent, recorder exit code)."""
     out = tmp_path / f'bag{k}'
     env = ros_env(domain(k))
     rec = subprocess.Popen([executable('bag_recorder'), '-o', str(out), '--topics', 'joint_states', 'contact_forces',
-                            *args], env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+                            *args], env=dict(env, **(rec_env or {})), stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                           text=True)
     penv = dict(env, HOLD='1') if hold else env
     pub = subprocess.Popen([sys.executable, str(HERE / 'ros_load_publisher.py'), str(rate), str(seconds)],
                            env=penv, stdout=subprocess.PIPE, text=True)
@@ -148,6 +149,31 @@ def test_record_under_load_finalizes_on_signal_with_no_loss(tmp_path, stop):
     assert decode_all(out) == nj + nc
     from mcap_ros2.reader import read_ros2_messages
     assert sum(1 for _ in read_ros2_messages(str(out / f'{out.name}_0.mcap'))) == nj + nc
+
+
+def test_the_public_api_loop_records_as_the_default_loop(tmp_path):
+    """HAND_GRASP_RECORDER_LOOP=executor (rclpy's SingleThreadedExecutor, message info in the
+    callbacks; slower, bag_recorder.WaitSetLoop says how much): at a pace it keeps, the same bag: nothing
+    lost, every message written with its reception and source times, each topic's sequence."""
+    began = time.time_ns()
+    out, text, (nj, nc, _, _), rc = record(tmp_path, 18, rate=300.0, seconds=1.0,
+                                           rec_env={'HAND_GRASP_RECORDER_LOOP': 'executor'})
+    ended = time.time_ns()
+    assert rc == 0, text
+    assert f'/joint_states: received {nj}, written {nj}, lost 0 (dropped in transport: 0)' in text, text
+    assert f'/contact_forces: received {nc}, written {nc}, lost 0 (dropped in transport: 0)' in text, text
+    assert sequences(out) == {'/joint_states': list(range(nj)), '/contact_forces': list(range(nc))}
+    from mcap.reader import make_reader
+    with open(out / f'{out.name}_0.mcap', 'rb') as fh:
+        stamps = [(m.log_time, m.publish_time) for _, _, m in make_reader(fh).iter_messages()]
+    assert len(stamps) == nj + nc and all(began < pub < log < ended for log, pub in stamps)
+
+
+def test_an_unknown_recorder_loop_is_refused_before_anything_is_written(tmp_path):
+    r = subprocess.run([executable('bag_recorder'), '-o', str(tmp_path / 'x')], capture_output=True, text=True,
+                       timeout=60, env=dict(ros_env(domain(19)), HAND_GRASP_RECORDER_LOOP='fast'))
+    assert r.returncode == 1 and "HAND_GRASP_RECORDER_LOOP: one of waitset, executor (got 'fast')" in r.stderr
+    assert not (tmp_path / 'x').exists()
 
 
 def _on_disk(bag_dir: Path, n: int, timeout: float = 60.0) -> None:
@@ -617,7 +643,8 @@ def test_sim_clock_stamps_by_reception_time_not_by_when_a_batch_is_taken():
 
 
 def test_recorder_answers_its_parameter_services(tmp_path):
-    """Its own wait-set loop also serves the node's services: `ros2 param list /bag_recorder` works."""
+    """Its own wait-set loop also serves the node's services: `ros2 param list /bag_recorder` works
+    (with the executor loop, the executor serves them)."""
     from rcl_interfaces.srv import GetParameters, ListParameters
     dom = domain(15)
     rec = subprocess.Popen([executable('bag_recorder'), '-o', str(tmp_path / 'p'), '--topics', 'joint_states'],

@@ -41,7 +41,9 @@ DEFAULT_TOPICS = ['actuator_force', 'joint_states', 'contact_forces', 'grasp_sta
                   'stability_markers']
 QUEUE_DEPTH = 5000          # per subscription: 0.5 s of joint_states at 10 kHz while a chunk is written
 DISCOVERY_PERIOD = 0.1      # s between graph scans for new topics
-WAIT_TIMEOUT_NS = 50_000_000
+WAIT_TIMEOUT_NS = 50_000_000    # the wait set's wait: a signal is seen within 50 ms
+SPIN_TIMEOUT = 0.05         # s: the executor's, the same
+DRAIN_ROUND = 200           # spins without a message that end the drain after a stop
 MISSING_WARN_AFTER = 2.0    # s of waiting before a topic asked for without a publisher is warned about
 
 
@@ -70,7 +72,7 @@ def parse(argv: list[str]) -> argparse.Namespace:
 @dataclass
 class _Topic:
     name: str
-    sub: object                 # rclpy Subscription (raw)
+    sub: object                 # rclpy Subscription (raw), its callback a _TopicRecorder
     received: int = 0
     written: int = 0
     gaps: int = 0               # samples the transport dropped (publication sequence gaps)
@@ -82,39 +84,97 @@ class _Topic:
         return self.received - self.written + self.gaps
 
 
-class Recorder:
-    """Takes serialized messages straight from the subscriptions' queues in one wait-set loop.
+class _Sink:
+    """Where every message goes: the bag writer, the loss counts, the recording's first failure."""
 
-    No executor: rclpy's per-callback dispatch costs about 65 us a message, which caps a Python
-    recorder near 11,000 messages/s; taking every waiting message of a ready subscription in a
-    loop costs a few microseconds each.
-    """
+    def __init__(self, node, writer: BagWriter, use_sim_time: bool) -> None:
+        self.node, self.writer = node, writer
+        self.failure: str = ''
+        self.sim_clock = SimClock() if use_sim_time else None
+
+    def stamp(self, received: int) -> int:
+        """Log time (ns) of a message received (DDS reception time) at ``received`` ns."""
+        return self.sim_clock.at(received) if self.sim_clock is not None else (received or time.time_ns())
+
+    def write(self, topic: str, data: bytes, received: int, published: int) -> bool:
+        """Write one message; False once the recording has failed (the message then not written)."""
+        if self.failure:
+            return False
+        try:
+            self.writer.write(topic, data, self.stamp(received), published)
+            return True
+        except BagError as exc:
+            self.fail(exc)
+            return False
+
+    def flush(self) -> None:
+        """Write the chunk in progress through when --flush-interval has passed."""
+        if self.failure:
+            return
+        try:
+            self.writer.maybe_flush(time.monotonic())
+        except BagError as exc:
+            self.fail(exc)
+
+    def fail(self, exc: Exception) -> None:
+        self.failure = str(exc)
+        self.node.get_logger().error(f'recording stopped: {exc}')
+
+
+class _TopicRecorder:
+    """One topic: its raw subscription's callback writes each message with its message info."""
+
+    def __init__(self, topic: _Topic, sink: _Sink) -> None:
+        self.topic, self.sink = topic, sink
+
+    def __call__(self, data: bytes, info: dict) -> None:
+        t = self.topic
+        t.received += 1
+        seq = info['publication_sequence_number']
+        if t.single and t.last_seq >= 0 and seq > t.last_seq + 1:
+            # a second publisher interleaves its own numbers: check at the gap, not per message
+            if self.sink.node.count_publishers(t.name) > 1:
+                t.single = False
+            else:
+                t.gaps += seq - t.last_seq - 1
+        t.last_seq = seq
+        if self.sink.write(t.name, data, info['received_timestamp'], info['source_timestamp']):
+            t.written += 1
+
+
+class Recorder:
+    """Subscribes to the topics asked for as they appear, on rclpy's public API: raw subscriptions
+    (the serialized messages) whose callbacks (:class:`_TopicRecorder`) take the message info
+    (reception and source timestamps, publication sequence numbers) and write the bag. A loop
+    (:class:`WaitSetLoop`, :class:`ExecutorLoop`) delivers the messages to them."""
 
     def __init__(self, node, writer: BagWriter, wanted: list[str] | None, use_sim_time: bool = False) -> None:
-        from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
-        self._rclpy = _rclpy
-        self._wake = _rclpy.GuardCondition(node.context.handle)    # a wait set must not be empty
         self.node, self.writer, self.wanted = node, writer, wanted
+        self.sink = _Sink(node, writer, use_sim_time)
         self.topics: dict[str, _Topic] = {}
         self.skipped: set[str] = set()
         self.why_not: dict[str, str] = {}       # topic asked for -> why it is not (yet) recorded
         self._started = time.monotonic()
         self._warned: set[str] = set()
-        self.failure: str = ''
         self.stopping = False       # set by the SIGINT/SIGTERM handler; the loop ends within one wait
-        self._ws = None
-        self._services = list(node.services)    # the parameter services, answered by the loop
-        self._sim_clock = SimClock()
         self._clock_sub = None
         if use_sim_time:
             from rosgraph_msgs.msg import Clock
             from rclpy.qos import QoSProfile, ReliabilityPolicy
             self._clock_sub = node.create_subscription(
-                Clock, '/clock', lambda _m: None, QoSProfile(depth=100, reliability=ReliabilityPolicy.BEST_EFFORT))
+                Clock, '/clock', self._on_clock, QoSProfile(depth=100, reliability=ReliabilityPolicy.BEST_EFFORT))
+
+    @property
+    def failure(self) -> str:
+        return self.sink.failure
+
+    def _on_clock(self, msg, info: dict) -> None:
+        c = msg.clock
+        self.sink.sim_clock.update(info['received_timestamp'], c.sec * 1_000_000_000 + c.nanosec)
 
     # -- topics -----------------------------------------------------------------------------------
     def discover(self) -> None:
-        from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+        """Subscribe to each topic asked for (or every one, --all) that has appeared since."""
         node = self.node
         for topic, types in node.get_topic_names_and_types():
             if topic in self.topics or topic in self.skipped or (self.wanted is not None and topic not in self.wanted):
@@ -126,31 +186,32 @@ class Recorder:
             if not infos:
                 self.why_not[topic] = 'no publisher seen (subscribers only)'
                 continue
-            rel = all(i.qos_profile.reliability == ReliabilityPolicy.RELIABLE for i in infos)
-            tl = all(i.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL for i in infos)
-            qos = QoSProfile(depth=QUEUE_DEPTH,
-                             reliability=ReliabilityPolicy.RELIABLE if rel else ReliabilityPolicy.BEST_EFFORT,
-                             durability=DurabilityPolicy.TRANSIENT_LOCAL if tl else DurabilityPolicy.VOLATILE)
-            try:
-                hashes = {str(i.topic_type_hash) for i in infos}      # 'INVALID' when not announced
-                type_hash = hashes.pop() if len(hashes) == 1 else ''
-                self.writer.add_topic(topic, types[0], [profile_dict(i.qos_profile) for i in infos],
-                                      type_hash if type_hash.startswith('RIHS') else '')
-                mtype = message_class(types[0])
-            except (BagError, ImportError, AttributeError) as exc:
-                node.get_logger().warn(f'not recording {topic}: {exc}')
-                self.skipped.add(topic)
-                self.why_not[topic] = f'cannot record its type {types[0]}: {exc}'
-                continue
-            self.why_not.pop(topic, None)
-            sub = node.create_subscription(mtype, topic, lambda _d: None, qos, raw=True)
-            self.topics[topic] = _Topic(topic, sub, single=len(infos) == 1)
-            self._ws = None
-            node.get_logger().info(f'recording {topic} ({types[0]}, {"reliable" if rel else "best effort"})')
+            self._subscribe(topic, types[0], infos)
         for t in self.topics.values():   # sequence numbers are per publisher: only trust a single one
             if t.single and node.count_publishers(t.name) > 1:
                 t.single = False
         self._warn_missing()
+
+    def _subscribe(self, topic: str, type_name: str, infos) -> None:
+        """Add ``topic`` to the bag and subscribe with the QoS its publishers offer."""
+        node = self.node
+        qos, rel = _matching_qos(infos)
+        try:
+            hashes = {str(i.topic_type_hash) for i in infos}      # 'INVALID' when not announced
+            type_hash = hashes.pop() if len(hashes) == 1 else ''
+            self.writer.add_topic(topic, type_name, [profile_dict(i.qos_profile) for i in infos],
+                                  type_hash if type_hash.startswith('RIHS') else '')
+            mtype = message_class(type_name)
+        except (BagError, ImportError, AttributeError) as exc:
+            node.get_logger().warn(f'not recording {topic}: {exc}')
+            self.skipped.add(topic)
+            self.why_not[topic] = f'cannot record its type {type_name}: {exc}'
+            return
+        self.why_not.pop(topic, None)
+        t = _Topic(topic, None, single=len(infos) == 1)
+        t.sub = node.create_subscription(mtype, topic, _TopicRecorder(t, self.sink), qos, raw=True)
+        self.topics[topic] = t
+        node.get_logger().info(f'recording {topic} ({type_name}, {"reliable" if rel else "best effort"})')
 
     def missing(self) -> dict[str, str]:
         """The topics asked for that are not recorded, each with the reason."""
@@ -168,10 +229,101 @@ class Recorder:
                 self.node.get_logger().warn(f'{t} not recorded yet ({why}); waiting for it')
 
     # -- loop -------------------------------------------------------------------------------------
+    def received(self) -> int:
+        """Messages received so far, every topic."""
+        return sum(t.received for t in self.topics.values())
+
+    def subscriptions(self) -> list:
+        """The raw subscriptions (each one's callback records a message with its info), /clock's first."""
+        return ([self._clock_sub] if self._clock_sub is not None else []) + [t.sub for t in self.topics.values()]
+
+    def tick(self) -> None:
+        """Every DISCOVERY_PERIOD: the graph scan, the chunk write-through when it is due."""
+        self.discover()
+        self.sink.flush()
+
+
+class ExecutorLoop:
+    """The recorder on rclpy's public API: an executor runs the subscriptions' callbacks (message and
+    message info), a timer the ticks, and the node's parameter services. rclpy's EventsExecutor (7.1.6)
+    does not deliver the message info (a callback taking it is never called, or fails with "null
+    argument to internal routine"): SingleThreadedExecutor then, whose dispatch costs about 130 us of CPU
+    a message here (bench_bags: 906 of 9,786 joint_states lost at 2,000/s, at most ~3,000 messages/s)."""
+
+    def __init__(self, rec: Recorder) -> None:
+        from rclpy.executors import SingleThreadedExecutor
+        self.rec = rec
+        self.executor = SingleThreadedExecutor()
+        self.executor.add_node(rec.node)
+        rec.node.create_timer(DISCOVERY_PERIOD, rec.tick)
+
+    def spin(self) -> None:
+        """Record until SIGINT or SIGTERM (``stopping``), a shutdown of the context, or a write failure."""
+        rec = self.rec
+        rec.discover()
+        ctx = rec.node.context
+        while ctx.ok() and not rec.failure and not rec.stopping:
+            self.executor.spin_once(timeout_sec=SPIN_TIMEOUT)
+
+    def drain(self) -> None:
+        """Take what is still queued: spin without waiting until DRAIN_ROUND spins bring no message."""
+        while self.rec.node.context.ok():
+            before = self.rec.received()
+            for _ in range(DRAIN_ROUND):
+                self.executor.spin_once(timeout_sec=0.0)
+            if self.rec.received() == before:
+                return
+
+
+class WaitSetLoop:
+    """The recorder's default loop: every waiting message of a ready subscription taken at once, from
+    one wait set, then given to the same callbacks as :class:`ExecutorLoop`'s. It uses rclpy's
+    implementation module (rclpy.impl.implementation_singleton: WaitSet, take_message,
+    service_take_request), not its public API, because no public path keeps the pace with the message
+    info: bench_bags on this machine, 5 s per rate, recorder CPU share and loss --
+    this loop: 2,925 / 2,735 / 5,551 messages/s written (the publisher's pace) at 17-21 % CPU, none lost;
+    ExecutorLoop (SingleThreadedExecutor): 13 % of the joint_states lost at 2,000/s (32 % CPU), 47 % at
+    5,000/s; EventsExecutor: none lost at 17-19 % CPU, but without the message info (no reception or
+    source timestamps, no sequence numbers: the bag's log and publish times and the loss count need
+    them). HAND_GRASP_RECORDER_LOOP=executor chooses ExecutorLoop."""
+
+    def __init__(self, rec: Recorder) -> None:
+        from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
+        self.rec, self._rclpy = rec, _rclpy
+        self._wake = _rclpy.GuardCondition(rec.node.context.handle)    # a wait set must not be empty
+        self._services = list(rec.node.services)    # the parameter services, answered by the loop
+        self._ws = None
+        self._subs: list = []
+
+    def spin(self) -> None:
+        """Record until SIGINT or SIGTERM (``stopping``), a shutdown of the context, or a write failure."""
+        rec = self.rec
+        ctx = rec.node.context
+        next_tick = 0.0
+        while ctx.ok() and not rec.failure and not rec.stopping:
+            now = time.monotonic()
+            if now >= next_tick:
+                rec.tick()
+                next_tick = now + DISCOVERY_PERIOD
+            ws = self._wait_set()
+            ws.wait(WAIT_TIMEOUT_NS)
+            self._serve(ws)
+            self._take_all()
+
     def _wait_set(self):
-        subs = [t.sub for t in self.topics.values()] + ([self._clock_sub] if self._clock_sub else [])
-        ws = self._rclpy.WaitSet(len(subs), 1, 0, 0, len(self._services), 0, self.node.context.handle)
-        return ws, [s.handle for s in subs]
+        """The wait set of the subscriptions and services (rebuilt when a topic was added), refilled."""
+        subs = self.rec.subscriptions()
+        if self._ws is None or len(subs) != len(self._subs):
+            self._subs = subs
+            self._ws = self._rclpy.WaitSet(len(subs), 1, 0, 0, len(self._services), 0, self.rec.node.context.handle)
+        ws = self._ws
+        ws.clear_entities()
+        for s in subs:
+            ws.add_subscription(s.handle)
+        for srv in self._services:
+            ws.add_service(srv.handle)
+        ws.add_guard_condition(self._wake)
+        return ws
 
     def _serve(self, ws) -> None:
         """Answer the node's own services (its parameter services: `ros2 param list /bag_recorder`)."""
@@ -183,83 +335,30 @@ class Recorder:
             if header is not None:
                 srv.send_response(srv.callback(request, srv.srv_type.Response()), header)
 
-    def spin(self) -> None:
-        """Record until SIGINT or SIGTERM (``stopping``), a shutdown of the context, or a write failure."""
-        ctx = self.node.context
-        next_discovery = 0.0
-        while ctx.ok() and not self.failure and not self.stopping:
-            now = time.monotonic()
-            if now >= next_discovery:
-                self.discover()
-                next_discovery = now + DISCOVERY_PERIOD
-            self._flush(now)
-            if self._ws is None:
-                self._ws = self._wait_set()
-            ws, handles = self._ws
-            ws.clear_entities()
-            for h in handles:
-                ws.add_subscription(h)
-            for srv in self._services:
-                ws.add_service(srv.handle)
-            ws.add_guard_condition(self._wake)
-            ws.wait(WAIT_TIMEOUT_NS)
-            self._serve(ws)
-            self._take_all()
-
-    def _take_clock(self) -> None:
-        while (r := self._clock_sub.handle.take_message(self._clock_sub.msg_type, False)) is not None:
-            c = r[0].clock
-            self._sim_clock.update(r[1]['received_timestamp'], c.sec * 1_000_000_000 + c.nanosec)
-
-    def _drain(self, t: _Topic, limit: int = 2000) -> None:
-        take, cls, write = t.sub.handle.take_message, t.sub.msg_type, self.writer.write
-        sim = self._clock_sub is not None
-        for _ in range(limit):
-            r = take(cls, True)
-            if r is None:
-                return
-            data, info = r
-            t.received += 1
-            seq = info['publication_sequence_number']
-            if t.single and t.last_seq >= 0 and seq > t.last_seq + 1:
-                # a second publisher interleaves its own numbers: check at the gap, not per message
-                if self.node.count_publishers(t.name) > 1:
-                    t.single = False
-                else:
-                    t.gaps += seq - t.last_seq - 1
-            t.last_seq = seq
-            if self.failure:
-                continue
-            recv = info['received_timestamp']
-            recv = self._sim_clock.at(recv) if sim else (recv or time.time_ns())
-            try:
-                write(t.name, data, recv, info['source_timestamp'])
-                t.written += 1
-            except BagError as exc:
-                self._fail(exc)
-
-    def _flush(self, now: float) -> None:
-        if self.failure:
-            return
-        try:
-            self.writer.maybe_flush(now)
-        except BagError as exc:
-            self._fail(exc)
-
-    def _fail(self, exc: Exception) -> None:
-        self.failure = str(exc)
-        self.node.get_logger().error(f'recording stopped: {exc}')
-
     def _take_all(self, limit: int = 2000) -> None:
-        """/clock first (the data are stamped from it), then up to ``limit`` messages per topic."""
-        if self._clock_sub is not None:
-            self._take_clock()
-        for t in self.topics.values():
-            self._drain(t, limit)
+        """/clock first (the data are stamped from it), then up to ``limit`` messages per topic, each
+        given to its subscription's callback with its info."""
+        for sub in self.rec.subscriptions():
+            take, cls, raw, record = sub.handle.take_message, sub.msg_type, sub.raw, sub.callback
+            for _ in range(limit):
+                r = take(cls, raw)
+                if r is None:
+                    break
+                record(*r)
 
-    def drain_all(self) -> None:
+    def drain(self) -> None:
         """Take what is still queued (after the stop was asked), so nothing received is left unwritten."""
         self._take_all(limit=1 << 30)
+
+
+def _matching_qos(infos):
+    """(QoS, reliable) of a subscription every publisher in ``infos`` matches: reliable and transient
+    local only when all of them are, depth QUEUE_DEPTH."""
+    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+    rel = all(i.qos_profile.reliability == ReliabilityPolicy.RELIABLE for i in infos)
+    tl = all(i.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL for i in infos)
+    return QoSProfile(depth=QUEUE_DEPTH, reliability=ReliabilityPolicy.RELIABLE if rel else ReliabilityPolicy.BEST_EFFORT,
+                      durability=DurabilityPolicy.TRANSIENT_LOCAL if tl else DurabilityPolicy.VOLATILE), rel
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -275,6 +374,11 @@ def main(argv: list[str] | None = None) -> int:
         info = meta['rosbag2_bagfile_information']
         print(f'repaired {a.repair}: {info["message_count"]} messages in {len(info["files"])} file(s)')
         return 0
+    try:
+        kind = loop_kind()
+    except ValueError as exc:
+        print(f'bag_recorder: error: {exc}', file=sys.stderr)
+        return 1
     import rclpy
     from rclpy.signals import SignalHandlerOptions
 
@@ -294,6 +398,7 @@ def main(argv: list[str] | None = None) -> int:
     # --use-sim-time, or the ROS way: --ros-args -p use_sim_time:=true
     sim = a.use_sim_time or bool(node.get_parameter('use_sim_time').value)
     rec = Recorder(node, writer, wanted, use_sim_time=sim)
+    loop = RECORDER_LOOPS[kind](rec)
 
     def stop(_signum, _frame) -> None:
         rec.stopping = True
@@ -301,16 +406,16 @@ def main(argv: list[str] | None = None) -> int:
     signal.signal(signal.SIGTERM, stop)
     started = time.monotonic()
     try:
-        rec.spin()
+        loop.spin()
     finally:
-        rec.drain_all()
+        loop.drain()
         failure = [rec.failure] if rec.failure else []
         try:
             meta = writer.close()
         except BagError as exc:
             failure.append(str(exc))
             meta = None
-        shut_down(node)
+        shut_down(node, getattr(loop, 'executor', None))
     for t in sorted(rec.topics.values(), key=lambda t: t.name):
         print(f'{t.name}: received {t.received}, written {t.written}, lost {t.lost} '
               f'(dropped in transport: {t.gaps if t.single else "unknown, several publishers"})')
@@ -332,6 +437,19 @@ def main(argv: list[str] | None = None) -> int:
         print(f'bag_recorder: lost {lost} messages', file=sys.stderr)
         return 1
     return 0
+
+
+def loop_kind() -> str:
+    """HAND_GRASP_RECORDER_LOOP: 'waitset' (the default, :class:`WaitSetLoop`) or 'executor'
+    (:class:`ExecutorLoop`, rclpy's public API, slower: see WaitSetLoop); ValueError for another."""
+    import os
+    kind = os.environ.get('HAND_GRASP_RECORDER_LOOP') or 'waitset'
+    if kind not in RECORDER_LOOPS:
+        raise ValueError(f"HAND_GRASP_RECORDER_LOOP: one of {', '.join(RECORDER_LOOPS)} (got {kind!r})")
+    return kind
+
+
+RECORDER_LOOPS = {'waitset': WaitSetLoop, 'executor': ExecutorLoop}
 
 
 def resolve_topics(node, names: list[str]) -> list[str]:
