@@ -125,9 +125,10 @@ class HandSim:
         self.q_free = self.home.q + np.asarray(config.rest_offset)       # the springs' free angles (preload)
         self.q_rest = np.clip(self.q_free, self.limits[:, 0], self.limits[:, 1])   # where they hold the open hand
         #: the compiled engine's parameter blocks (engine.Hand, engine.Joints)
-        self.engine_hand = Hand(self._block, self.G, self.R, self._L, float(config.link_thickness) / 2,
-                                self._k_nominal, float(self._lay.actuator_sign))
-        self.engine_joints = Joints(self.K, self.q_free, self.Cinv, self.limits)
+        self.engine_hand = Hand(block=self._block, G=self.G, R=self.R, L=self._L,
+                                half=float(config.link_thickness) / 2, k_nominal=self._k_nominal,
+                                actuator_sign=float(self._lay.actuator_sign))
+        self.engine_joints = Joints(K=self.K, q_free=self.q_free, Cinv=self.Cinv, lim=self.limits)
         self.reset()
 
     # -- state ---------------------------------------------------------------------------------
