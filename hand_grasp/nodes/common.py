@@ -91,11 +91,14 @@ def _type_problem(param, default: Any) -> str:
     return f"parameter '{param.name}': expected {want}, got {param.value!r}"
 
 
-def declare(node, specs: Sequence[Param], defaults: dict[str, Any] | None = None) -> dict[str, Any]:
+def declare(node, specs: Sequence[Param], defaults: dict[str, Any] | None = None,
+            problems: dict[str, str] | None = None) -> dict[str, Any]:
     """Declare every parameter with its description and range; raise StartupError naming a bad one.
 
     ``defaults`` replaces some specs' defaults (e.g. ones derived from the namespace). An integer
-    given for a decimal parameter is taken as that number (``-p warn_margin:=0``).
+    given for a decimal parameter is taken as that number (``-p warn_margin:=0``). ``problems``
+    given (a managed node that must stay up to be fixed): a value rclpy refuses is put there (name
+    -> reason) and the parameter declared with its default instead of raising.
     """
     from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
     from rclpy.exceptions import ParameterException
@@ -115,7 +118,10 @@ def declare(node, specs: Sequence[Param], defaults: dict[str, Any] | None = None
         try:
             p = node.declare_parameter(s.name, default, d)
         except ParameterException as exc:
-            raise StartupError(f"parameter '{s.name}': {exc}") from None
+            if problems is None:
+                raise StartupError(f"parameter '{s.name}': {exc}") from None
+            problems[s.name] = f"parameter '{s.name}': {exc}"
+            p = node.declare_parameter(s.name, default, d, ignore_override=True)
         value = p.value
         if isinstance(default, list):
             if not all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in value):
@@ -350,7 +356,7 @@ def run(prog: str, summary: str, specs: Sequence[Param], topics: str, make_node:
         node = make_node()
         executor = make_executor(executor_kind)
         executor.add_node(node)
-        while not stop.requested and rclpy.ok():
+        while not stop.requested and rclpy.ok() and not getattr(node, 'finalized', False):   # lifecycle shutdown
             executor.spin_once(timeout_sec=0.1)       # a signal is seen within 0.1 s
     except StartupError as exc:
         return fatal(str(exc))

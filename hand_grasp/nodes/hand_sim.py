@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import sys
+import time
 
 import numpy as np
+from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import Point, Vector3
-from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
+from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 from std_srvs.srv import Trigger
@@ -16,15 +18,15 @@ from visualization_msgs.msg import MarkerArray
 
 from hand_grasp.hand import MAX_ACTUATOR_FORCE, N_FINGERS, HandLayout, actuator_force_problem
 from hand_grasp.physics.config import PhysicsConfig
-from hand_grasp.sim.pacing import StepPacer
+from hand_grasp.sim.pacing import SimClock, StepPacer
 from hand_grasp.sim.quasistatic import HandSim, HandState, SimConfig, workpiece_problem
 from hand_grasp.sim.workpiece import TYPES, Workpiece, WorkpieceError
 from hand_grasp.viz.markers import FORCE_SCALE, MARKER_RATE, delete_all, hand_markers
 from hand_grasp_msgs.msg import ContactForces, FingerContact
 
-from .common import (Param, StartupError, declare, finger_params, finger_params_spec, hand_params_spec, run,
-                     watch_parameters, with_namespace)
+from .common import Param, StartupError, finger_params, finger_params_spec, hand_params_spec, run, with_namespace
 from . import warmup
+from .lifecycle import AUTOSTART, ManagedNode
 from .markers import marker_array
 
 SUMMARY = __doc__
@@ -39,8 +41,12 @@ TOPICS = """topics:
              closed contact (marker_force_scale m/N) in frame_id, stamped as joint_states; at most marker_rate
   publishes  /diagnostics (diagnostic_msgs/msg/DiagnosticArray): 'hand_grasp: hand_sim command'
              (under a namespace NS: 'NS/hand_grasp: hand_sim command'), hardware_id
+  publishes  /clock (rosgraph_msgs/msg/Clock) with publish_clock: the simulated time, real_time_factor x wall
+             time; joint_states, contact_forces, markers and /diagnostics stamped in it
 services:
   ~/reset (std_srvs/srv/Trigger): open the hand and clear the state (markers: a DELETEALL)
+lifecycle: a managed node (~/change_state, ~/get_state, lifecycle_msgs); autostart (default true) configures
+  and activates it at start; inactive: nothing published, actuator_force and ~/reset refused with a reason
 engine:=mujoco: the same topics; contact_forces carries MuJoCo's normal forces of the four contact links on
   the workpiece; finger-finger, finger-palm and workpiece-palm contacts are on /diagnostics (key-values)
 topics are relative: --ros-args -r __ns:=/left_hand puts them under /left_hand; /diagnostics stays global"""
@@ -73,6 +79,11 @@ SPECS = [
           'the world (mujoco): [0, 0, -9.81] palm up, [0, 0, 9.81] palm down; run time (turn or lift the hand)'),
     Param('physics.timestep', _PHYS.timestep, "s, MuJoCo's step (mujoco); 1/sim_rate must be a whole number of "
           'them', 1e-5, 1e-3, read_only=True),
+    AUTOSTART,
+    Param('publish_clock', False, 'true: publish /clock, the simulated time, and stamp every output in it (other '
+          'nodes follow with use_sim_time:=true); not with use_sim_time', read_only=True),
+    Param('real_time_factor', 1.0, 'simulated s per wall-clock s with publish_clock (an upper bound: a hand that '
+          'cannot step that fast runs slower, /clock says how fast)', 0.01, 100.0, read_only=True),
 ] + hand_params_spec() + finger_params_spec()
 ENGINES = ('quasistatic', 'mujoco')
 
@@ -104,6 +115,17 @@ def physics_from(v: dict) -> PhysicsConfig:
     return phys
 
 
+def sim_clock_from(v: dict, use_sim_time: bool) -> SimClock | None:
+    """The simulated clock hand_sim publishes (publish_clock), or None; ValueError naming a parameter."""
+    if v['real_time_factor'] != 1.0 and not v['publish_clock']:
+        raise ValueError(f"parameter 'real_time_factor': {v['real_time_factor']:g} needs publish_clock true (without "
+                         '/clock hand_sim follows its node clock, the wall clock or the /clock of use_sim_time)')
+    if v['publish_clock'] and use_sim_time:
+        raise ValueError("parameter 'publish_clock': true with use_sim_time true (hand_sim would follow the /clock "
+                         'it publishes); set use_sim_time false for the node that publishes the clock')
+    return SimClock(1.0 / v['sim_rate'], v['real_time_factor']) if v['publish_clock'] else None
+
+
 def make_engine(v: dict, params, cfg: SimConfig, hand: HandLayout, wp: Workpiece):
     """The simulator the parameter engine names: HandSim or MujocoHandSim (same step interface)."""
     if v['engine'] == 'mujoco':
@@ -112,11 +134,22 @@ def make_engine(v: dict, params, cfg: SimConfig, hand: HandLayout, wp: Workpiece
     return HandSim(params, cfg, hand, wp)
 
 
-class HandSimNode(Node):
+class HandSimNode(ManagedNode):
+    """hand_sim as a managed node: parameters declared here, read at configure (configure), stepping
+    and publication while active (activate); autostart (default) does both at once."""
+
     def __init__(self) -> None:
-        super().__init__('hand_sim')
-        v = declare(self, SPECS, {'hardware_id': with_namespace(self, 'hand_sim')})
-        self.v = v
+        super().__init__('hand_sim', SPECS, lambda node: {'hardware_id': with_namespace(node, 'hand_sim')})
+        self.sim = None
+        self.sim_clock: SimClock | None = None         # publish_clock: the simulated time
+        self.diag_name = f'{with_namespace(self, "hand_grasp")}: hand_sim command'
+        self.watch(self.on_change, add=self.follow_type)
+        self.start()
+
+    def configure(self) -> None:
+        """Parameters validated (StartupError naming one), the engine built, publishers (managed),
+        the actuator_force subscription and ~/reset created."""
+        v = self.v
         params = finger_params(v)
         try:
             cfg = SimConfig(stiffness=tuple(v['hand.stiffness']), damping=tuple(v['hand.damping']),
@@ -126,6 +159,7 @@ class HandSimNode(Node):
             hand.validate()
             wp = workpiece_from(v['workpiece.type'], v['workpiece.size'], v['workpiece.pose'])
             physics_from(v)
+            self.sim_clock = sim_clock_from(v, self.use_sim_time())
         except (ValueError, WorkpieceError) as exc:
             raise StartupError(str(exc)) from None
         problem = workpiece_problem(params, cfg, hand, wp)
@@ -138,29 +172,54 @@ class HandSimNode(Node):
         self.command_problem = ''
         self.rejected = 0
         self.pacer = StepPacer(self.dt)
-        self.period = 1.0 / v['publish_rate']          # s, least time between two publications
-        self.last_publish: float | None = None          # s, node clock
-        self.last_markers: float | None = None          # s, node clock
-        self.diag_name = f'{with_namespace(self, "hand_grasp")}: hand_sim command'
+        self.period = 1.0 / v['publish_rate']          # s (simulated with publish_clock), least time between two publications
+        self.last_publish: float | None = None          # s, node clock (simulated with publish_clock)
+        self.last_markers: float | None = None          # s, node clock (simulated with publish_clock)
         qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
-        self.pub_js = self.create_publisher(JointState, 'joint_states', qos)
-        self.pub_cf = self.create_publisher(ContactForces, 'contact_forces', qos)
-        self.pub_markers = self.create_publisher(MarkerArray, 'markers', QoSProfile(
+        self.pub_js = self.own_publisher(JointState, 'joint_states', qos)
+        self.pub_cf = self.own_publisher(ContactForces, 'contact_forces', qos)
+        self.pub_markers = self.own_publisher(MarkerArray, 'markers', QoSProfile(
             depth=10, reliability=ReliabilityPolicy.RELIABLE))
-        self.pub_diag = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
-        self.create_subscription(Float64MultiArray, 'actuator_force', self.on_command, qos)
-        self.create_service(Trigger, '~/reset', self.on_reset)
-        watch_parameters(self, SPECS, self.on_change, add=self.follow_type)
-        self.publish_timer = self.create_timer(self.period, self.on_timer)
-        self.create_timer(1.0, self.publish_diagnostics)
+        self.pub_clock = (self.own_publisher(Clock, '/clock', QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
+                          if self.sim_clock is not None else None)
+        self.own_subscription(Float64MultiArray, 'actuator_force', self.on_command, qos)
+        self.own_service(Trigger, '~/reset', self.on_reset)
+        # (parts created at configure go here, e.g. the grasp action server: its goals refused unless active)
+        clock = '' if self.sim_clock is None else f', /clock at {self.sim_clock.real_time_factor:g} x real time'
         self.get_logger().info(f'hand_sim: workpiece {wp.type} {list(wp.size)} at {list(wp.pose)}, '
-                               f'{v["sim_rate"]:g} Hz simulation ({v["engine"]}), {v["publish_rate"]:g} Hz publication')
+                               f'{v["sim_rate"]:g} Hz simulation ({v["engine"]}), {v["publish_rate"]:g} Hz publication'
+                               + clock)
+
+    def activate(self) -> None:
+        """Stepping and publication start (timers); the time spent inactive is not simulated."""
+        self.pacer.reset()
+        wall_period = self.period / (self.sim_clock.real_time_factor if self.sim_clock else 1.0)
+        self.publish_timer = self.run_timer(wall_period, self.on_timer)
+        self.run_timer(1.0, self.publish_diagnostics)
+        # (parts started at activate go here; they stop at deactivate with the timers)
+
+    def release(self) -> None:
+        super().release()
+        self.sim = None
 
     # -- inputs ----------------------------------------------------------------------------------
     def now(self) -> float:
+        """s: the simulated time with publish_clock, else the node's clock."""
+        if self.sim_clock is not None:
+            return self.sim_clock.seconds
         return self.get_clock().now().nanoseconds * 1e-9
 
+    def stamp_msg(self) -> Time:
+        """The stamp of every output: the simulated time with publish_clock, else the node's clock."""
+        if self.sim_clock is not None:
+            ns = self.sim_clock.nanoseconds
+            return Time(sec=ns // 10**9, nanosec=ns % 10**9)
+        return self.get_clock().now().to_msg()
+
     def on_command(self, msg: Float64MultiArray) -> None:
+        if not self.active:
+            self.refuse('actuator_force')
+            return
         data = list(msg.data)
         problem = actuator_force_problem(data, self.v['max_actuator_force'])
         if problem:
@@ -178,11 +237,16 @@ class HandSimNode(Node):
         self.publish_if_due()
 
     def on_reset(self, request, response):
+        if not self.active:
+            self.refuse('~/reset')
+            response.success = False
+            response.message = f'refused: hand_sim is {self.state} (activate it first)'
+            return response
         self.sim.reset()
         self.command = np.zeros(N_FINGERS)
         self.pacer.reset()
         if self.v['marker_rate'] > 0:           # a viewer drops every marker; the next state adds them again
-            self.pub_markers.publish(marker_array(delete_all(), self.v['frame_id'], self.get_clock().now().to_msg()))
+            self.pub_markers.publish(marker_array(delete_all(), self.v['frame_id'], self.stamp_msg()))
             self.last_markers = None
         response.success = True
         response.message = 'hand opened, state cleared, actuator force set to 0 N'
@@ -225,10 +289,15 @@ class HandSimNode(Node):
 
     # -- stepping and outputs ------------------------------------------------------------------------
     def advance(self, lead: bool = False) -> None:
-        """Take the steps due at the node's clock (StepPacer; a stall beyond 0.5 s is skipped)."""
-        n = self.pacer.due(self.now(), lead=lead)
+        """Take the steps due at the node's clock (StepPacer; a stall beyond 0.5 s is skipped); with
+        publish_clock, due at real_time_factor x the wall clock, and /clock published after them."""
+        clock = self.sim_clock
+        n = self.pacer.due(self.now() if clock is None else clock.target(time.monotonic()), lead=lead)
         if n:
             self.sim.steps(self.command, self.dt, n)
+            if clock is not None:
+                clock.advance(n)
+                self.pub_clock.publish(Clock(clock=self.stamp_msg()))
 
     def on_timer(self) -> None:
         self.advance()
@@ -242,9 +311,8 @@ class HandSimNode(Node):
             self.publish_timer.reset()
 
     def publish(self, st: HandState) -> None:
-        now = self.get_clock().now()
-        self.last_publish = now.nanoseconds * 1e-9
-        stamp = now.to_msg()
+        stamp = self.stamp_msg()
+        self.last_publish = stamp.sec + stamp.nanosec * 1e-9
         frame = self.v['frame_id']
         prefix = self.v['joint_prefix']
         js = JointState()
@@ -291,7 +359,7 @@ class HandSimNode(Node):
 
     def publish_diagnostics(self) -> None:
         arr = DiagnosticArray()
-        arr.header.stamp = self.get_clock().now().to_msg()
+        arr.header.stamp = self.stamp_msg()
         level = DiagnosticStatus.WARN if self.command_problem else DiagnosticStatus.OK
         msg = self.command_problem or f'actuator_force {self.command.tolist()} N'
         arr.status.append(DiagnosticStatus(level=level, name=self.diag_name, message=msg,
@@ -300,9 +368,16 @@ class HandSimNode(Node):
                                                KeyValue(key='sim_time', value=f'{self.sim.t:.3f}'),
                                                KeyValue(key='skipped_time', value=f'{self.pacer.skipped:.3f}'),
                                                KeyValue(key='engine', value=self.v['engine']),
-                                               *self.physics_values()]))
+                                               *self.physics_values(), *self.clock_values()]))
         self.pub_diag.publish(arr)
 
+
+    def clock_values(self) -> list[KeyValue]:
+        """publish_clock: the simulated time (s) and real_time_factor."""
+        if self.sim_clock is None:
+            return []
+        return [KeyValue(key='clock', value=f'{self.sim_clock.seconds:.3f}'),
+                KeyValue(key='real_time_factor', value=f'{self.sim_clock.real_time_factor:g}')]
 
     def physics_values(self) -> list[KeyValue]:
         """mujoco: the contacts contact_forces has no place for (number, N) and the workpiece's centre (m)."""

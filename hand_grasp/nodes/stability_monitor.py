@@ -5,7 +5,6 @@ import sys
 
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
@@ -20,9 +19,9 @@ from hand_grasp.viz.markers import FORCE_SCALE, MARKER_RATE
 from hand_grasp.viz.stability_markers import stability_markers
 from hand_grasp_msgs.msg import ContactForces, FingerStability, GraspStability
 
-from .common import (Param, StartupError, declare, finger_params, finger_params_spec, hand_params_spec, run,
-                     watch_parameters, with_namespace)
+from .common import Param, StartupError, finger_params, finger_params_spec, hand_params_spec, run, with_namespace
 from . import warmup
+from .lifecycle import AUTOSTART, ManagedNode
 from .markers import marker_array
 
 SUMMARY = __doc__
@@ -39,6 +38,8 @@ TOPICS = """topics:
   publishes  /diagnostics (diagnostic_msgs/msg/DiagnosticArray): one status per finger and one for the grasp,
              named 'hand_grasp: ...' (under a namespace NS: 'NS/hand_grasp: ...')
 topics are relative: --ros-args -r __ns:=/left_hand puts them under /left_hand; /diagnostics stays global
+lifecycle: a managed node (~/change_state, ~/get_state, lifecycle_msgs); autostart (default true) configures
+  and activates it at start; inactive: nothing published, incoming messages refused (counted, on /diagnostics)
 parameters other than finger.*, hand.* and joint_prefix can be set at run time (ros2 param set); hand.* is
 the hand's description, shared with hand_sim: read-only in both, so that they never disagree"""
 
@@ -68,6 +69,7 @@ SPECS = [
     Param('frame_id', 'hand', 'frame of the stability markers (the hand frame of contact_forces)', read_only=True),
     Param('marker_rate', MARKER_RATE, 'Hz, most stability_markers per second (0: none)', 0.0, 1000.0),
     Param('marker_force_scale', FORCE_SCALE, 'm/N, length of an f_i arrow per newton', 0.0, 1.0),
+    AUTOSTART,
 ] + hand_params_spec() + finger_params_spec()
 CRITERIA = ('hand', 'paper')
 
@@ -85,13 +87,20 @@ def hand_springs(v: dict) -> tuple[tuple[float, ...], tuple[float, ...]]:
     return tuple(v['hand.stiffness']), tuple(v['hand.rest_offset'])
 
 
-class StabilityMonitorNode(Node):
-    """Subscribes joint states, evaluates the model per finger, publishes grasp_stability and /diagnostics."""
+class StabilityMonitorNode(ManagedNode):
+    """Subscribes joint states, evaluates the model per finger, publishes grasp_stability and /diagnostics;
+    a managed node: parameters declared here, read at configure, judging while active."""
 
     def __init__(self) -> None:
-        super().__init__('stability_monitor')
-        v = declare(self, SPECS, {'hardware_id': with_namespace(self, 'hand_grasp')})
-        self.v = v
+        super().__init__('stability_monitor', SPECS, lambda node: {'hardware_id': with_namespace(node, 'hand_grasp')})
+        self.diag_timer = self.stale_timer = None
+        self.watch(self.on_change)
+        self.start()
+
+    def configure(self) -> None:
+        """Parameters validated (StartupError naming one), the monitor built, publishers (managed) and
+        subscriptions created."""
+        v = self.v
         self.params = finger_params(v)
         try:
             springs = hand_springs(v)
@@ -117,20 +126,26 @@ class StabilityMonitorNode(Node):
         self.last_result: GraspResult | None = None
         self.logged = [STALE] * (N_FINGERS + 1)                 # levels last logged: fingers, grasp
         qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
-        self.pub_gs = self.create_publisher(GraspStability, 'grasp_stability', qos)
-        self.pub_markers = self.create_publisher(MarkerArray, 'stability_markers', QoSProfile(
+        self.pub_gs = self.own_publisher(GraspStability, 'grasp_stability', qos)
+        self.pub_markers = self.own_publisher(MarkerArray, 'stability_markers', QoSProfile(
             depth=10, reliability=ReliabilityPolicy.RELIABLE))
-        self.pub_diag = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
         # when several messages wait at once the executor takes the subscriptions in the order they were
         # created: contacts and commands first, so a joint state is judged with what came with it
-        self.create_subscription(ContactForces, 'contact_forces', self.on_contacts_cdr, qos, raw=True)
-        self.create_subscription(Float64MultiArray, 'actuator_force', self.on_command, 10)
-        self.create_subscription(JointState, 'joint_states', self.on_joint_state, qos)
-        self.diag_timer = self.create_timer(v['diagnostics_period'], self.publish_diagnostics)
-        self.stale_timer = self.create_timer(self.stale_period(v['stale_timeout']), self.check_stale)
-        watch_parameters(self, SPECS, self.on_change)
+        self.own_subscription(ContactForces, 'contact_forces', self.on_contacts_cdr, qos, raw=True)
+        self.own_subscription(Float64MultiArray, 'actuator_force', self.on_command, 10)
+        self.own_subscription(JointState, 'joint_states', self.on_joint_state, qos)
         self.get_logger().info(f'monitoring joint_states: warn_margin {cfg.warn_margin} N, '
                                f'stale after {cfg.stale_timeout} s')
+
+    def activate(self) -> None:
+        """The diagnostics and STALE timers start; STALE counts from now (the time inactive is not a gap)."""
+        self.last_js = None if self.last_js is None else self.now()
+        self.diag_timer = self.run_timer(self.v['diagnostics_period'], self.publish_diagnostics)
+        self.stale_timer = self.run_timer(self.stale_period(self.v['stale_timeout']), self.check_stale)
+
+    def stop_timers(self) -> None:
+        super().stop_timers()
+        self.diag_timer = self.stale_timer = None
 
     @staticmethod
     def stale_period(timeout: float) -> float:
@@ -155,14 +170,17 @@ class StabilityMonitorNode(Node):
             cfg.spring_stiffness = self.springs[0] if changes['criterion'] == 'hand' else None
         if 'mode_threshold' in changes:
             self.monitor.mode_threshold = changes['mode_threshold']
-        if 'stale_timeout' in changes:
+        if 'stale_timeout' in changes and self.stale_timer is not None:
             self.stale_timer.timer_period_ns = int(self.stale_period(changes['stale_timeout']) * 1e9)
-        if 'diagnostics_period' in changes:
+        if 'diagnostics_period' in changes and self.diag_timer is not None:
             self.diag_timer.timer_period_ns = int(changes['diagnostics_period'] * 1e9)
         self.get_logger().info('parameters now ' + ', '.join(f'{k} = {v!r}' for k, v in sorted(changes.items())))
         return ''
 
     def on_command(self, msg: Float64MultiArray) -> None:
+        if not self.active:
+            self.refuse('actuator_force')
+            return
         data = list(msg.data)
         problem = actuator_force_problem(data, self.v['max_actuator_force'])
         if problem:
@@ -179,6 +197,9 @@ class StabilityMonitorNode(Node):
     def on_contacts_cdr(self, data: bytes) -> None:
         """contact_forces as serialized (a raw subscription): read by monitor.cdr, or by rclpy when
         that does not know the encoding."""
+        if not self.active:
+            self.refuse('contact_forces')
+            return
         arrays = contact_arrays(data, N_FINGERS)
         if arrays is None:
             self.on_contacts(deserialize_message(data, ContactForces))
@@ -202,6 +223,9 @@ class StabilityMonitorNode(Node):
         self.contacts = (closed, points, self.now())
 
     def on_joint_state(self, msg: JointState) -> None:
+        if not self.active:
+            self.refuse('joint_states')
+            return
         now = self.now()
         self.last_js = now
         parsed = parse_joint_state(msg.name, msg.position, msg.velocity, msg.effort, actuator_force=self.command,

@@ -48,3 +48,36 @@ class StepPacer:
             n = self.max_steps
         self.anchor += n * self.dt
         return n
+
+
+class SimClock:
+    """The simulated time of a simulator that publishes its own clock (/clock): the steps it has taken
+    times ``dt`` (s), never reset (a reset of the hand does not send the clock back), and the reading
+    ``target(wall)`` = real_time_factor × wall (s) that a StepPacer follows, so that simulated time
+    runs real_time_factor times as fast as the wall clock (as far as the stepping keeps up: a pacer
+    that skips leaves the simulated time behind, it never jumps).
+    """
+
+    def __init__(self, dt: float, real_time_factor: float = 1.0) -> None:
+        if not dt > 0 or not real_time_factor > 0 or not math.isfinite(real_time_factor):
+            raise ValueError(f'SimClock needs dt > 0 and a finite real_time_factor > 0, got {dt}, {real_time_factor}')
+        self.dt = dt
+        self.real_time_factor = real_time_factor
+        self.steps = 0
+
+    def advance(self, n: int) -> None:
+        """``n`` steps were taken."""
+        self.steps += n
+
+    @property
+    def nanoseconds(self) -> int:
+        """Simulated time, ns (rounded once from the step count: no drift over a long run)."""
+        return round(self.steps * self.dt * 1e9)
+
+    @property
+    def seconds(self) -> float:
+        return self.nanoseconds * 1e-9
+
+    def target(self, wall: float) -> float:
+        """The pacer's clock reading (s) at wall-clock time ``wall`` (s)."""
+        return self.real_time_factor * wall
