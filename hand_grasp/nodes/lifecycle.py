@@ -15,8 +15,9 @@
 Parameters marked read-only in a node's specs are read at configure: settable while unconfigured,
 refused while configured ("read-only while the node is inactive"), their ROS descriptors not read-only.
 
-With ``use_sim_time`` a node that has seen no /clock for CLOCK_TIMEOUT s of wall time says so once
-(log warning and a '<node> clock' diagnostic status), and again once /clock is back.
+With ``use_sim_time`` a node that has seen no /clock for CLOCK_TIMEOUT s of wall time says so: a log
+warning once, a '<node> clock' WARN status on /diagnostics every CLOCK_TIMEOUT s while it lasts (its
+other diagnostics wait for the clock), and an info line and an OK status once /clock is back.
 """
 from __future__ import annotations
 
@@ -78,6 +79,7 @@ class ManagedNode(LifecycleNode):
         self.steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.last_clock_msg: float | None = None    # s, steady, of the last /clock received
         self.clock_silent = False
+        self._clock_said = 0.0                      # s, steady, of the last '<node> clock' WARN
         for srv in self.services:                   # rclpy raises on a transition the state has not
             if srv.srv_name.endswith('/change_state'):
                 srv.callback = self._refusing_impossible(srv.callback)
@@ -318,21 +320,29 @@ class ManagedNode(LifecycleNode):
             self.publish_statuses([self.clock_status('')])
 
     def check_clock(self) -> None:
-        """Every CLOCK_TIMEOUT / 4 s of wall time while active: no /clock for CLOCK_TIMEOUT s -> say so once."""
-        if self.clock_silent or self.last_clock_msg is None:
+        """Every CLOCK_TIMEOUT / 4 s of wall time while active: no /clock for CLOCK_TIMEOUT s -> a log
+        warning once, and the '<node> clock' WARN status every CLOCK_TIMEOUT s until /clock comes (the
+        node's own diagnostics run on the clock that stands still)."""
+        if self.last_clock_msg is None:
             return
-        silent = time.monotonic() - self.last_clock_msg
-        if silent >= CLOCK_TIMEOUT:
-            self.clock_silent = True
-            why = (f'use_sim_time is true but no /clock for {silent:.1f} s: the node\'s time stands still '
-                   '(its timers, stamps and STALE checks wait for /clock; publish it, e.g. hand_sim '
-                   'publish_clock:=true, or set use_sim_time false)')
+        now = time.monotonic()
+        silent = now - self.last_clock_msg
+        if silent < CLOCK_TIMEOUT or (self.clock_silent and now - self._clock_said < CLOCK_TIMEOUT):
+            return
+        why = ('use_sim_time is true but no /clock for 1 s: the node\'s time stands still (its timers, stamps '
+               'and STALE checks wait for /clock; publish it, e.g. hand_sim publish_clock:=true, or set '
+               'use_sim_time false)')
+        if not self.clock_silent:
             self.get_logger().warn(why)
-            self.publish_statuses([self.clock_status(why)])
+        self.clock_silent = True
+        self._clock_said = now
+        self.publish_statuses([self.clock_status(why, silent)])
 
-    def clock_status(self, problem: str) -> DiagnosticStatus:
-        """'<prefix>: <node> clock': WARN with the reason while /clock is missing, OK once it is back."""
+    def clock_status(self, problem: str, silent: float = 0.0) -> DiagnosticStatus:
+        """'<prefix>: <node> clock': WARN with the reason while /clock is missing (``silent`` s of wall
+        time), OK once it is back."""
         return DiagnosticStatus(level=DiagnosticStatus.WARN if problem else DiagnosticStatus.OK,
                                 name=f'{self.diag_prefix}: {self.get_name()} clock',
                                 message=problem or '/clock received', hardware_id=str(self.v.get('hardware_id', '')),
-                                values=[KeyValue(key='use_sim_time', value='true')])
+                                values=[KeyValue(key='use_sim_time', value='true'),
+                                        KeyValue(key='no_clock_for', value=f'{silent:.1f}')])

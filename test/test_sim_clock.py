@@ -1,0 +1,110 @@
+"""Simulated time: hand_sim publish_clock:=true real_time_factor:=5 publishes /clock running 5 x the wall
+clock and stamps its outputs in it; a stability_monitor on use_sim_time follows it (its verdicts and
+/diagnostics in simulated time); the same monitor, before any /clock, says once that it has none.
+One monitor process and one hand_sim process for the module."""
+from __future__ import annotations
+
+import time
+
+import pytest
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64MultiArray
+
+from hand_grasp.nodes.lifecycle import CLOCK_TIMEOUT
+from hand_grasp.sim.pacing import SimClock
+from hand_grasp.testing.ros import Collector, NodeProcess, suite_domain
+from hand_grasp_msgs.msg import GraspStability
+
+RTF = 5.0
+CLOCK_STATUS = 'hand_grasp: stability_monitor clock'
+NO_CLOCK = 'use_sim_time is true but no /clock'
+
+
+def ns(stamp) -> int:
+    return stamp.sec * 10**9 + stamp.nanosec
+
+
+def test_sim_clock_counts_steps_and_targets_rtf_times_wall():
+    c = SimClock(1e-3, 2.5)
+    c.advance(1500)
+    assert c.nanoseconds == 1_500_000_000 and c.seconds == 1.5
+    assert c.target(4.0) == 10.0
+    c.advance(10**9)                     # no drift from adding floats: one rounding of the count
+    assert c.nanoseconds == (10**9 + 1500) * 10**6
+    with pytest.raises(ValueError):
+        SimClock(1e-3, 0.0)
+
+
+@pytest.fixture(scope='module')
+def cell():
+    domain = suite_domain(2)
+    topics = {'/clock': Clock, 'joint_states': JointState, 'grasp_stability': GraspStability,
+              '/diagnostics': DiagnosticArray}
+    with NodeProcess('stability_monitor', domain_id=domain, params={'use_sim_time': True}) as mon, \
+            Collector(topics, domain_id=domain) as c:
+        c.mon = mon
+        assert c.wait_for_publishers('grasp_stability'), mon.output()
+        yield c
+        assert mon.alive(), mon.output()
+    assert mon.proc.returncode == 0, mon.output()
+
+
+def test_use_sim_time_without_clock_is_said_once(cell):
+    c = cell
+    t0 = time.monotonic()
+
+    def said() -> list[DiagnosticStatus]:
+        return [s for a in c.messages['/diagnostics'] for s in a.status if s.name == CLOCK_STATUS]
+    assert c.wait(lambda: NO_CLOCK in c.mon.output() and said(), 30), c.mon.output()[-2000:]
+    assert time.monotonic() - t0 < 30
+    st = said()[0]
+    assert st.level == DiagnosticStatus.WARN and NO_CLOCK in st.message and 'publish_clock' in st.message, st
+    # logged once; the status repeated while it lasts (the node's other diagnostics wait for the clock)
+    n = len(said())
+    assert c.wait(lambda: len(said()) > n, 10 * CLOCK_TIMEOUT), c.mon.output()
+    assert c.mon.output().count(NO_CLOCK) == 1
+    assert '[WARN]' in next(x for x in c.mon.output().splitlines() if NO_CLOCK in x)
+
+
+def test_clock_runs_at_real_time_factor_and_the_monitor_follows_it(cell):
+    c = cell
+    domain = suite_domain(2)
+    with NodeProcess('hand_sim', domain_id=domain, params={
+            'publish_clock': True, 'real_time_factor': RTF, 'sim_rate': 200.0, 'publish_rate': 20.0,
+            'workpiece.type': 'cylinder', 'marker_rate': 0.0}) as sim:
+        pub = c.publisher(Float64MultiArray, 'actuator_force')
+        assert c.wait_for_publishers('/clock') and c.wait_for_subscribers(pub), sim.output()
+        arrivals: list[tuple[float, int]] = []          # (wall s, /clock ns) as they arrive
+        sub = c.node.create_subscription(Clock, '/clock', lambda m: arrivals.append((time.monotonic(), ns(m.clock))),
+                                         100)
+        assert c.wait(lambda: len(arrivals) > 2 and arrivals[-1][0] - arrivals[0][0] >= 2.0, 60), sim.output()
+        c.node.destroy_subscription(sub)
+        (w0, s0), (w1, s1) = arrivals[0], arrivals[-1]
+        ratio = (s1 - s0) * 1e-9 / (w1 - w0)
+        # generous: a loaded machine delays messages and may slow the stepping (never beyond RTF)
+        assert 0.6 * RTF < ratio < 1.25 * RTF, (ratio, len(arrivals), sim.output()[-1000:])
+        assert s1 * 1e-9 < 1000.0                       # simulated time from 0, not the wall clock's epoch
+        # joint_states stamped in simulated time, and the monitor judges them and stamps in it too
+        pub.publish(Float64MultiArray(data=[2.0]))
+        assert c.wait(lambda: c.count('grasp_stability') > 5, 60), (sim.output()[-1000:], c.mon.output()[-1000:])
+        clock_now = ns(c.messages['/clock'][-1].clock)
+        js = c.messages['joint_states'][-1]
+        assert 0 < ns(js.header.stamp) <= clock_now + 10**9, (js.header.stamp, clock_now)
+        stamps = {ns(g.header.stamp) for g in c.messages['grasp_stability']}      # the joint states' own
+        assert max(stamps) * 1e-9 < 1000.0 and stamps & {ns(m.header.stamp) for m in c.messages['joint_states']}
+        def statuses(name: str) -> list[tuple[int, dict]]:
+            """(stamp ns, key-values) of every status ``name`` received so far."""
+            return [(ns(a.header.stamp), {kv.key: kv.value for kv in s.values})
+                    for a in c.messages['/diagnostics'] for s in a.status if s.name == name]
+        # the monitor's own diagnostics (its timers run on the /clock it follows), stamped in simulated time
+        assert c.wait(lambda: any(t > 0 for t, _ in statuses('hand_grasp: grasp stability')), 30), c.mon.output()[-1000:]
+        assert all(t * 1e-9 < 1000.0 for t, _ in statuses('hand_grasp: grasp stability'))
+        # the monitor says /clock is back; hand_sim's diagnostics show the clock
+        assert c.wait(lambda: '/clock received again' in c.mon.output(), 30), c.mon.output()[-1000:]
+        assert c.wait(lambda: bool(statuses('hand_grasp: hand_sim command')), 30), sim.output()[-1000:]
+        t, kv = statuses('hand_grasp: hand_sim command')[-1]
+        assert kv['real_time_factor'] == '5' and float(kv['clock']) > 0 and 0 < t * 1e-9 < 1000.0, (t, kv)
+        assert sim.alive(), sim.output()
+    assert sim.proc.returncode == 0, sim.output()
