@@ -16,7 +16,7 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-ARGUMENTS = ['params_file', 'workpiece', 'namespace', 'joint_prefix', 'record', 'bag']
+ARGUMENTS = ['params_file', 'workpiece', 'namespace', 'joint_prefix', 'record', 'bag', 'autostart']
 HAVE_LAUNCH = all(importlib.util.find_spec(m) is not None for m in ('launch', 'launch_ros'))
 
 # what `ros2 launch FILE ARG:=VALUE ...` does (ros2launch), without ros2cli
