@@ -108,3 +108,17 @@ def test_clock_runs_at_real_time_factor_and_the_monitor_follows_it(cell):
         assert kv['real_time_factor'] == '5' and float(kv['clock']) > 0 and 0 < t * 1e-9 < 1000.0, (t, kv)
         assert sim.alive(), sim.output()
     assert sim.proc.returncode == 0, sim.output()
+
+
+@pytest.mark.parametrize('args,name', [(['-p', 'real_time_factor:=2.0'], 'real_time_factor'),
+                                       (['-p', 'publish_clock:=true', '-p', 'use_sim_time:=true'], 'publish_clock')])
+def test_clock_parameters_that_cannot_work_stop_the_node_naming_them(args, name):
+    """real_time_factor without publish_clock (the stamps would be no clock's time), publish_clock with
+    use_sim_time (it would follow itself): exit 2 at start-up, one line naming the parameter."""
+    import subprocess
+    from hand_grasp.testing.ros import executable, ros_env
+    r = subprocess.run([executable('hand_sim'), '--ros-args', *args], env=ros_env(suite_domain(3)),
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 2, (r.returncode, r.stderr)
+    lines = [x for x in r.stderr.splitlines() if x.strip()]
+    assert len(lines) == 1 and lines[0].startswith('[hand_sim] FATAL: ') and f"'{name}'" in lines[0], r.stderr
