@@ -70,7 +70,6 @@ class ManagedNode(LifecycleNode):
         self.refused = 0                            # commands refused while not active
         self.refused_what = ''
         self._last_refusal_diag: float | None = None
-        self._lifecycle_reported = False            # a non-OK lifecycle status was published
         self._owned: list[tuple[Callable[[Any], Any], Any]] = []   # (destroy, entity) of configure
         self._running: list[Any] = []               # timers of activate
         self.diag_prefix = with_namespace(self, 'hand_grasp')
@@ -199,7 +198,8 @@ class ManagedNode(LifecycleNode):
         self.configure_problem = ''
         self.state = 'inactive'
         self.get_logger().info('configured (inactive)')
-        self.publish_lifecycle()
+        if not self._starting:                  # autostart: /diagnostics as before lifecycle (nothing extra)
+            self.publish_lifecycle()
         return super().on_configure(state)
 
     def failed(self, reason: str) -> TransitionCallbackReturn:
@@ -221,7 +221,7 @@ class ManagedNode(LifecycleNode):
         self.activate()
         if self.use_sim_time():
             self.run_timer(CLOCK_TIMEOUT / 4, self.check_clock, clock=self.steady)
-        if self._lifecycle_reported or not self.autostart:
+        if not self._starting:
             self.publish_lifecycle()
         self.get_logger().info('active')
         return SUCCESS
@@ -288,9 +288,7 @@ class ManagedNode(LifecycleNode):
                                     KeyValue(key='autostart', value=str(self.autostart).lower())])
 
     def publish_lifecycle(self) -> None:
-        status = self.lifecycle_status()
-        self._lifecycle_reported = status.level != DiagnosticStatus.OK
-        self.publish_statuses([status])
+        self.publish_statuses([self.lifecycle_status()])
 
     def publish_statuses(self, statuses: list[DiagnosticStatus]) -> None:
         """On /diagnostics, stamped by the node's clock (simulated time with use_sim_time)."""
