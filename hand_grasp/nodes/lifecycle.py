@@ -113,6 +113,8 @@ class ManagedNode(LifecycleNode):
                     self.problems.pop(k, None)
                 self.v.update(changes)
                 return ''
+            if self.state == 'finalized':
+                return f"parameter '{sorted(changes)[0]}': the node is finalized (shut down)"
             fixed = sorted(k for k in changes if k in self.fixed)
             if fixed:
                 return (f"parameter '{fixed[0]}': read-only while the node is {self.state} (read at configure: "
