@@ -2,6 +2,7 @@
 
     ros2 launch hand_grasp hand_grasp.launch.py [params_file:=FILE] [workpiece:=cylinder]
         [namespace:=left_hand] [joint_prefix:=left_] [frame_id:=FRAME] [record:=true] [bag:=DIR]
+        [autostart:=false]
 
 Both nodes read the same parameter file (default: the package's config/hand.yaml, the paper's Table)
 and joint_prefix; in a namespace their topics are the namespace's (/left_hand/joint_states, ...) and
@@ -15,6 +16,7 @@ With record:=true bag_recorder starts first, and the nodes only once it said it 
 line), so that what they publish from then on is in the bag; it is required: its exit ends the launch.
 A node that exits with an error (e.g. a bad params_file: exit 2) ends the launch with that reason and
 a non-zero status of `ros2 launch`.
+Both are managed nodes: autostart:=false starts them unconfigured, for a lifecycle manager (README, "Lifecycle").
 """
 from __future__ import annotations
 
@@ -51,6 +53,9 @@ def arguments() -> list[DeclareLaunchArgument]:
         DeclareLaunchArgument('bag', default_value='',
                               description="bag directory of bag_recorder (record:=true); must not exist "
                                           "('': hand_grasp_YYYY_MM_DD-hh_mm_ss, as rosbag2 names its bags)"),
+        DeclareLaunchArgument('autostart', default_value='true',
+                              description='true: both nodes configure and activate themselves; false: they start '
+                                          'unconfigured, for a lifecycle manager (nav2 lifecycle_manager, ros2 lifecycle)'),
     ]
 
 
@@ -92,11 +97,14 @@ def when_ready(actions: list):
 def nodes(context) -> list:
     """The nodes and their exit handlers, from the evaluated arguments."""
     arg = {name: LaunchConfiguration(name).perform(context)
-           for name in ('params_file', 'workpiece', 'namespace', 'joint_prefix', 'frame_id', 'record', 'bag')}
+           for name in ('params_file', 'workpiece', 'namespace', 'joint_prefix', 'frame_id', 'record', 'bag',
+                         'autostart')}
     if arg['workpiece'] not in ('',) + WORKPIECES:
         raise RuntimeError(f"workpiece:={arg['workpiece']}: must be one of {', '.join(WORKPIECES)}")
     ns = arg['namespace'].strip('/')
-    common = {'joint_prefix': arg['joint_prefix'], **({'frame_id': arg['frame_id']} if arg['frame_id'] else {})}
+    if arg['autostart'].lower() not in ('true', 'false'):
+        raise RuntimeError(f"autostart:={arg['autostart']}: must be true or false")
+    common = {'joint_prefix': arg['joint_prefix'], 'autostart': arg['autostart'].lower() == 'true', **({'frame_id': arg['frame_id']} if arg['frame_id'] else {})}
     sim = dict(common, **({'workpiece.type': arg['workpiece']} if arg['workpiece'] else {}))
     hand = [Node(package=PACKAGE, executable='hand_sim', namespace=ns, parameters=[arg['params_file'], sim],
                  output='screen'),

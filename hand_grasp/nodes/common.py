@@ -122,7 +122,8 @@ def _given_value(value: Any, default: Any) -> Any:
     return value
 
 
-def declare(node, specs: Sequence[Param], defaults: dict[str, Any] | None = None) -> dict[str, Any]:
+def declare(node, specs: Sequence[Param], defaults: dict[str, Any] | None = None,
+            problems: dict[str, str] | None = None) -> dict[str, Any]:
     """Declare every parameter with its description and range; raise StartupError naming a bad one,
     or a given parameter no node of the package declares (with the closest known name).
 
@@ -131,6 +132,9 @@ def declare(node, specs: Sequence[Param], defaults: dict[str, Any] | None = None
     integer given for a decimal parameter is taken as that number (``-p warn_margin:=0``), integers
     in a list of decimals too. The values given are read from the ROS arguments (:func:`given_parameters`)
     and declared with ``ignore_override`` (rclpy's public API; its own overrides are not read).
+    ``problems`` given (a managed node that must stay up to be fixed): a bad value is put there (name
+    -> reason) and the parameter declared with its default instead of raising; an unknown name still
+    raises (no parameter set can fix it).
     """
     from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
     from rclpy.exceptions import ParameterException
@@ -154,20 +158,34 @@ def declare(node, specs: Sequence[Param], defaults: dict[str, Any] | None = None
             else:
                 p = node.declare_parameter(s.name, default, d)
         except ParameterException as exc:
-            raise StartupError(f"parameter '{s.name}': {exc}") from None
-        value = p.value
-        if isinstance(default, list):
-            if not all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in value):
-                raise StartupError(f"parameter '{s.name}': expected a list of numbers, got {value!r}")
-            value = [float(x) for x in value]
-        elif type(value) is not type(default):
-            raise StartupError(f"parameter '{s.name}': expected {type(default).__name__}, got {value!r}")
+            if problems is None:
+                raise StartupError(f"parameter '{s.name}': {exc}") from None
+            problems[s.name] = f"parameter '{s.name}': {exc}"
+            p = node.declare_parameter(s.name, default, d, ignore_override=True)
+        value, bad = _declared_value(s.name, p.value, default)
+        if bad and problems is None:
+            raise StartupError(bad)
+        if bad:
+            problems[s.name] = bad
+            node.undeclare_parameter(s.name)
+            value = node.declare_parameter(s.name, default, d, ignore_override=True).value
         values[s.name] = value
     declared = [s.name for s in specs] + [n for n in ('use_sim_time', *given) if node.has_parameter(n)]
     problem = unknown_parameter(given, shared, declared)
     if problem:
         raise StartupError(problem)
     return {s.name: values[s.name] for s in specs}
+
+
+def _declared_value(name: str, value: Any, default: Any) -> tuple[Any, str]:
+    """(the value as the spec's type, '') or (value, the reason it does not fit the spec)."""
+    if isinstance(default, list):
+        if not all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in value):
+            return value, f"parameter '{name}': expected a list of numbers, got {value!r}"
+        return [float(x) for x in value], ''
+    if type(value) is not type(default):
+        return value, f"parameter '{name}': expected {type(default).__name__}, got {value!r}"
+    return value, ''
 
 
 #: the ROS arguments the node's process was started with (set by :func:`run`; else sys.argv)
@@ -560,7 +578,7 @@ def run(prog: str, summary: str, specs: Sequence[Param], topics: str, make_node:
         node = make_node()
         executor = make_executor(executor_kind)
         executor.add_node(node)
-        while not stop.requested and rclpy.ok():
+        while not stop.requested and rclpy.ok() and not getattr(node, 'finalized', False):   # lifecycle shutdown
             executor.spin_once(timeout_sec=0.1)       # a signal is seen within 0.1 s
     except StartupError as exc:
         return fatal(str(exc))
