@@ -4,7 +4,7 @@
   <name>hand_grasp_msgs</name>
   <version>0.1.0</version>
   <description>Messages of hand_grasp: contact forces of the three-finger under-actuated hand and the
-    stability of its grasp (Hamon, Chablat, Plestan, DETC2021).</description>
+    stability of its grasp, and the Grasp action (Hamon, Chablat, Plestan, DETC2021).</description>
   <maintainer email="hand-grasp@example.com">hand_grasp developers</maintainer>
   <license>Apache-2.0</license>
 
@@ -13,6 +13,7 @@
 
   <depend>std_msgs</depend>
   <depend>geometry_msgs</depend>
+  <depend>action_msgs</depend>
 
   <exec_depend>rosidl_default_runtime</exec_depend>
   <member_of_group>rosidl_interface_packages</member_of_group>
