@@ -19,6 +19,9 @@
   <exec_depend>diagnostic_msgs</exec_depend>
   <exec_depend>visualization_msgs</exec_depend>
   <exec_depend>hand_grasp_msgs</exec_depend>
+  <!-- hand_sim serves control_msgs/action/GripperCommand on gripper_cmd where it is installed (MoveIt's
+       gripper handle); not on the package index here, so the node runs without it -->
+  <exec_depend>control_msgs</exec_depend>
   <exec_depend>ament_index_python</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-numba</exec_depend>
@@ -40,6 +43,7 @@
 
   <test_depend>python3-pytest</test_depend>
   <test_depend>builtin_interfaces</test_depend>
+  <test_depend>action_msgs</test_depend>
   <test_depend>python3-catkin-pkg</test_depend>
   <test_depend>python3-hypothesis</test_depend>
 

@@ -23,6 +23,8 @@ PYTHON_KEYS = {
 }
 # declared although nothing imports them yet, and why
 PLANNED: dict[str, str] = {}
+# ROS packages imported only where they are installed (not on the package index here), and where
+OPTIONAL_ROS = {'control_msgs': "hand_sim's GripperCommand server (nodes/grasp_action.py), issue 20"}
 
 
 def imported(folder: Path) -> dict[str, set[str]]:
@@ -54,7 +56,7 @@ def ros_packages() -> set[str]:
 
 
 def key(module: str, ros_packages: set[str]) -> str:
-    if module in ros_packages:
+    if module in ros_packages or module in OPTIONAL_ROS:
         return module
     assert module in PYTHON_KEYS, f'{module}: neither a ROS package nor in PYTHON_KEYS (add its rosdep key)'
     return PYTHON_KEYS[module]

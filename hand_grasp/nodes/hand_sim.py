@@ -24,7 +24,7 @@ from hand_grasp_msgs.msg import ContactForces, FingerContact
 
 from .common import (Param, StartupError, declare, finger_params, finger_params_spec, hand_params_spec, run,
                      watch_parameters, with_namespace)
-from . import warmup
+from . import grasp_action, warmup
 from .markers import marker_array
 
 SUMMARY = __doc__
@@ -41,6 +41,12 @@ TOPICS = """topics:
              (under a namespace NS: 'NS/hand_grasp: hand_sim command'), hardware_id
 services:
   ~/reset (std_srvs/srv/Trigger): open the hand and clear the state (markers: a DELETEALL)
+actions:
+  grasp (hand_grasp_msgs/action/Grasp): close with a force until at rest, succeed when stability_monitor's verdict
+             is stable (the force stays on); release, cancel or force 0 opens the hand; a new goal or an
+             actuator_force preempts the running goal
+  gripper_cmd (control_msgs/action/GripperCommand): where control_msgs is installed; position <= open_position
+             opens, above closes with max_effort N
 engine:=mujoco: the same topics; contact_forces carries MuJoCo's normal forces of the four contact links on
   the workpiece; finger-finger, finger-palm and workpiece-palm contacts are on /diagnostics (key-values)
 topics are relative: --ros-args -r __ns:=/left_hand puts them under /left_hand; /diagnostics stays global"""
@@ -73,7 +79,7 @@ SPECS = [
           'the world (mujoco): [0, 0, -9.81] palm up, [0, 0, 9.81] palm down; run time (turn or lift the hand)'),
     Param('physics.timestep', _PHYS.timestep, "s, MuJoCo's step (mujoco); 1/sim_rate must be a whole number of "
           'them', 1e-5, 1e-3, read_only=True),
-] + hand_params_spec() + finger_params_spec()
+] + hand_params_spec() + finger_params_spec() + grasp_action.SPECS
 ENGINES = ('quasistatic', 'mujoco')
 
 
@@ -150,6 +156,7 @@ class HandSimNode(Node):
         self.pub_diag = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
         self.create_subscription(Float64MultiArray, 'actuator_force', self.on_command, qos)
         self.create_service(Trigger, '~/reset', self.on_reset)
+        self.grasp_action = grasp_action.GraspActionServer(self)      # the grasp action (and gripper_cmd)
         watch_parameters(self, SPECS, self.on_change, add=self.follow_type)
         self.publish_timer = self.create_timer(self.period, self.on_timer)
         self.create_timer(1.0, self.publish_diagnostics)
@@ -169,6 +176,7 @@ class HandSimNode(Node):
             self.get_logger().warn(f'{problem}; keeping {self.command.tolist()}', throttle_duration_sec=1.0)
             self.publish_diagnostics()
             return
+        self.grasp_action.on_raw_command()          # last command wins: a running goal is aborted
         self.command = np.broadcast_to(np.asarray(data, float), (N_FINGERS,)).copy()
         self.command_problem = ''
         # the new command acts at once: step to just past now (those steps count towards the
@@ -177,7 +185,15 @@ class HandSimNode(Node):
         self.advance(lead=True)
         self.publish_if_due()
 
+    def set_command(self, force) -> None:
+        """A force (N, 1 or 3 values, valid) from the grasp action: acts at once, as a valid actuator_force."""
+        self.command = np.broadcast_to(np.asarray(force, float), (N_FINGERS,)).copy()
+        self.command_problem = ''
+        self.advance(lead=True)
+        self.publish_if_due()
+
     def on_reset(self, request, response):
+        self.grasp_action.on_reset()
         self.sim.reset()
         self.command = np.zeros(N_FINGERS)
         self.pacer.reset()
@@ -275,6 +291,7 @@ class HandSimNode(Node):
                     normal=Vector3(x=float(n[0]), y=float(n[1]), z=float(n[2]))))
         self.pub_cf.publish(cf)
         self.publish_markers(st, stamp)
+        self.grasp_action.on_state(st, js, cf)      # the monitor's verdict of this state; the goal's progress
 
     def publish_markers(self, st: HandState, stamp) -> None:
         """The markers of ``st`` (hand_grasp.viz.markers), stamped as its joint_states, if a period of
@@ -300,6 +317,7 @@ class HandSimNode(Node):
                                                KeyValue(key='sim_time', value=f'{self.sim.t:.3f}'),
                                                KeyValue(key='skipped_time', value=f'{self.pacer.skipped:.3f}'),
                                                KeyValue(key='engine', value=self.v['engine']),
+                                               *self.grasp_action.diagnostic_values(),
                                                *self.physics_values()]))
         self.pub_diag.publish(arr)
 

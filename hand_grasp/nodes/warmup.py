@@ -60,6 +60,26 @@ def sim_paths(p: FingerParams | None = None) -> None:
         hand_markers(p, hand, st.q, st.force, st.in_contact, st.position, st.normal, (wp.type, wp.size, wp.pose),
                      link_thickness=cfg.link_thickness)
         sim.reset()
+    grasp_action_paths(p, sim)
+
+
+def grasp_action_paths(p: FingerParams, sim) -> None:
+    """hand_sim's grasp action: stability_monitor's verdict (action.session.judge) of a published state,
+    with the hand's springs and the contacts at their measured points."""
+    from hand_grasp.action.session import judge, verdict_monitor
+    from hand_grasp.monitor.core import JOINT_NAMES, joint_name
+
+    cfg = sim.config
+    mon = verdict_monitor(p, sim.hand, cfg.stiffness, cfg.rest_offset)
+    st = sim.state
+    names, pos, vel, eff = [], [], [], []
+    for i in range(N_FINGERS):
+        names += [joint_name(i + 1, j) for j in JOINT_NAMES] + [joint_name(i + 1, 'actuator')]
+        pos += [*st.q[i].tolist(), float(st.d0[i])]
+        vel += [*st.qdot[i].tolist(), 0.0]
+        eff += [*st.torque[i].tolist(), float(p.f10)]
+    for closed in (st.in_contact, np.ones((N_FINGERS, 4), bool)):
+        judge(mon, names, pos, vel, eff, closed, st.position)
 
 
 def tool_paths(p: FingerParams | None = None) -> None:

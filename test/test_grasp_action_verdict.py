@@ -1,0 +1,77 @@
+"""One judgement (issue 20): the verdict hand_sim's grasp action takes of each state it publishes is
+stability_monitor's own on the same joint state and contact_forces, field for field. Both nodes in this
+process, hand_sim stepped by hand and each of its published states handed to the monitor's callbacks (the
+contact_forces as CDR bytes, as its raw subscription takes them), through a closing, a hold, a release and
+a closing on nothing."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+rclpy = pytest.importorskip('rclpy')
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def same(a, b) -> list[str]:
+    """The differences of two monitor.core.GraspResult ([] when none)."""
+    out = [f'{k}: {getattr(a, k)!r} != {getattr(b, k)!r}' for k in ('stable', 'grasp_mode', 'level', 'message')
+           if getattr(a, k) != getattr(b, k)]
+    for x, y in zip(a.fingers, b.fingers, strict=True):
+        for k in ('finger', 'stable', 'margin', 'status', 'level', 'message', 'f10'):
+            if getattr(x, k) != getattr(y, k):
+                out.append(f'finger {x.finger} {k}: {getattr(x, k)!r} != {getattr(y, k)!r}')
+        if not (np.array_equal(x.f, y.f) and np.array_equal(x.considered, y.considered)):
+            out.append(f'finger {x.finger} f: {x.f} != {y.f} or considered {x.considered} != {y.considered}')
+    return out
+
+
+def test_the_action_s_verdict_is_stability_monitor_s_on_every_published_state():
+    from rclpy.parameter import Parameter
+    from rclpy.serialization import serialize_message
+
+    from hand_grasp.nodes.hand_sim import HandSimNode
+    from hand_grasp.nodes.stability_monitor import StabilityMonitorNode
+    from hand_grasp.testing.ros import suite_domain
+
+    # both nodes take rclpy's default context (the nodes' constructors do not pass one); no other test of the
+    # suite uses it in process, and it is shut down at the end
+    rclpy.init(domain_id=suite_domain(2), args=['--ros-args', '--params-file', str(ROOT / 'config' / 'hand_stable.yaml'),
+                                                '-p', 'marker_rate:=0.0'])
+    sim = mon = None
+    try:
+        sim = HandSimNode()
+        mon = StabilityMonitorNode()
+        pairs = []
+        tap = sim.grasp_action.on_state
+
+        def on_state(st, js, cf):
+            tap(st, js, cf)
+            mon.on_contacts_cdr(serialize_message(cf))
+            mon.on_joint_state(js)
+            pairs.append((float(st.t), sim.grasp_action.last[0], mon.last_result))
+        sim.grasp_action.on_state = on_state
+
+        def hold(force, seconds):
+            sim.command = np.full(3, force)
+            for _ in range(int(seconds / 0.01)):
+                sim.sim.steps(sim.command, 1e-3, 10)
+                sim.publish(sim.sim.state)
+        sim.set_parameters([Parameter('workpiece.type', value='cylinder')])
+        hold(4.0, 0.6)
+        hold(0.0, 1.0)
+        sim.set_parameters([Parameter('workpiece.type', value='sphere'), Parameter('workpiece.size', value=[0.004]),
+                            Parameter('workpiece.pose', value=[0.0, 0.0, 0.01, 0.0, 0.0, 0.0])])
+        hold(2.0, 2.0)
+        differ = {t: same(a, b) for t, a, b in pairs if same(a, b)}
+        assert not differ, differ
+        stable = [a.stable for _, a, _ in pairs]
+        assert len(pairs) == 360 and any(stable[:60]) and not any(stable[60:])      # held, released, nothing
+        assert pairs[-1][1].fingers[0].status == 6                                   # NO_CONTACT at the end
+    finally:
+        for node in (sim, mon):
+            if node is not None:
+                node.destroy_node()
+        rclpy.try_shutdown()
