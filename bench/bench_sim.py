@@ -6,6 +6,9 @@
    p99) over DDS with the installed node: until the benchmark receives it back, and until the node
    published it (its header stamp, same clock). Target: p99 < 5 ms.
 3. CPU share of the node at the default rates (from /proc, over a few seconds).
+4. The grasp action (issue 20): time from a goal (4 N, the cylinder scenario's force) to its result on the
+   default cylinder, the open hand reset before each: wall time to acceptance and to the result, and the
+   result's time_to_rest (simulated time).
 """
 from __future__ import annotations
 
@@ -26,6 +29,33 @@ def steps_per_second(n: int = 3000) -> float:
     for _ in range(n):
         sim.step(2.0, 1e-3)
     return n / (time.perf_counter() - t0)
+
+
+def goal_to_result(c, runs: int = 5) -> None:
+    """Print the grasp action's goal -> result times on the node of collector ``c`` (the cylinder set)."""
+    from rclpy.action import ActionClient
+    from std_srvs.srv import Trigger
+
+    from hand_grasp_msgs.action import Grasp
+    client = ActionClient(c.node, Grasp, 'grasp')
+    c.wait(client.server_is_ready, 30)
+    accept, total, rest, reasons = [], [], [], set()
+    for _ in range(runs):
+        c.call(Trigger, '/hand_sim/reset', Trigger.Request())
+        t0 = time.perf_counter()
+        goal = client.send_goal_async(Grasp.Goal(force=[4.0]))
+        c.wait(goal.done, 30)
+        accept.append((time.perf_counter() - t0) * 1e3)
+        result = goal.result().get_result_async()
+        c.wait(result.done, 60)
+        total.append((time.perf_counter() - t0) * 1e3)
+        r = result.result().result
+        rest.append(r.time_to_rest * 1e3)
+        reasons.add(f'success {r.success}, stable {r.stable}, {r.grasp_mode}: {r.reason}')
+    client.destroy()
+    print(f'grasp action, default cylinder, 4 N ({runs} goals): accepted after median {np.median(accept):.1f} ms; '
+          f'result after median {np.median(total):.0f} ms (min {min(total):.0f}, max {max(total):.0f}); '
+          f'time_to_rest {np.median(rest):.0f} ms simulated; {"; ".join(sorted(reasons))}')
 
 
 def main() -> None:
@@ -64,6 +94,7 @@ def main() -> None:
         c.spin(5.0)
         share = (cpu_seconds(proc.proc.pid) - c0) / (time.monotonic() - t0)
         print(f'CPU share of hand_sim at 1 kHz simulation / 100 Hz publication: {100 * share:.0f} % of one core')
+        goal_to_result(c)
 
 
 if __name__ == '__main__':
