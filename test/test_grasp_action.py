@@ -51,6 +51,7 @@ class Hand:
     def __init__(self, params_file: Path, domain: int, monitor: bool) -> None:
         from rclpy.action import ActionClient
         self.params_file = params_file
+        self.domain = domain
         self.procs = [NodeProcess('hand_sim', domain_id=domain, params_file=str(params_file))]
         if monitor:
             self.procs.append(NodeProcess('stability_monitor', domain_id=domain, params_file=str(params_file)))
@@ -271,3 +272,22 @@ def test_gripper_command_is_served_where_control_msgs_imports(hand):
     assert h.c.wait(res.done, RESULT_TIMEOUT)
     r = res.result().result
     assert r.reached_goal and r.stalled and r.effort == 4.0 and r.position > 0
+
+
+def test_the_readme_client_example_grasps(hand):
+    """The README's rclpy client ("The grasp action") closes on the cylinder: success, stable, cylindrical."""
+    import re
+    import subprocess
+    import sys
+
+    from hand_grasp.testing.ros import ros_env
+    text = (ROOT / 'README.md').read_text()
+    body = re.search(r'^Here, with rclpy \(test_grasp_action.py runs this block.*?```python\n(.*?)^```$', text,
+                     re.S | re.M).group(1)
+    hand.prepare(load_scenario(SCENARIOS / 'cylinder.yaml').workpiece)
+    r = subprocess.run([sys.executable, '-'], input=body, env=ros_env(hand.domain), capture_output=True, text=True,
+                       timeout=120)
+    assert r.returncode == 0, r.stderr[-2000:]
+    lines = r.stdout.splitlines()
+    assert 'closing' in lines and lines[-1].startswith('True True cylindrical ') and \
+        lines[-1].endswith('grasped, cylindrical: all fingers stable'), r.stdout
