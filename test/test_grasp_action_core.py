@@ -250,3 +250,14 @@ def test_states_from_before_the_goal_s_force_are_not_judged_and_stop_aborts():
     out = run.stop('preempted by a new goal')
     assert (out.end, out.success, out.reason, out.verdict) == (ABORTED, False, 'preempted by a new goal', None)
     assert run.stop('later') is out and run.update(st.t + 1, [hand.f10] * 3, st.status, st.in_contact, verdict)[1] is out
+
+
+def test_the_core_imports_no_ros():
+    """hand_grasp.action is numpy only: the node (nodes/grasp_action.py) is its ROS edge."""
+    import subprocess
+    import sys
+    code = 'import sys, hand_grasp.action.goal, hand_grasp.action.session\nprint("\\n".join(sys.modules))'
+    r = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    mods = set(r.stdout.split())
+    assert not {m for m in mods if m.split('.')[0] in ('rclpy', 'hand_grasp_msgs', 'action_msgs')}, sorted(mods)

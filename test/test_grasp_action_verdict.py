@@ -28,32 +28,42 @@ def same(a, b) -> list[str]:
     return out
 
 
-def test_the_action_s_verdict_is_stability_monitor_s_on_every_published_state():
-    from rclpy.parameter import Parameter
-    from rclpy.serialization import serialize_message
-
+@pytest.fixture(scope='module')
+def nodes():
+    """(hand_sim, stability_monitor) in this process on rclpy's default context (the nodes' constructors do
+    not pass one; no other test of the suite uses it in process), hand_stable.yaml for both."""
     from hand_grasp.nodes.hand_sim import HandSimNode
     from hand_grasp.nodes.stability_monitor import StabilityMonitorNode
     from hand_grasp.testing.ros import suite_domain
 
-    # both nodes take rclpy's default context (the nodes' constructors do not pass one); no other test of the
-    # suite uses it in process, and it is shut down at the end
     rclpy.init(domain_id=suite_domain(2), args=['--ros-args', '--params-file', str(ROOT / 'config' / 'hand_stable.yaml'),
                                                 '-p', 'marker_rate:=0.0'])
-    sim = mon = None
+    made = []
     try:
-        sim = HandSimNode()
-        mon = StabilityMonitorNode()
-        pairs = []
-        tap = sim.grasp_action.on_state
+        made.append(HandSimNode())
+        made.append(StabilityMonitorNode())
+        yield tuple(made)
+    finally:
+        for node in made:
+            node.destroy_node()
+        rclpy.try_shutdown()
 
-        def on_state(st, js, cf):
-            tap(st, js, cf)
-            mon.on_contacts_cdr(serialize_message(cf))
-            mon.on_joint_state(js)
-            pairs.append((float(st.t), sim.grasp_action.last[0], mon.last_result))
-        sim.grasp_action.on_state = on_state
 
+def test_the_action_s_verdict_is_stability_monitor_s_on_every_published_state(nodes):
+    from rclpy.parameter import Parameter
+    from rclpy.serialization import serialize_message
+
+    sim, mon = nodes
+    pairs = []
+    tap = sim.grasp_action.on_state
+
+    def on_state(st, js, cf):
+        tap(st, js, cf)
+        mon.on_contacts_cdr(serialize_message(cf))
+        mon.on_joint_state(js)
+        pairs.append((float(st.t), sim.grasp_action.last[0], mon.last_result))
+    sim.grasp_action.on_state = on_state
+    try:
         def hold(force, seconds):
             sim.command = np.full(3, force)
             for _ in range(int(seconds / 0.01)):
@@ -65,13 +75,31 @@ def test_the_action_s_verdict_is_stability_monitor_s_on_every_published_state():
         sim.set_parameters([Parameter('workpiece.type', value='sphere'), Parameter('workpiece.size', value=[0.004]),
                             Parameter('workpiece.pose', value=[0.0, 0.0, 0.01, 0.0, 0.0, 0.0])])
         hold(2.0, 2.0)
-        differ = {t: same(a, b) for t, a, b in pairs if same(a, b)}
-        assert not differ, differ
-        stable = [a.stable for _, a, _ in pairs]
-        assert len(pairs) == 360 and any(stable[:60]) and not any(stable[60:])      # held, released, nothing
-        assert pairs[-1][1].fingers[0].status == 6                                   # NO_CONTACT at the end
     finally:
-        for node in (sim, mon):
-            if node is not None:
-                node.destroy_node()
-        rclpy.try_shutdown()
+        sim.grasp_action.on_state = tap
+    differ = {t: same(a, b) for t, a, b in pairs if same(a, b)}
+    assert not differ, differ
+    stable = [a.stable for _, a, _ in pairs]
+    assert len(pairs) == 360 and any(stable[:60]) and not any(stable[60:])      # held, released, nothing
+    assert pairs[-1][1].fingers[0].status == 6                                   # NO_CONTACT at the end
+
+
+def test_goals_are_refused_while_the_node_refuses_commands(nodes):
+    """The refusal hook (a lifecycle node's inactive state, a hand resetting): a goal is rejected with that
+    reason, counted and said on the command status; valid goals are accepted again after it."""
+    from rclpy.action import GoalResponse
+
+    from hand_grasp_msgs.action import Grasp
+    act = nodes[0].grasp_action
+    before = act.rejected
+    assert act.on_goal(Grasp.Goal(force=[1.0])) == GoalResponse.ACCEPT
+    act.refusal = lambda: 'the hand is resetting'
+    try:
+        assert act.on_goal(Grasp.Goal(force=[1.0])) == GoalResponse.REJECT
+        assert act.on_goal(Grasp.Goal(release=True)) == GoalResponse.REJECT
+    finally:
+        act.refusal = lambda: ''
+    kv = {k.key: k.value for k in act.diagnostic_values()}
+    assert kv['rejected_goals'] == str(before + 2) and kv['last_rejected_goal'] == 'grasp goal rejected: the hand is resetting'
+    assert act.on_goal(Grasp.Goal(force=[25.0])) == GoalResponse.REJECT and 'max_actuator_force' in act.last_rejection
+    assert act.on_goal(Grasp.Goal(release=True)) == GoalResponse.ACCEPT

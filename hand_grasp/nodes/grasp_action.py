@@ -18,7 +18,7 @@ from rclpy.task import Future
 from hand_grasp.action.goal import DEFAULT_TIMEOUT, MAX_TIMEOUT, GraspGoal, gripper_goal, gripper_result, parse_goal
 from hand_grasp.action.session import (ABORTED, CANCELED, PREEMPTED_BY_GOAL, PREEMPTED_BY_TOPIC, SUCCEEDED,
                                        GraspRun, Outcome, at_rest, judge, verdict_monitor)
-from hand_grasp.hand import N_FINGERS, HandLayout
+from hand_grasp.hand import N_FINGERS
 from hand_grasp_msgs.action import Grasp
 
 from .common import Param
@@ -58,8 +58,7 @@ class GraspActionServer:
         params, cfg, hand = node.design
         self.node = node
         self.refusal = refusal or (lambda: '')
-        self.monitor = verdict_monitor(params, HandLayout(hand.palm_radius, hand.finger_spacing), cfg.stiffness,
-                                       cfg.rest_offset)
+        self.monitor = verdict_monitor(params, hand, cfg.stiffness, cfg.rest_offset)
         self.run: GraspRun | None = None
         self.handle = None                       # the goal handle of ``run``
         self.latest = None                       # the goal handle accepted last
@@ -108,7 +107,9 @@ class GraspActionServer:
     def on_cancel(self, handle) -> CancelResponse:
         """Cancel = release: force 0 at once; the goal ends (canceled) once the hand is open."""
         if handle is not self.handle or self.run is None:
-            return CancelResponse.ACCEPT              # not started yet: execute ends it at once
+            return CancelResponse.ACCEPT              # not started yet (it starts releasing) or preempted
+        if self.done is not None and self.done.done():
+            return CancelResponse.REJECT              # it has just ended (succeeded: the hand holds)
         self.run.cancel()
         self.node.set_command(self.run.force)
         return CancelResponse.ACCEPT
