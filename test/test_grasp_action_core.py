@@ -172,17 +172,14 @@ class Hand:
         self.monitor = verdict_monitor(sc.params, sc.hand, cfg.stiffness, cfg.rest_offset)
         self.f10 = float(sc.f10_at(sc.hold_end - 0.01)[0])
 
-    def drive(self, run: GraspRun, seconds: float, on_feedback=None):
-        """Step under the run's force, 10 ms between published states, until its outcome (or ``seconds``)."""
+    def drive(self, run: GraspRun, seconds: float, every: int = 10):
+        """Step under the run's force, ``every`` ms between published states, until its outcome (or ``seconds``)."""
         feedback = []
-        for _ in range(int(round(seconds / 0.01))):
-            st = self.sim.steps(np.array(run.force), 1e-3, 10)
+        for _ in range(int(round(seconds / (every * 1e-3)))):
+            st = self.sim.steps(np.array(run.force), 1e-3, every)
             verdict = judge(self.monitor, *joint_state(st), st.in_contact, st.position)
-            fb, out = run.update(st.t, st.f10, st.status, st.in_contact, verdict)
-            if fb is not None:
-                feedback.append(fb)
-                if on_feedback:
-                    on_feedback(fb)
+            fbs, out = run.update(st.t, st.f10, st.status, st.in_contact, verdict)
+            feedback += fbs
             if out is not None:
                 return feedback, out
         return feedback, None
@@ -208,6 +205,16 @@ def test_a_goal_closes_settles_and_holds_on_each_scenario(scenario, mode):
     feedback, out = hand.drive(release, 5.0)
     assert out.end == SUCCEEDED and out.reason == 'released: the hand is open' and release.phases == [RELEASING]
     assert np.abs(hand.sim.state.q - hand.sim.q_rest).max() < 1e-3 and not out.stable
+
+
+def test_a_phase_between_two_published_states_comes_with_the_next_one():
+    """A loaded machine publishes rarely (hand_sim steps the time it missed at once): 200 ms between states
+    on the cylinder skips settling; it is reported, with the state at rest, before holding."""
+    hand = Hand('cylinder')
+    run = GraspRun(GraspGoal((hand.f10,) * 3, 5.0), hand.sim.t)
+    feedback, out = hand.drive(run, 5.0, every=200)
+    assert out.end == SUCCEEDED and [fb.phase for fb in feedback] == [CLOSING, SETTLING, HOLDING]
+    assert feedback[1].finger_status == feedback[2].finger_status == [STALLED] * 3       # the same state
 
 
 def test_nothing_between_the_fingers_fails_with_no_contact():
@@ -244,8 +251,8 @@ def test_states_from_before_the_goal_s_force_are_not_judged_and_stop_aborts():
     st = hand.sim.steps(np.zeros(3), 1e-3, 10)                 # the open hand at rest, no force
     verdict = judge(hand.monitor, *joint_state(st), st.in_contact, st.position)
     run = GraspRun(GraspGoal((hand.f10,) * 3, 5.0), st.t)
-    assert run.update(st.t, st.f10, st.status, st.in_contact, verdict) == (None, None)     # t <= t0
-    assert run.update(st.t + 0.01, st.f10, st.status, st.in_contact, verdict) == (None, None)  # not its force
+    assert run.update(st.t, st.f10, st.status, st.in_contact, verdict) == ([], None)     # t <= t0
+    assert run.update(st.t + 0.01, st.f10, st.status, st.in_contact, verdict) == ([], None)  # not its force
     assert run.outcome is None
     out = run.stop('preempted by a new goal')
     assert (out.end, out.success, out.reason, out.verdict) == (ABORTED, False, 'preempted by a new goal', None)

@@ -25,6 +25,7 @@ CLOSING, SETTLING, HOLDING, RELEASING = 'closing', 'settling', 'holding', 'relea
 SUCCEEDED, ABORTED, CANCELED = 'succeeded', 'aborted', 'canceled'                         # how a goal ends
 #: ContactForces.STATUS_* of a finger at rest
 RESTING = (OPEN, STALLED, CLOSED_EMPTY)
+_ORDER = (CLOSING, SETTLING, HOLDING)             # the phases of a closing goal, in their order
 PREEMPTED_BY_GOAL = 'preempted by a new goal'
 PREEMPTED_BY_TOPIC = 'preempted by actuator_force'
 
@@ -196,14 +197,16 @@ class GraspRun:
         return self.outcome
 
     def update(self, t: float, f10: Sequence[float], status: Sequence[int], closed: np.ndarray,
-               verdict: GraspResult) -> tuple[Feedback | None, Outcome | None]:
+               verdict: GraspResult) -> tuple[list[Feedback], Outcome | None]:
         """One published state: simulated time t (s), the actuator forces applied (N, (3,)), the finger
-        statuses, the closed contacts (3, 4) and the monitor's verdict of it. Returns the feedback (None
-        for a state from before the goal's force acted) and the outcome once the goal ends."""
+        statuses, the closed contacts (3, 4) and the monitor's verdict of it. Returns the feedback of it
+        (none for a state from before the goal's force acted; a phase that passed between two published
+        states, which a loaded machine makes far apart, with the next one: closing -> holding gives settling
+        and holding) and the outcome once the goal ends."""
         if self.outcome is not None:
-            return None, self.outcome
+            return [], self.outcome
         if t <= self.t0 or not np.allclose(f10, self.force, rtol=0.0, atol=1e-12):
-            return None, None
+            return [], None
         status = [int(s) for s in status]
         self._last = (verdict, status)
         phase, end = self._decide(t, status, verdict)
@@ -212,10 +215,15 @@ class GraspRun:
                           f'({_still_moving(status)})', verdict, -1.0, status)
         self.outcome = end
         if phase is None:
-            return None, end
-        if phase not in self.phases:
-            self.phases.append(phase)
-        return feedback_of(phase, status, closed, verdict), end
+            return [], end
+        new = [phase]
+        if phase in _ORDER and self.phases and self.phases[-1] in _ORDER:
+            i, j = _ORDER.index(self.phases[-1]), _ORDER.index(phase)
+            new = list(_ORDER[i + 1:j + 1]) if j > i + 1 else new
+        for p in new:
+            if p not in self.phases:
+                self.phases.append(p)
+        return [feedback_of(p, status, closed, verdict) for p in new], end
 
     def _decide(self, t: float, status: list[int], verdict: GraspResult) -> tuple[str | None, Outcome | None]:
         """(phase of the feedback or None, outcome or None) of one state within the timeout."""

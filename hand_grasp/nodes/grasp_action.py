@@ -36,17 +36,6 @@ FEEDBACK_PERIOD = 0.05
 RESET_REASON = 'the hand was reset (~/reset): force 0, hand open'
 
 
-def contact_arrays(cf) -> tuple[np.ndarray, np.ndarray]:
-    """(closed bool (3, 4), points (3, 4, 3) m) of a ContactForces, as stability_monitor reads it."""
-    closed = np.zeros((N_FINGERS, 4), bool)
-    points = np.zeros((N_FINGERS, 4, 3))
-    for c in cf.contacts:
-        if 1 <= c.finger <= N_FINGERS and 1 <= c.contact <= 4:
-            closed[c.finger - 1, c.contact - 1] = bool(c.in_contact)
-            points[c.finger - 1, c.contact - 1] = (c.position.x, c.position.y, c.position.z)
-    return closed, points
-
-
 class GraspActionServer:
     """The `grasp` action server of a hand_sim node (and `gripper_cmd` where control_msgs imports).
 
@@ -151,20 +140,23 @@ class GraspActionServer:
     def on_state(self, st, js, cf) -> None:
         """Every published state (joint_states ``js`` and contact_forces ``cf`` of HandState ``st``): judged
         by stability_monitor's verdict, then the running goal's feedback and outcome."""
-        closed, points = contact_arrays(cf)
+        # the contacts as contact_forces carries them (in_contact, position: the same float64 values; reading
+        # them back from the message's 12 nested fields costs more than the verdict)
+        closed, points = np.asarray(st.in_contact, bool), np.asarray(st.position, float)
         verdict = judge(self.monitor, js.name, js.position, js.velocity, js.effort, closed, points,
                         prefix=self.node.v['joint_prefix'])
-        status = [int(s) for s in cf.finger_status]
+        status = [int(s) for s in st.status]
         self.last = (verdict, js, cf, status)
         if self.run is None or self.done is None or self.done.done():
             return
-        phases = len(self.run.phases)
+        seen = list(self.run.phases)
         feedback, outcome = self.run.update(st.t, st.f10, status, closed, verdict)
         # at most FEEDBACK_PERIOD apart (s of simulated time), but at once in each new phase
-        if feedback is not None and self.handle.is_active and (
-                len(self.run.phases) > phases or self.feedback_at is None or st.t - self.feedback_at >= FEEDBACK_PERIOD):
-            self.handle.publish_feedback(self.feedback(feedback))
-            self.feedback_at = st.t
+        for fb in feedback:
+            if self.handle.is_active and (fb.phase not in seen or self.feedback_at is None
+                                          or st.t - self.feedback_at >= FEEDBACK_PERIOD):
+                self.handle.publish_feedback(self.feedback(fb))
+                self.feedback_at = st.t
         if outcome is not None:
             self.done.set_result(outcome)
 
