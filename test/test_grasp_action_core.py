@@ -3,7 +3,6 @@ GripperCommand mapping, the phases of a goal on the simulated hand judged by sta
 and the result's words."""
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 import numpy as np

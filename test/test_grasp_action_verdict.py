@@ -103,3 +103,55 @@ def test_goals_are_refused_while_the_node_refuses_commands(nodes):
     assert kv['rejected_goals'] == str(before + 2) and kv['last_rejected_goal'] == 'grasp goal rejected: the hand is resetting'
     assert act.on_goal(Grasp.Goal(force=[25.0])) == GoalResponse.REJECT and 'max_actuator_force' in act.last_rejection
     assert act.on_goal(Grasp.Goal(release=True)) == GoalResponse.ACCEPT
+
+
+class _Handle:
+    """A goal handle stand-in for driving the server's execute coroutines by hand."""
+
+    def __init__(self, request) -> None:
+        self.request, self.is_active, self.is_cancel_requested = request, True, False
+        self.end, self.feedback = None, []
+
+    def publish_feedback(self, fb) -> None:
+        self.feedback.append(fb)
+
+    def succeed(self) -> None:
+        self.end, self.is_active = 'succeeded', False
+
+    def abort(self) -> None:
+        self.end, self.is_active = 'aborted', False
+
+    def canceled(self) -> None:
+        self.end, self.is_active = 'canceled', False
+
+
+def test_a_gripper_command_goal_runs_as_its_grasp_goal(nodes):
+    """gripper_cmd's execute callback (served only where control_msgs imports) with GripperCommand's message
+    classes stood in: position above open_position closes with max_effort, the result's stalled and
+    reached_goal from the outcome, position the stroke; position 0 releases."""
+    from types import SimpleNamespace
+
+    from rclpy.parameter import Parameter
+    sim, _ = nodes
+    act = sim.grasp_action
+    act._gripper_type = SimpleNamespace(Result=SimpleNamespace, Feedback=SimpleNamespace)
+    sim.set_parameters([Parameter('workpiece.type', value='cylinder')])
+    sim.on_reset(None, SimpleNamespace())
+
+    def run(position, max_effort):
+        handle = _Handle(SimpleNamespace(command=SimpleNamespace(position=position, max_effort=max_effort)))
+        act.latest = handle
+        coro = act.execute_gripper(handle)
+        for _ in range(500):
+            try:
+                coro.send(None)
+            except StopIteration as stop:
+                return handle, stop.value
+            sim.sim.steps(sim.command, 1e-3, 10)
+            sim.publish(sim.sim.state)
+        raise AssertionError('no result')
+    handle, r = run(0.8, 4.0)
+    assert handle.end == 'succeeded' and r.reached_goal and r.stalled and r.effort == 4.0, r
+    assert 0.001 < r.position < 0.05 and handle.feedback and handle.feedback[0].reached_goal is False
+    handle, r = run(0.0, 4.0)
+    assert handle.end == 'succeeded' and r.reached_goal and not r.stalled and r.effort == 0.0 and r.position < 1e-4, r

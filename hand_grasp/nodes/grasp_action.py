@@ -18,7 +18,6 @@ from rclpy.task import Future
 from hand_grasp.action.goal import DEFAULT_TIMEOUT, MAX_TIMEOUT, GraspGoal, gripper_goal, gripper_result, parse_goal
 from hand_grasp.action.session import (ABORTED, CANCELED, PREEMPTED_BY_GOAL, PREEMPTED_BY_TOPIC, SUCCEEDED,
                                        GraspRun, Outcome, at_rest, judge, verdict_monitor)
-from hand_grasp.hand import N_FINGERS
 from hand_grasp_msgs.action import Grasp
 
 from .common import Param
