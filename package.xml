@@ -20,6 +20,9 @@
   <exec_depend>diagnostic_msgs</exec_depend>
   <exec_depend>visualization_msgs</exec_depend>
   <exec_depend>hand_grasp_msgs</exec_depend>
+  <!-- hand_sim serves control_msgs/action/GripperCommand on gripper_cmd where it is installed (MoveIt's
+       gripper handle); not on the package index here, so the node runs without it -->
+  <exec_depend>control_msgs</exec_depend>
   <exec_depend>ament_index_python</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-numba</exec_depend>
@@ -41,6 +44,7 @@
 
   <test_depend>python3-pytest</test_depend>
   <test_depend>lifecycle_msgs</test_depend>
+  <test_depend>action_msgs</test_depend>
   <test_depend>python3-catkin-pkg</test_depend>
   <test_depend>python3-hypothesis</test_depend>
   <!-- a pip rule (rosdistro rosdep/python.yaml): the URDF's tests parse it with yourdfpy -->

@@ -27,7 +27,7 @@ from hand_grasp_msgs.msg import ContactForces, FingerContact
 
 from .common import (Param, StartupError, default_frame, finger_params, finger_params_spec, hand_params_spec,
                      run, with_namespace)
-from . import warmup
+from . import grasp_action, warmup
 from .lifecycle import AUTOSTART, ManagedNode
 from .markers import marker_array
 
@@ -51,6 +51,12 @@ services:
   ~/reset (std_srvs/srv/Trigger): open the hand and clear the state (markers: a DELETEALL)
 lifecycle: a managed node (~/change_state, ~/get_state, lifecycle_msgs); autostart (default true) configures
   and activates it at start; inactive: nothing published, actuator_force and ~/reset refused with a reason
+actions:
+  grasp (hand_grasp_msgs/action/Grasp): close with a force until at rest, succeed when stability_monitor's verdict
+             is stable (the force stays on); release, cancel or force 0 opens the hand; a new goal or an
+             actuator_force preempts the running goal
+  gripper_cmd (control_msgs/action/GripperCommand): where control_msgs is installed; position <= open_position
+             opens, above closes with max_effort N
 engine:=mujoco: the same topics; contact_forces carries MuJoCo's normal forces of the four contact links on
   the workpiece; finger-finger, finger-palm and workpiece-palm contacts are on /diagnostics (key-values)
 topics are relative: --ros-args -r __ns:=/left_hand puts them under /left_hand; /diagnostics stays global"""
@@ -88,7 +94,7 @@ SPECS = [
           'nodes follow with use_sim_time:=true); not with use_sim_time', read_only=True),
     Param('real_time_factor', 1.0, 'simulated s per wall-clock s with publish_clock (an upper bound: a hand that '
           'cannot step that fast runs slower, /clock says how fast)', 0.01, 100.0, read_only=True),
-] + hand_params_spec() + finger_params_spec()
+] + hand_params_spec() + finger_params_spec() + grasp_action.SPECS
 ENGINES = ('quasistatic', 'mujoco')
 
 
@@ -146,6 +152,7 @@ class HandSimNode(ManagedNode):
         super().__init__('hand_sim', SPECS, lambda node: {'hardware_id': with_namespace(node, 'hand_sim'),
                                                           'frame_id': default_frame})
         self.sim = None
+        self.grasp_action: grasp_action.GraspActionServer | None = None     # created at configure
         self.sim_clock: SimClock | None = None         # publish_clock: the simulated time
         self.diag_name = f'{with_namespace(self, "hand_grasp")}: hand_sim command'
         self.watch(self.on_change, add=self.follow_type)
@@ -189,7 +196,9 @@ class HandSimNode(ManagedNode):
                           if self.sim_clock is not None else None)
         self.own_subscription(Float64MultiArray, 'actuator_force', self.on_command, qos)
         self.own_service(Trigger, '~/reset', self.on_reset)
-        # (parts created at configure go here, e.g. the grasp action server: its goals refused unless active)
+        # the grasp action (and gripper_cmd): created here, its goals refused unless active
+        self.grasp_action = grasp_action.GraspActionServer(self, refusal=self.goal_refusal)
+        self._owned.append((grasp_action.GraspActionServer.destroy, self.grasp_action))
         clock = '' if self.sim_clock is None else f', /clock at {self.sim_clock.real_time_factor:g} x real time'
         self.get_logger().info(f'hand_sim: workpiece {wp.type} {list(wp.size)} at {list(wp.pose)}, '
                                f'{v["sim_rate"]:g} Hz simulation ({v["engine"]}), {v["publish_rate"]:g} Hz publication'
@@ -206,6 +215,7 @@ class HandSimNode(ManagedNode):
     def release(self) -> None:
         super().release()
         self.sim = None
+        self.grasp_action = None
 
     # -- inputs ----------------------------------------------------------------------------------
     def now(self) -> float:
@@ -233,11 +243,28 @@ class HandSimNode(ManagedNode):
             self.get_logger().warn(f'{problem}; keeping {self.command.tolist()}', throttle_duration_sec=1.0)
             self.publish_diagnostics()
             return
+        self.grasp_action.on_raw_command()          # last command wins: a running goal is aborted
         self.command = np.broadcast_to(np.asarray(data, float), (N_FINGERS,)).copy()
         self.command_problem = ''
         # the new command acts at once: step to just past now (those steps count towards the
         # simulated time, so commands do not make it run ahead of the clock); published at once
         # only if that keeps within publish_rate, else by the timer
+        self.advance(lead=True)
+        self.publish_if_due()
+
+    def goal_refusal(self) -> str:
+        """Why a grasp goal is refused now ('' while active)."""
+        return '' if self.active else f'hand_sim is {self.state} (activate it first)'
+
+    def on_deactivate(self, state):
+        if self.grasp_action is not None:           # its states stop coming: end it now, with the reason
+            self.grasp_action.preempt('hand_sim deactivated')
+        return super().on_deactivate(state)
+
+    def set_command(self, force) -> None:
+        """A force (N, 1 or 3 values, valid) from the grasp action: acts at once, as a valid actuator_force."""
+        self.command = np.broadcast_to(np.asarray(force, float), (N_FINGERS,)).copy()
+        self.command_problem = ''
         self.advance(lead=True)
         self.publish_if_due()
 
@@ -247,6 +274,7 @@ class HandSimNode(ManagedNode):
             response.success = False
             response.message = f'refused: hand_sim is {self.state} (activate it first)'
             return response
+        self.grasp_action.on_reset()
         self.sim.reset()
         self.command = np.zeros(N_FINGERS)
         self.pacer.reset()
@@ -349,6 +377,7 @@ class HandSimNode(ManagedNode):
                     normal=Vector3(x=float(n[0]), y=float(n[1]), z=float(n[2]))))
         self.pub_cf.publish(cf)
         self.publish_markers(st, stamp)
+        self.grasp_action.on_state(st, js, cf)      # the monitor's verdict of this state; the goal's progress
 
     def add_passive_joints(self, js: JointState, st: HandState, prefix: str) -> None:
         """The tree's passive joints after the 15 above (hand_grasp.description: the spherical mechanism's
@@ -384,6 +413,7 @@ class HandSimNode(ManagedNode):
                                                KeyValue(key='sim_time', value=f'{self.sim.t:.3f}'),
                                                KeyValue(key='skipped_time', value=f'{self.pacer.skipped:.3f}'),
                                                KeyValue(key='engine', value=self.v['engine']),
+                                               *self.grasp_action.diagnostic_values(),
                                                *self.physics_values(), *self.clock_values()]))
         self.pub_diag.publish(arr)
 
