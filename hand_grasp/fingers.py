@@ -98,7 +98,8 @@ def finger_overlaps(seg: np.ndarray, thickness: float) -> list[Overlap]:
     dist = link_distances(seg)
     out = [Overlap(PAIRS[k][0] + 1, LINK_NAMES[i], PAIRS[k][1] + 1, LINK_NAMES[j], float(thickness - dist[k, i, j]))
            for k, i, j in zip(*np.nonzero(dist < thickness))]
-    return sorted(out, key=lambda o: -o.depth)
+    # deepest first, to 1 um (ties of the mirror-image fingers 2 and 3 in a stable order)
+    return sorted(out, key=lambda o: (-round(o.depth, 6), o.finger_a, o.link_a, o.finger_b, o.link_b))
 
 
 def overlap_text(overlaps: list[Overlap]) -> str:

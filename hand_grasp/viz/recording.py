@@ -174,7 +174,7 @@ def _hand_sample(msg, prefix: str | None, command: list | None) -> tuple[np.ndar
         if jn is None:
             continue
         index[(jn.finger, jn.joint)] = j
-        if jn.joint != 'actuator':
+        if jn.joint in JOINT_NAMES:          # the passive joints of the robot description: not drawn from here
             q[jn.finger - 1, JOINT_NAMES.index(jn.joint)] = msg.position[j]
     if command is not None and len(command) not in (1, N_FINGERS):
         command = None                  # a malformed command: ignored, as the monitor ignores it
