@@ -124,3 +124,54 @@ def test_hand_grasp_quality_on_the_simulated_cylinder_equals_the_contacts_own():
     np.testing.assert_allclose(via_q.net_force, direct.net_force, atol=1e-9)
     np.testing.assert_allclose(via_q.net_moment, direct.net_moment, atol=1e-9)
     assert via_q.epsilon == pytest.approx(direct.epsilon, abs=1e-9)
+
+
+def test_grasp_judge_judges_a_held_grasp_once_and_nothing_while_closing():
+    from types import SimpleNamespace
+    from hand_grasp.grasp.judge import GraspJudge
+    from hand_grasp.hand import HandLayout
+    from hand_grasp.model import load_params
+    from hand_grasp.sim.quasistatic import HandSim
+    from hand_grasp.sim.workpiece import Workpiece
+    p = load_params('config/hand.yaml')
+    sim = HandSim(p, workpiece=Workpiece.make('cylinder', [0.03, 0.12], []))
+    for _ in range(1500):
+        sim.step(np.full(3, 4.0), 1e-3)
+    st = sim.state
+    fingers = [SimpleNamespace(q=st.q[i], considered=st.in_contact[i], f=st.force[i]) for i in range(3)]
+    judge = GraspJudge(p, HandLayout(), 0.5)
+    q1 = judge.judge(fingers, st.position, closing=False)
+    assert q1 is not None and judge.judge(fingers, st.position, closing=False) is q1 and judge.computed == 1
+    direct = W.grasp_quality(st.position[st.in_contact], st.normal[st.in_contact], st.force[st.in_contact], 0.5)
+    np.testing.assert_allclose(q1.net_force, direct.net_force, atol=1e-9)
+    assert judge.judge(fingers, st.position, closing=True) is None
+    one = [SimpleNamespace(q=st.q[i], considered=st.in_contact[i] & (i == 0), f=st.force[i]) for i in range(3)]
+    assert judge.judge(one, st.position, closing=False) is None             # one finger touching: no grasp
+    pulled = [SimpleNamespace(q=r.q, considered=r.considered, f=np.where(r.considered, -1.0, 0.0)) for r in fingers]
+    assert np.allclose(judge.judge(pulled, st.position, closing=False, stamp=1.0).net_force, 0)   # pulling: 0
+    judge.set_mu(0.0)
+    assert judge.judge(fingers, st.position, closing=False, stamp=2.0).force_closure is False    # frictionless
+
+
+def test_grasp_judge_keeps_its_judgement_for_a_period_of_the_states_own_time():
+    from types import SimpleNamespace
+    from hand_grasp.grasp.judge import GraspJudge
+    from hand_grasp.hand import HandLayout
+    from hand_grasp.model import home, load_params
+    p = load_params('config/hand.yaml')
+    q = np.tile(home(p).q, (3, 1))
+    closed = np.zeros((3, 4), bool)
+    closed[:, 3] = True
+
+    def fingers(f):
+        return [SimpleNamespace(q=q[i], considered=closed[i], f=np.full(4, f)) for i in range(3)]
+    judge = GraspJudge(p, HandLayout(), 0.5, period=0.2)
+    a = judge.judge(fingers(1.0), None, False, stamp=10.0)
+    assert judge.judge(fingers(2.0), None, False, stamp=10.1) is a          # within the period: kept
+    b = judge.judge(fingers(2.0), None, False, stamp=10.25)                 # then the new state
+    assert b is not a and judge.computed == 2
+    assert np.linalg.norm(b.net_force) == pytest.approx(2 * np.linalg.norm(a.net_force))
+    closed[0, 3] = False                                                    # other contacts: at once
+    assert judge.judge(fingers(2.0), None, False, stamp=10.26) is not b and judge.computed == 3
+    judge.forget()                                                          # the monitor's settings changed
+    assert judge.judge(fingers(3.0), None, False, stamp=10.27) is not None and judge.computed == 4

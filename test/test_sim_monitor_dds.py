@@ -77,6 +77,12 @@ def check(js, cf, g, singular: set) -> list[str]:
                 out.append(f'finger {i + 1}: |f - sim| = {d.max():.3g} N: {fs.message}')
             if fs.stable != bool(np.all(force[i][closed[i]] >= 0)):
                 out.append(f'finger {i + 1}: stable {fs.stable}: {fs.message}')
+    if not singular and closed.any(axis=1).sum() >= 2:      # the grasp as a whole: its net force is the sim's
+        normal = np.array([[x.normal.x, x.normal.y, x.normal.z] for x in cf.contacts]).reshape(3, 4, 3)
+        want = np.einsum('fk,fki->i', np.where(closed, force, 0.0), normal)
+        got = np.array([g.net_force.x, g.net_force.y, g.net_force.z])
+        if not g.grasp_judged or np.abs(got - want).max() > 1e-3:
+            out.append(f'grasp: judged {g.grasp_judged}, net force {got} N, the sim\'s {want} N')
     return out
 
 

@@ -5,6 +5,7 @@ import sys
 
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from geometry_msgs.msg import Vector3
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
@@ -13,7 +14,9 @@ from visualization_msgs.msg import MarkerArray
 
 from hand_grasp.hand import MAX_ACTUATOR_FORCE, HandLayout, actuator_force_problem
 from hand_grasp.monitor.cdr import contact_arrays
-from hand_grasp.monitor.core import (ERROR, LEVEL_NAMES, N_FINGERS, STALE, WARN, GraspResult, Monitor,
+from hand_grasp.grasp.judge import GraspJudge
+from hand_grasp.grasp.wrench import GraspQuality
+from hand_grasp.monitor.core import (ERROR, LEVEL_NAMES, N_FINGERS, S_CLOSING, STALE, WARN, GraspResult, Monitor,
                                      MonitorConfig, parse_joint_state)
 from hand_grasp.viz.markers import FORCE_SCALE, MARKER_RATE
 from hand_grasp.viz.stability_markers import stability_markers
@@ -71,6 +74,8 @@ SPECS = [
           "'<joint_prefix>hand'", read_only=True),
     Param('marker_rate', MARKER_RATE, 'Hz, most stability_markers per second (0: none)', 0.0, 1000.0),
     Param('marker_force_scale', FORCE_SCALE, 'm/N, length of an f_i arrow per newton', 0.0, 1.0),
+    Param('mu', 0.5, 'Coulomb friction coefficient workpiece - links of the grasp-level judgement (balanced, '
+          'force closure, epsilon on grasp_stability)', 0.0, 5.0),
     AUTOSTART,
 ] + hand_params_spec() + finger_params_spec()
 CRITERIA = ('hand', 'paper')
@@ -118,6 +123,7 @@ class StabilityMonitorNode(ManagedNode):
         self.springs = springs
         self.monitor = Monitor(self.params, cfg, mode_threshold=v['mode_threshold'], hand=hand)
         self.hand = hand
+        self.grasp_judge = GraspJudge(self.params, hand, v['mu'])     # the grasp-level judgement, at rest
         self.last_markers: float | None = None                  # s, node clock
         self.name_prefix = with_namespace(self, 'hand_grasp')     # of the diagnostic status names
         self.command: list[float] | None = None                 # last valid actuator_force, N
@@ -173,6 +179,9 @@ class StabilityMonitorNode(ManagedNode):
             cfg.spring_stiffness = self.springs[0] if changes['criterion'] == 'hand' else None
         if 'mode_threshold' in changes:
             self.monitor.mode_threshold = changes['mode_threshold']
+        if 'mu' in changes:
+            self.grasp_judge.set_mu(changes['mu'])
+        self.grasp_judge.forget()              # the forces it judged may have changed (criterion, springs)
         if 'stale_timeout' in changes and self.stale_timer is not None:
             self.stale_timer.timer_period_ns = int(self.stale_period(changes['stale_timeout']) * 1e9)
         if 'diagnostics_period' in changes and self.diag_timer is not None:
@@ -241,7 +250,10 @@ class StabilityMonitorNode(ManagedNode):
         self.last_result = res
         rate = self.v['max_rate']
         if rate <= 0 or self.last_pub is None or now - self.last_pub >= 1.0 / rate or res.changed:
-            self.pub_gs.publish(grasp_stability_msg(res, msg.header))
+            closing = any(r.status == S_CLOSING for r in res.fingers)
+            stamp = msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
+            quality = None if parsed.error else self.grasp_judge.judge(res.fingers, positions, closing, stamp)
+            self.pub_gs.publish(grasp_stability_msg(res, msg.header, quality, self.grasp_judge.mu))
             self.last_pub = now
             self.publish_markers(res, positions, msg.header.stamp, now)     # each with its grasp_stability
         if res.changed:
@@ -307,8 +319,14 @@ class StabilityMonitorNode(ManagedNode):
         self.pub_diag.publish(arr)
 
 
-def grasp_stability_msg(res: GraspResult, header) -> GraspStability:
-    out = GraspStability(header=header, stable=bool(res.stable), grasp_mode=res.grasp_mode)
+def grasp_stability_msg(res: GraspResult, header, quality: GraspQuality | None = None, mu: float = 0.0) -> GraspStability:
+    out = GraspStability(header=header, stable=bool(res.stable), grasp_mode=res.grasp_mode, mu=float(mu))
+    if quality is not None:
+        out.grasp_judged, out.balanced, out.force_closure = True, bool(quality.balanced), bool(quality.force_closure)
+        out.net_force = Vector3(x=float(quality.net_force[0]), y=float(quality.net_force[1]), z=float(quality.net_force[2]))
+        out.net_moment = Vector3(x=float(quality.net_moment[0]), y=float(quality.net_moment[1]),
+                                 z=float(quality.net_moment[2]))
+        out.epsilon, out.grasp_sigma_min = float(quality.epsilon), float(quality.sigma_min)
     for r in res.fingers:
         out.fingers.append(FingerStability(
             finger=r.finger, f=np.asarray(r.f, float).tolist(),
