@@ -17,6 +17,7 @@ from std_srvs.srv import Trigger
 from visualization_msgs.msg import MarkerArray
 
 from hand_grasp.description.tree import PASSIVE, passive_joint_state
+from hand_grasp.fingers import finger_overlaps, link_segments, overlap_text
 from hand_grasp.hand import MAX_ACTUATOR_FORCE, N_FINGERS, HandLayout, actuator_force_problem
 from hand_grasp.physics.config import PhysicsConfig
 from hand_grasp.sim.pacing import SimClock, StepPacer
@@ -44,7 +45,8 @@ TOPICS = """topics:
   publishes  markers (visualization_msgs/msg/MarkerArray): palm, every link, the workpiece, an arrow per
              closed contact (marker_force_scale m/N) in frame_id, stamped as joint_states; at most marker_rate
   publishes  /diagnostics (diagnostic_msgs/msg/DiagnosticArray): 'hand_grasp: hand_sim command'
-             (under a namespace NS: 'NS/hand_grasp: hand_sim command'), hardware_id
+             (under a namespace NS: 'NS/hand_grasp: hand_sim command'), hardware_id; 'hand_grasp: hand_sim
+             fingers': WARN naming the links of two fingers that pass through each other
   publishes  /clock (rosgraph_msgs/msg/Clock) with publish_clock: the simulated time, real_time_factor x wall
              time; joint_states, contact_forces, markers and /diagnostics stamped in it
 services:
@@ -155,6 +157,7 @@ class HandSimNode(ManagedNode):
         self.grasp_action: grasp_action.GraspActionServer | None = None     # created at configure
         self.sim_clock: SimClock | None = None         # publish_clock: the simulated time
         self.diag_name = f'{with_namespace(self, "hand_grasp")}: hand_sim command'
+        self.fingers_diag_name = f'{with_namespace(self, "hand_grasp")}: hand_sim fingers'
         self.watch(self.on_change, add=self.follow_type)
         self.start()
 
@@ -415,7 +418,21 @@ class HandSimNode(ManagedNode):
                                                KeyValue(key='engine', value=self.v['engine']),
                                                *self.grasp_action.diagnostic_values(),
                                                *self.physics_values(), *self.clock_values()]))
+        arr.status.append(self.fingers_status())
         self.pub_diag.publish(arr)
+
+    def fingers_status(self) -> DiagnosticStatus:
+        """'<ns>/hand_grasp: hand_sim fingers': WARN naming the links of two fingers that pass through each
+        other (hand_grasp.fingers; the quasi-static engine has no finger-finger contact), else OK."""
+        st = self.sim.state
+        ov = finger_overlaps(link_segments(self.sim.params, self.sim.hand, st.q), self.sim.config.link_thickness)
+        text = overlap_text(ov[:3]) + (f' (and {len(ov) - 3} more pairs)' if len(ov) > 3 else '')
+        return DiagnosticStatus(
+            level=DiagnosticStatus.WARN if ov else DiagnosticStatus.OK, name=self.fingers_diag_name,
+            hardware_id=self.v['hardware_id'],
+            message=f'fingers interpenetrate: {text}' if ov else 'no two fingers meet',
+            values=[KeyValue(key='overlapping_link_pairs', value=str(len(ov))),
+                    KeyValue(key='deepest_overlap', value=f'{ov[0].depth:.4f}' if ov else '0')])
 
 
     def clock_values(self) -> list[KeyValue]:
