@@ -14,7 +14,6 @@ import numpy as np
 import pytest
 from action_msgs.msg import GoalStatus
 from diagnostic_msgs.msg import DiagnosticArray
-from rcl_interfaces.msg import Parameter as ParameterMsg, ParameterType, ParameterValue
 from rcl_interfaces.srv import SetParameters
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
@@ -22,7 +21,7 @@ from std_srvs.srv import Trigger
 
 from hand_grasp.scenario import load_scenario
 from hand_grasp.sim.workpiece import Workpiece
-from hand_grasp.testing.ros import Collector, NodeProcess, suite_domain
+from hand_grasp.testing.ros import Collector, NodeProcess, suite_domain, workpiece_request
 from hand_grasp_msgs.action import Grasp
 from hand_grasp_msgs.msg import FingerStability, GraspStability
 
@@ -34,15 +33,6 @@ TOPICS = {'joint_states': JointState, 'grasp_stability': GraspStability, '/diagn
 TINY = Workpiece.make('sphere', [0.004], [0.0, 0.0, 0.01, 0.0, 0.0, 0.0])
 MODES = {'cylinder': 'cylindrical', 'sphere': 'spherical', 'box': 'spherical'}     # as the core finds them
 RESULT_TIMEOUT = 60.0      # s of wall time for a result (a loaded machine slows the clock-paced simulation)
-
-
-def workpiece_request(wp) -> SetParameters.Request:
-    def dbl(xs):
-        return ParameterValue(type=ParameterType.PARAMETER_DOUBLE_ARRAY, double_array_value=[float(x) for x in xs])
-    return SetParameters.Request(parameters=[
-        ParameterMsg(name='workpiece.type', value=ParameterValue(type=ParameterType.PARAMETER_STRING,
-                                                                 string_value=wp.type)),
-        ParameterMsg(name='workpiece.size', value=dbl(wp.size)), ParameterMsg(name='workpiece.pose', value=dbl(wp.pose))])
 
 
 class Hand:

@@ -15,7 +15,7 @@ from std_msgs.msg import Float64MultiArray
 from std_srvs.srv import Trigger
 
 from hand_grasp.scenario import load_scenario
-from hand_grasp.testing.ros import Collector, NodeProcess, suite_domain
+from hand_grasp.testing.ros import Collector, NodeProcess, suite_domain, workpiece_request
 from hand_grasp_msgs.msg import ContactForces, FingerStability, GraspStability
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -32,15 +32,6 @@ SINGULAR = {('box', 5.0): {2}}
 
 def stamp(m) -> tuple[int, int]:
     return m.header.stamp.sec, m.header.stamp.nanosec
-
-
-def workpiece_request(wp) -> SetParameters.Request:
-    def dbl(xs):
-        return ParameterValue(type=ParameterType.PARAMETER_DOUBLE_ARRAY, double_array_value=[float(x) for x in xs])
-    return SetParameters.Request(parameters=[
-        ParameterMsg(name='workpiece.type', value=ParameterValue(type=ParameterType.PARAMETER_STRING,
-                                                                 string_value=wp.type)),
-        ParameterMsg(name='workpiece.size', value=dbl(wp.size)), ParameterMsg(name='workpiece.pose', value=dbl(wp.pose))])
 
 
 def resting_reply(c, f10: float) -> tuple | None:

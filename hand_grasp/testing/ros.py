@@ -101,3 +101,16 @@ def remove_zombie_shm(min_age: float = 5.0, directory: str = '/dev/shm') -> int:
         except OSError:
             continue
     return removed
+
+
+def workpiece_request(wp):
+    """A rcl_interfaces SetParameters request that gives hand_sim the workpiece ``wp``
+    (hand_grasp.sim.workpiece.Workpiece: type, size in m, pose in m and rad) at run time."""
+    from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
+    from rcl_interfaces.srv import SetParameters
+
+    def doubles(xs) -> ParameterValue:
+        return ParameterValue(type=ParameterType.PARAMETER_DOUBLE_ARRAY, double_array_value=[float(x) for x in xs])
+    return SetParameters.Request(parameters=[
+        Parameter(name='workpiece.type', value=ParameterValue(type=ParameterType.PARAMETER_STRING, string_value=wp.type)),
+        Parameter(name='workpiece.size', value=doubles(wp.size)), Parameter(name='workpiece.pose', value=doubles(wp.pose))])
