@@ -43,6 +43,16 @@ def test_open_hand_is_ok_but_not_stable():
     assert r.level == OK and not r.stable and 'stable' not in r.message and 'nothing held' in r.message
 
 
+def test_open_hand_without_contact_forces_is_not_stable_either():
+    """Before any contact_forces (the monitor then considers all four contacts at their nominal
+    locations), an open hand with no actuator force holds nothing: not 'all fingers stable'."""
+    _, st = rest(STABLE, 'cylinder', 0.0, 0.2)
+    parsed = ParsedState([FingerInput(st.q[i].copy(), 0.0, 'effort', qdot=st.qdot[i].copy()) for i in range(3)])
+    r = Monitor(STABLE, MonitorConfig(spring_stiffness=CFG.stiffness, spring_rest_offset=CFG.rest_offset)).evaluate(parsed)
+    assert all(f.considered.all() for f in r.fingers)
+    assert r.level == OK and not r.stable and 'nothing held' in r.message, r.message
+
+
 def test_empty_closed_hand_warns_no_contact_and_is_not_stable():
     _, st = rest(STABLE, 'none', 4.0)
     r = judge(STABLE, st)

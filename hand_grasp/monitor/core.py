@@ -274,11 +274,13 @@ def grasp_verdict(results: Sequence[FingerResult], error: str = '') -> tuple[boo
     """(stable, level, message) of the grasp from its fingers' results (README "Verdicts").
 
     stable only when the hand holds something: no finger closing (every one at rest), the workpiece
-    touched (a contact considered) by finger 1 and by finger 2 or 3, and every touching finger stable
+    touched (a contact considered, f10 > 0) by finger 1 and by finger 2 or 3, and every touching finger stable
     (the criterion met on its closed contacts) and judged OK; no invalid input. The level is the
     worst finger's (ERROR for an invalid message); the message never says "stable" of a grasp that
     is not."""
-    touching = [bool(r.considered.any()) and r.status not in (S_NO_DATA,) for r in results]
+    # a finger touches with a contact considered and a force on it: with f10 = 0 nothing is squeezed
+    # (before any contact_forces every contact is considered, at its nominal location)
+    touching = [bool(r.considered.any()) and r.status not in (S_NO_DATA,) and r.f10 > 0.0 for r in results]
     closing = any(r.status == S_CLOSING for r in results)
     held = any(touching[a] and touching[b] for a, b in _OPPOSED)
     judged = all(r.stable and r.status == S_OK for r, t in zip(results, touching) if t)
