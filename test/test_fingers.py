@@ -42,10 +42,23 @@ def test_the_open_hand_has_no_overlap_and_a_crossing_is_found_and_named():
     moved[1, 5] = moved[0, 5] + np.array([0.0, 0.002, 0.0])             # finger 2's distal 2 mm beside finger 1's
     ov = F.finger_overlaps(moved, 0.008)
     depth = {o[:4]: o.depth for o in ov}
+    deeper = moved.copy()
+    deeper[2, 4] = deeper[0, 4] + np.array([0.0, 0.0, 0.005])          # and finger 3's O6O7 5 mm from finger 1's
+    d = np.round([o.depth for o in F.finger_overlaps(deeper, 0.008)], 6)
+    assert len(set(d)) > 1 and np.all(np.diff(d) <= 0)                   # deepest first
     assert depth[(1, 'distal', 2, 'distal')] == pytest.approx(0.006)
     assert all(o.finger_a == 1 and o.finger_b == 2 for o in ov)          # nothing else touches
     assert [o.depth for o in ov] == sorted(depth.values(), reverse=True)  # deepest first
     assert 'finger 1 distal x finger 2 distal by 6.0 mm' in F.overlap_text(ov)
+
+
+def test_the_links_are_the_model_s_lengths():
+    p, hand = load_params('config/hand.yaml'), HandLayout()
+    from hand_grasp.model import home
+    seg = F.link_segments(p, hand, np.tile(home(p).q, (3, 1)) + 0.05)
+    length = np.linalg.norm(seg[..., 1, :] - seg[..., 0, :], axis=-1)           # (3, 6)
+    np.testing.assert_allclose(length[:, 5], p.l3, rtol=1e-12)                  # the distal phalanx: l3
+    np.testing.assert_allclose(length, np.broadcast_to(length[0], (3, 6)), rtol=1e-9)   # the same three fingers
 
 
 def test_link_distances_sweep_many_configurations_at_once():

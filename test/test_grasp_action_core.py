@@ -198,6 +198,9 @@ def test_a_goal_closes_settles_and_holds_on_each_scenario(scenario, mode):
     # the force stays on: a second goal with the same force holds at once
     again = GraspRun(GraspGoal((hand.f10,) * 3, 5.0), hand.sim.t)
     feedback, out = hand.drive(again, 0.1)
+    # at rest and stable on its first state, past a tiny timeout: it succeeds (the timeout is for getting there)
+    quick = GraspRun(GraspGoal((hand.f10,) * 3, 0.005), hand.sim.t)
+    assert hand.drive(quick, 0.1)[1].end == SUCCEEDED
     assert out.end == SUCCEEDED and again.phases == [HOLDING] and out.time_to_rest == pytest.approx(0.01)
     # then a release opens the hand: releasing until every finger is open at rest
     release = GraspRun(GraspGoal((0.0,) * 3, 5.0), hand.sim.t)
@@ -251,11 +254,23 @@ def test_states_from_before_the_goal_s_force_are_not_judged_and_stop_aborts():
     verdict = judge(hand.monitor, *joint_state(st), st.in_contact, st.position)
     run = GraspRun(GraspGoal((hand.f10,) * 3, 5.0), st.t)
     assert run.update(st.t, st.f10, st.status, st.in_contact, verdict) == ([], None)     # t <= t0
+    assert run.update(st.t, [hand.f10] * 3, st.status, st.in_contact, verdict) == ([], None)  # t0 itself, its force
     assert run.update(st.t + 0.01, st.f10, st.status, st.in_contact, verdict) == ([], None)  # not its force
     assert run.outcome is None
     out = run.stop('preempted by a new goal')
     assert (out.end, out.success, out.reason, out.verdict) == (ABORTED, False, 'preempted by a new goal', None)
     assert run.stop('later') is out and run.update(st.t + 1, [hand.f10] * 3, st.status, st.in_contact, verdict)[1] is out
+
+
+def test_a_release_with_a_finger_still_closed_is_releasing_until_every_one_is_open():
+    run = GraspRun(GraspGoal((0.0,) * 3, 5.0), 0.0)
+    fb, out = run.update(0.01, (0.0,) * 3, [OPEN, STALLED, OPEN], np.zeros((3, 4), bool), grasp(finger(1, S_OK)))
+    assert out is None and [f.phase for f in fb] == [RELEASING]
+
+
+def test_an_exact_zero_force_is_no_ejection_risk():
+    from hand_grasp.action.session import _ejection
+    assert _ejection(1, np.array([0.0, 0.2, -0.01, 0.3]), np.ones(4, bool)) == 'ejection risk on f3 of finger 1 (f3 = -0.01 N)'
 
 
 def test_the_core_imports_no_ros():

@@ -69,7 +69,8 @@ def test_two_planar_contacts_close_iff_the_line_between_them_is_in_both_cones(ha
     b = half_angle
     p = np.array([[0.03 * np.sin(b), 0.03 * np.cos(b)], [0.03 * np.sin(b), -0.03 * np.cos(b)]])
     n = -p / 0.03
-    assert (W.epsilon(W.planar_wrenches(p, n, mu)) > 0) == closed == (b < np.arctan(mu))
+    eps = W.epsilon(W.planar_wrenches(p, n, mu))
+    assert eps >= 0.0 and (eps > 0) == closed == (b < np.arctan(mu))
 
 
 def test_two_point_contacts_are_never_force_closure_in_space():

@@ -173,3 +173,20 @@ def test_open_hand_touched_on_its_outer_phalanges_is_stop_loaded_not_singular():
     q = home(P).q[None]
     c = evaluate_closed(P, q, [[False, False, True, True]], 1.0, free=[[True, True, False, False]])
     assert int(c.reason[0]) & Reason.STOP_LOADED and not int(c.reason[0]) & Reason.SINGULAR_J
+
+
+def test_lu_factor_and_solve_match_numpy_on_random_systems():
+    """The core's one dense solver (kernel.lu_factor / lu_solve) on its own: random systems of every size
+    it serves (the leading m x m block of a 4 x 4 buffer), and a singular one refused."""
+    import numpy as np
+    from hand_grasp.model import kernel
+    rng = np.random.default_rng(7)
+    for m in range(1, 5):
+        for _ in range(50):
+            a = rng.normal(size=(4, 4))
+            b = rng.normal(size=4)
+            lu, piv, x = a.copy(), np.zeros(4, np.int64), b.copy()
+            assert kernel.lu_factor(lu, m, piv)
+            kernel.lu_solve(lu, m, piv, x)
+            np.testing.assert_allclose(x[:m], np.linalg.solve(a[:m, :m], b[:m]), rtol=1e-9, atol=1e-12)
+    assert not kernel.lu_factor(np.array([[1.0, 2.0], [2.0, 4.0]]), 2, np.zeros(2, np.int64))

@@ -4,7 +4,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from hand_grasp.sim.pacing import StepPacer
+from hand_grasp.sim.pacing import SimClock, StepPacer
 
 
 @pytest.mark.parametrize('period', [0.0014, 0.01, 0.0333])
@@ -55,3 +55,18 @@ def test_invalid_pacing_is_refused():
         StepPacer(0.0)
     with pytest.raises(ValueError, match='max_catch_up'):
         StepPacer(0.1, max_catch_up=0.01)
+
+
+def test_sim_clock_counts_steps_and_targets_rtf_times_wall():
+    c = SimClock(1e-3, 2.5)
+    c.advance(1500)
+    assert c.nanoseconds == 1_500_000_000 and c.seconds == 1.5
+    assert c.target(4.0) == 10.0
+    c.advance(10**9)                     # no drift from adding floats: one rounding of the count
+    assert c.nanoseconds == (10**9 + 1500) * 10**6
+    for bad in (0.0, -1.0, float('inf'), float('nan')):
+        with pytest.raises(ValueError):
+            SimClock(1e-3, bad)
+    odd = SimClock(1e-3)
+    odd.advance(1025)                    # 1025 * 1e-3 s is 1.02499999... in floating point: rounded, not cut
+    assert odd.nanoseconds == 1_025_000_000

@@ -141,3 +141,13 @@ def test_workpiece_sdf():
     np.testing.assert_allclose(c.sdf(np.array([[0.03, 0.0, 0.0], [0.0, 0.08, 0.0]])), [0.02, 0.03], atol=1e-12)
     b = Workpiece.make('box', [0.02, 0.04, 0.06], [0.0] * 6)
     np.testing.assert_allclose(b.sdf(np.array([[0.0, 0.0, 0.05], [0.0, 0.0, 0.0]])), [0.02, -0.01], atol=1e-12)
+
+
+def test_the_hold_step_grows_as_the_joints_slow_down():
+    """engine._hold_step: the step a joint travels step_motion rad in at its rate, between dt and dt_max,
+    never past the hold's end."""
+    from hand_grasp.sim import engine
+    plan = engine.Closing(1e-3, 2.0, 0.2, 2.0, 1e-3, 0.02, 1e-3, True)     # dt 1 ms, dt_max 20 ms, 1 mrad a step
+    step = [engine._hold_step(np.full((3, 4), v), plan, 0.0, 10.0) for v in (0.1, 10.0, 0.0)]
+    assert step == pytest.approx([0.01, 0.001, 0.02])
+    assert engine._hold_step(np.zeros((3, 4)), plan, 9.995, 10.0) == pytest.approx(0.005)   # the end of the hold

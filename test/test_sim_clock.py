@@ -13,7 +13,6 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
 from hand_grasp.nodes.lifecycle import CLOCK_TIMEOUT
-from hand_grasp.sim.pacing import SimClock
 from hand_grasp.testing.ros import Collector, NodeProcess, suite_domain
 from hand_grasp_msgs.msg import GraspStability
 
@@ -24,17 +23,6 @@ NO_CLOCK = 'use_sim_time is true but no /clock'
 
 def ns(stamp) -> int:
     return stamp.sec * 10**9 + stamp.nanosec
-
-
-def test_sim_clock_counts_steps_and_targets_rtf_times_wall():
-    c = SimClock(1e-3, 2.5)
-    c.advance(1500)
-    assert c.nanoseconds == 1_500_000_000 and c.seconds == 1.5
-    assert c.target(4.0) == 10.0
-    c.advance(10**9)                     # no drift from adding floats: one rounding of the count
-    assert c.nanoseconds == (10**9 + 1500) * 10**6
-    with pytest.raises(ValueError):
-        SimClock(1e-3, 0.0)
 
 
 @pytest.fixture(scope='module')
