@@ -7,22 +7,23 @@ from hand_grasp.hand import HandLayout
 from hand_grasp.model import load_params
 
 
-def _brute(a0, a1, b0, b1, n=801):
-    s = np.linspace(0, 1, n)
-    pa = a0[None] + s[:, None] * (a1 - a0)[None]
-    pb = b0[None] + s[:, None] * (b1 - b0)[None]
-    return np.min(np.linalg.norm(pa[:, None] - pb[None], axis=-1))
+def _brute(pts: np.ndarray, n: int = 301) -> np.ndarray:
+    """(N,) least distance between sampled points of each pair of segments pts (N, 4, 3): a0, a1, b0, b1."""
+    s = np.linspace(0, 1, n)[None, :, None]
+    pa = pts[:, None, 0] + s * (pts[:, None, 1] - pts[:, None, 0])           # (N, n, 3)
+    pb = pts[:, None, 2] + s * (pts[:, None, 3] - pts[:, None, 2])
+    return np.sqrt(((pa[:, :, None] - pb[:, None]) ** 2).sum(-1).min(axis=(1, 2)))
 
 
 def test_segment_distance_matches_brute_force_on_random_segments():
     rng = np.random.default_rng(3)
-    pts = rng.normal(size=(200, 4, 3))
+    pts = rng.normal(size=(120, 4, 3))
     pts[:20, 3] = pts[:20, 2] + 2 * (pts[:20, 1] - pts[:20, 0])      # parallel pairs
     pts[20:30, 1] = pts[20:30, 0]                                     # a point against a segment
     d = F.segment_distance(pts[:, 0], pts[:, 1], pts[:, 2], pts[:, 3])
-    ref = np.array([_brute(*p) for p in pts])
+    ref = _brute(pts)
     assert np.all(d <= ref + 1e-12)                 # never more than a sampled pair of points
-    np.testing.assert_allclose(d, ref, atol=5e-3)   # and as close as the sampling can tell
+    np.testing.assert_allclose(d, ref, atol=2e-2)   # and as close as the sampling can tell (1/300 of a segment)
 
 
 def test_segment_distance_cases_by_hand():

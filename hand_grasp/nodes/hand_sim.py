@@ -219,6 +219,7 @@ class HandSimNode(ManagedNode):
         super().release()
         self.sim = None
         self.grasp_action = None
+        self._passive = None          # the passive joints of the last state (its design goes with the engine)
 
     # -- inputs ----------------------------------------------------------------------------------
     def now(self) -> float:
@@ -386,11 +387,16 @@ class HandSimNode(ManagedNode):
         """The tree's passive joints after the 15 above (hand_grasp.description: the spherical mechanism's
         coupler, the transmission; rad, rad/s), so that robot_state_publisher places every link of the URDF;
         effort 0: no actuator, no spring on them."""
-        pos, vel = passive_joint_state(self.sim.params, self.sim.hand, st.q, st.qdot)
-        js.name.extend(f'{prefix}finger_{i}_{j}' for i in range(1, N_FINGERS + 1) for j in PASSIVE)
-        js.position.extend(pos.ravel().tolist())
-        js.velocity.extend(vel.ravel().tolist())
-        js.effort.extend([0.0] * pos.size)
+        key = st.q.tobytes() + st.qdot.tobytes()
+        if getattr(self, '_passive', None) is None or self._passive[0] != key:     # 1 ms: once per distinct state
+            pos, vel = passive_joint_state(self.sim.params, self.sim.hand, st.q, st.qdot)
+            names = [f'{prefix}finger_{i}_{j}' for i in range(1, N_FINGERS + 1) for j in PASSIVE]
+            self._passive = (key, names, pos.ravel().tolist(), vel.ravel().tolist())
+        _, names, pos, vel = self._passive
+        js.name.extend(names)
+        js.position.extend(pos)
+        js.velocity.extend(vel)
+        js.effort.extend([0.0] * len(pos))
 
     def publish_markers(self, st: HandState, stamp) -> None:
         """The markers of ``st`` (hand_grasp.viz.markers), stamped as its joint_states, if a period of
