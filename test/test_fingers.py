@@ -4,7 +4,7 @@ import pytest
 
 from hand_grasp import fingers as F
 from hand_grasp.hand import HandLayout
-from hand_grasp.model import load_params
+from hand_grasp.model import home, load_params
 
 
 def _brute(pts: np.ndarray, n: int = 301) -> np.ndarray:
@@ -35,7 +35,6 @@ def test_segment_distance_cases_by_hand():
 
 def test_the_open_hand_has_no_overlap_and_a_crossing_is_found_and_named():
     p, hand = load_params('config/hand.yaml'), HandLayout()
-    from hand_grasp.model import home
     q = np.tile(home(p).q, (3, 1))
     seg = F.link_segments(p, hand, q)
     assert F.finger_overlaps(seg, 0.008) == []
@@ -55,7 +54,6 @@ def test_the_open_hand_has_no_overlap_and_a_crossing_is_found_and_named():
 
 def test_the_links_are_the_model_s_lengths():
     p, hand = load_params('config/hand.yaml'), HandLayout()
-    from hand_grasp.model import home
     seg = F.link_segments(p, hand, np.tile(home(p).q, (3, 1)) + 0.05)
     length = np.linalg.norm(seg[..., 1, :] - seg[..., 0, :], axis=-1)           # (3, 6)
     np.testing.assert_allclose(length[:, 5], p.l3, rtol=1e-12)                  # the distal phalanx: l3
@@ -64,7 +62,6 @@ def test_the_links_are_the_model_s_lengths():
 
 def test_link_distances_sweep_many_configurations_at_once():
     p, hand = load_params('config/hand.yaml'), HandLayout()
-    from hand_grasp.model import home
     segs = np.stack([F.link_segments(p, hand, np.tile(home(p).q, (3, 1)) + 0.1 * k) for k in range(3)])
     d = F.link_distances(segs)
     assert d.shape == (3, 3, 6, 6)

@@ -25,6 +25,8 @@ import numpy as np
 from scipy.optimize import linprog
 from scipy.spatial import ConvexHull, QhullError
 
+from hand_grasp.fingers import nominal_contacts
+
 #: friction-pyramid edges per contact (8: the cone's area underestimated by 10 %)
 CONE_EDGES = 8
 
@@ -51,7 +53,7 @@ def skew(r: np.ndarray) -> np.ndarray:
 
 
 def moment_frame(p: np.ndarray) -> tuple[np.ndarray, float]:
-    """(centroid c (3,) m, rho m): the reference point and moment scale of contacts ``p`` (k, 3)."""
+    """(centroid c (d,) m, rho m): the reference point and moment scale of contacts ``p`` (k, d)."""
     if len(p) == 0:
         return np.zeros(3), 1.0
     c = p.mean(axis=0)
@@ -98,8 +100,7 @@ def primitive_wrenches(p: np.ndarray, n: np.ndarray, mu: float, m: int = CONE_ED
 
 def planar_wrenches(p: np.ndarray, n: np.ndarray, mu: float) -> np.ndarray:
     """(2k, 3) wrenches [fx, fy, mz/rho] of the two friction-cone edges of planar contacts ``p``, ``n`` (k, 2)."""
-    c = p.mean(axis=0)
-    rho = float(np.max(np.linalg.norm(p - c, axis=1))) or 1.0
+    c, rho = moment_frame(p)
     t = np.stack([-n[:, 1], n[:, 0]], axis=1)
     e = np.concatenate([n + mu * t, n - mu * t])                  # (2k, 2)
     r = np.concatenate([p - c, p - c])
@@ -152,7 +153,6 @@ def hand_grasp_quality(p, hand, q: np.ndarray, closed: np.ndarray, f: np.ndarray
     ``closed`` (3, 4) bool with normal forces ``f`` (3, 4) N (negative ones count as 0: a finger
     cannot pull), at ``positions`` (3, 4, 3) m in the hand frame where measured, else the model's
     nominal contact points; the model's force directions (hand_grasp.fingers.nominal_contacts)."""
-    from hand_grasp.fingers import nominal_contacts
     s, n = nominal_contacts(p, hand, q)
     if positions is not None:
         s = np.asarray(positions, float).reshape(3, 4, 3)

@@ -155,6 +155,7 @@ class HandSimNode(ManagedNode):
                                                           'frame_id': default_frame})
         self.sim = None
         self.grasp_action: grasp_action.GraspActionServer | None = None     # created at configure
+        self._passive: tuple | None = None     # (state key, names, positions, velocities) of the passive joints
         self.sim_clock: SimClock | None = None         # publish_clock: the simulated time
         self.diag_name = f'{with_namespace(self, "hand_grasp")}: hand_sim command'
         self.fingers_diag_name = f'{with_namespace(self, "hand_grasp")}: hand_sim fingers'
@@ -388,7 +389,7 @@ class HandSimNode(ManagedNode):
         coupler, the transmission; rad, rad/s), so that robot_state_publisher places every link of the URDF;
         effort 0: no actuator, no spring on them."""
         key = st.q.tobytes() + st.qdot.tobytes()
-        if getattr(self, '_passive', None) is None or self._passive[0] != key:     # 1 ms: once per distinct state
+        if self._passive is None or self._passive[0] != key:     # 1 ms: once per distinct state
             pos, vel = passive_joint_state(self.sim.params, self.sim.hand, st.q, st.qdot)
             names = [f'{prefix}finger_{i}_{j}' for i in range(1, N_FINGERS + 1) for j in PASSIVE]
             self._passive = (key, names, pos.ravel().tolist(), vel.ravel().tolist())
