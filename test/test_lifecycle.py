@@ -79,9 +79,11 @@ def refused(c, node: str) -> int:
 def silent_while_refusing(c, node: str, proc) -> None:
     """Commands are refused (counted, on /diagnostics, in the log) and nothing is published: after the
     node has said it refused a command sent after this point, no output arrived."""
-    before = {t: c.count(t) for t in NODES[node]['topics']}
     n = refused(c, node)
     assert c.wait(lambda: (command(c, node), refused(c, node) > n)[1], 30), proc.output()[-2000:]
+    # counted once the node has refused one: an output it published while still active may arrive
+    # after the transition's reply (seen once in a fresh-clone run: 8 grasp_stability against 7)
+    before = {t: c.count(t) for t in NODES[node]['topics']}
     assert c.wait(lambda: (command(c, node), refused(c, node) > n + 1)[1], 30), proc.output()[-2000:]
     assert {t: c.count(t) for t in before} == before, proc.output()[-2000:]
     st = lifecycle_statuses(c, node)[-1]
