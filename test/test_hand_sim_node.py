@@ -125,8 +125,9 @@ def test_each_contact_position_is_on_its_own_link(sim):
     from hand_grasp.monitor.core import Monitor, MonitorConfig
     proc, c, pub = sim
     pub.publish(Float64MultiArray(data=[2.0]))
-    assert c.wait(lambda: c.count('contact_forces') > 0 and any(x.in_contact for x in
-                                                                 c.messages['contact_forces'][-1].contacts), 20), \
+    # until its 2 N acts (the test before commanded 1 N; the next one expects 2 N kept)
+    assert c.wait(lambda: c.count('contact_forces') > 0 and list(c.messages['contact_forces'][-1].actuator_force)
+                  == [2.0] * 3 and any(x.in_contact for x in c.messages['contact_forces'][-1].contacts), 20), \
         proc.output()
     stamp = lambda m: (m.header.stamp.sec, m.header.stamp.nanosec)      # noqa: E731
     for cf in reversed(c.messages['contact_forces']):
