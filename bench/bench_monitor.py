@@ -7,13 +7,16 @@ sent, and whether the latency grows during the run, i.e. a backlog) and the node
 ``--contacts`` each joint state follows a contact_forces message (all twelve contacts closed, at the
 model's points), as behind hand_sim. Beside it, in this process, the core's cost: parse_joint_state and
 Monitor.evaluate in us per joint state (best of 5 batches, the same inputs). ``--executor single``
-spins the node with SingleThreadedExecutor instead of the events executor. Targets (issue 22): in the
+spins the node with SingleThreadedExecutor instead of the events executor. This process publishes
+and receives serialized messages (restamped bytes out, the stamp read from the bytes in), so that
+its own (de)serialization does not take the shared CPU from the node it measures. Targets (issue 22): in the
 core <= 50 us with contacts and positions; over DDS 2 kHz without loss, p99 < 3 ms, 1 kHz p99 < 2 ms.
 """
 from __future__ import annotations
 
 import argparse
 import os
+import struct
 import time
 
 import numpy as np
@@ -84,6 +87,15 @@ def in_process_us(p, arrays, points: np.ndarray | None, n: int = 2000, reference
     return min(batches), float(np.median(batches))
 
 
+_STAMP = struct.Struct('<iI')
+
+
+def stamp_ns(data: bytes) -> int:
+    """ns: the header stamp of a serialized (XCDR1) message."""
+    sec, nanosec = _STAMP.unpack_from(data, 4)
+    return sec * 1_000_000_000 + nanosec
+
+
 def contact_forces_msg(points: np.ndarray):
     """hand_grasp_msgs/ContactForces: every contact closed at ``points`` (3, 4, 3) m."""
     from geometry_msgs.msg import Point
@@ -97,18 +109,25 @@ def contact_forces_msg(points: np.ndarray):
     return cf
 
 
-def send(c, pub, msg, pub_cf, cf, rate: float, n: int) -> float:
-    """Publish ``msg`` n times at ``rate`` Hz, stamped now (each after ``cf`` on ``pub_cf`` when given),
-    spinning the collector between; s taken."""
+def stamped(template: bytes, ns: int) -> bytes:
+    """A serialized message with a header first (``template``, XCDR1) restamped ``ns`` (ns) in place of
+    its stamp: publishing it costs this process no serialization, so the figures are the node's."""
+    buf = bytearray(template)
+    _STAMP.pack_into(buf, 4, ns // 1_000_000_000, ns % 1_000_000_000)
+    return bytes(buf)
+
+
+def send(c, pub, js: bytes, pub_cf, cf: bytes | None, rate: float, n: int) -> float:
+    """Publish the serialized joint state ``js`` n times at ``rate`` Hz, stamped now (each after the
+    serialized ``cf`` on ``pub_cf`` when given), spinning the collector between; s taken."""
     clock = c.node.get_clock()
     period = 1.0 / rate
     t0 = time.perf_counter()
     for i in range(n):
-        msg.header.stamp = clock.now().to_msg()
+        ns = clock.now().nanoseconds
         if pub_cf is not None:
-            cf.header.stamp = msg.header.stamp
-            pub_cf.publish(cf)
-        pub.publish(msg)
+            pub_cf.publish(stamped(cf, ns))
+        pub.publish(stamped(js, ns))
         c.executor.spin_once(timeout_sec=0)
         wait = t0 + (i + 1) * period - time.perf_counter()
         while wait > 0:
@@ -118,6 +137,7 @@ def send(c, pub, msg, pub_cf, cf, rate: float, n: int) -> float:
 
 
 def main() -> None:
+    from rclpy.serialization import serialize_message
     from sensor_msgs.msg import JointState
 
     from hand_grasp.rosproc import Collector, NodeProcess, isolated_domain_id
@@ -146,24 +166,23 @@ def main() -> None:
         pub = c.publisher(JointState, 'joint_states')
         c.wait_for_subscribers(pub)
         pub_cf = c.publisher(ContactForces, 'contact_forces') if a.contacts else None
-        cf = contact_forces_msg(points) if a.contacts else None
         if pub_cf is not None:
             c.wait_for_subscribers(pub_cf)
-        clock = c.node.get_clock()
-        recv: list[tuple[float, float]] = []
-        c.node.create_subscription(GraspStability, 'grasp_stability', lambda m: recv.append(
-            (clock.now().nanoseconds * 1e-9, m.header.stamp.sec + m.header.stamp.nanosec * 1e-9)), 1000)
+        recv: list[tuple[int, bytes]] = []        # receive time (ns), the message's bytes: read after the run
+        c.node.create_subscription(GraspStability, 'grasp_stability', lambda data: recv.append(
+            (time.time_ns(), data)), 1000, raw=True)
         c.spin(1.0)
-        msg = JointState(name=names, position=pos, velocity=vel, effort=eff)     # one message, restamped
+        js = serialize_message(JointState(name=names, position=pos, velocity=vel, effort=eff))   # restamped
+        cf = None if pub_cf is None else serialize_message(contact_forces_msg(points))
         for rate in a.rates:
             recv.clear()
             n = int(rate * a.seconds)
             cpu0, own0 = cpu_seconds(proc.proc.pid), cpu_seconds(os.getpid())
-            wall = send(c, pub, msg, pub_cf, cf, rate, n)
+            wall = send(c, pub, js, pub_cf, cf, rate, n)
             c.spin(1.0)
             cpu = (cpu_seconds(proc.proc.pid) - cpu0) / (wall + 1.0)
             own = (cpu_seconds(os.getpid()) - own0) / (wall + 1.0)
-            lat = np.array([r - s for r, s in recv]) * 1e3
+            lat = np.array([r - stamp_ns(data) for r, data in recv]) * 1e-6
             half = len(lat) // 2
             growth = (np.median(lat[half:]) - np.median(lat[:half])) if len(lat) > 10 else float('nan')
             print(f'rate {rate:7.0f} Hz (sent {n / wall:7.0f}/s): received {len(recv)}/{n}, latency median '

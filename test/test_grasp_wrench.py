@@ -176,3 +176,28 @@ def test_grasp_judge_keeps_its_judgement_for_a_period_of_the_states_own_time():
     assert judge.judge(fingers(2.0), None, False, stamp=10.26) is not b and judge.computed == 3
     judge.forget()                                                          # the monitor's settings changed
     assert judge.judge(fingers(3.0), None, False, stamp=10.27) is not None and judge.computed == 4
+
+
+def test_grasp_judge_judges_anew_when_only_the_contact_points_moved():
+    """The cache's fast path (the same state's bytes again) covers the points too: the same q, contacts
+    and forces at other measured points are a new state once the period is over."""
+    from types import SimpleNamespace
+    from hand_grasp.grasp.judge import GraspJudge
+    from hand_grasp.hand import HandLayout
+    from hand_grasp.model import load_params
+    from hand_grasp.sim.quasistatic import HandSim
+    from hand_grasp.sim.workpiece import Workpiece
+    p = load_params('config/hand.yaml')
+    sim = HandSim(p, workpiece=Workpiece.make('cylinder', [0.03, 0.12], []))
+    for _ in range(1500):
+        sim.step(np.full(3, 4.0), 1e-3)
+    st = sim.state
+    fingers = [SimpleNamespace(q=st.q[i], considered=st.in_contact[i], f=st.force[i]) for i in range(3)]
+    judge = GraspJudge(p, HandLayout(), 0.5, period=0.2)
+    a = judge.judge(fingers, st.position, False, stamp=1.0)
+    assert judge.judge(fingers, st.position.copy(), False, stamp=5.0) is a and judge.computed == 1   # same bytes
+    moved = st.position.copy()
+    moved[0] += np.array([0.0, 0.0, 0.01])                                   # finger 1's points 1 cm up
+    b = judge.judge(fingers, moved, False, stamp=5.0)
+    assert b is not a and judge.computed == 2
+    assert np.linalg.norm(b.net_moment - a.net_moment) > 1e-6

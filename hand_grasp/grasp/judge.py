@@ -31,6 +31,7 @@ class GraspJudge:
         self._closed: bytes | None = None
         self._at: float | None = None           # s, stamp of the state judged last
         self._last: GraspQuality | None = None
+        self._exact: bytes | None = None         # the unrounded state of the last judgement computed
         self.computed = 0                       # evaluations that were not cached (for tests, benches)
 
     def set_mu(self, mu: float) -> None:
@@ -39,7 +40,7 @@ class GraspJudge:
 
     def forget(self) -> None:
         """The next state judged afresh (the monitor's settings changed: its forces may have)."""
-        self._key = self._at = None
+        self._key = self._at = self._exact = None
 
     def judge(self, fingers: Sequence, positions: np.ndarray | None, closing: bool,
               stamp: float = 0.0) -> GraspQuality | None:
@@ -48,6 +49,10 @@ class GraspJudge:
         fewer than two fingers touching."""
         if closing or any(r.q is None for r in fingers) or sum(bool(r.considered.any()) for r in fingers) < 2:
             return None
+        exact = b''.join([b''.join((r.q.tobytes(), r.considered.tobytes(), r.f.tobytes())) for r in fingers]
+                         + [b'' if positions is None else np.asarray(positions, float).tobytes()])
+        if exact == self._exact:            # the state judged last, again (a hand at rest): a byte compare
+            return self._last
         q = np.stack([r.q for r in fingers])
         closed = np.stack([np.asarray(r.considered, bool) for r in fingers])
         f = np.stack([np.asarray(r.f, float) for r in fingers])
@@ -57,6 +62,6 @@ class GraspJudge:
         recent = self._at is not None and 0.0 <= stamp - self._at < self.period and closed.tobytes() == self._closed
         if key != self._key and not recent:
             self._last = hand_grasp_quality(self.params, self.hand, q, closed, f, self.mu, pos, self.edges)
-            self._key, self._closed, self._at = key, closed.tobytes(), stamp
+            self._key, self._closed, self._at, self._exact = key, closed.tobytes(), stamp, exact
             self.computed += 1
         return self._last

@@ -5,19 +5,20 @@ import sys
 
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from builtin_interfaces.msg import Time
 from geometry_msgs.msg import Vector3
 from rclpy.qos import QoSProfile, ReliabilityPolicy
-from rclpy.serialization import deserialize_message
+from rclpy.serialization import deserialize_message, serialize_message
 from sensor_msgs.msg import JointState
-from std_msgs.msg import Float64MultiArray
+from std_msgs.msg import Float64MultiArray, Header
 from visualization_msgs.msg import MarkerArray
 
 from hand_grasp.hand import MAX_ACTUATOR_FORCE, HandLayout, actuator_force_problem
-from hand_grasp.monitor.cdr import contact_arrays
+from hand_grasp.monitor.cdr import JointStateArrays, JointStateReader, contact_arrays, grasp_stability_cdr
 from hand_grasp.grasp.judge import GraspJudge
 from hand_grasp.grasp.wrench import GraspQuality
-from hand_grasp.monitor.core import (ERROR, LEVEL_NAMES, N_FINGERS, S_CLOSING, STALE, WARN, GraspResult, Monitor,
-                                     MonitorConfig, parse_joint_state)
+from hand_grasp.monitor.core import (ERROR, LEVEL_NAMES, N_FINGERS, OK, S_CLOSING, STALE, WARN, FingerResult, GraspResult,
+                                     Monitor, MonitorConfig, parse_joint_state)
 from hand_grasp.viz.markers import FORCE_SCALE, MARKER_RATE
 from hand_grasp.viz.stability_markers import stability_markers
 from hand_grasp_msgs.msg import ContactForces, FingerStability, GraspStability
@@ -142,7 +143,9 @@ class StabilityMonitorNode(ManagedNode):
         # created: contacts and commands first, so a joint state is judged with what came with it
         self.own_subscription(ContactForces, 'contact_forces', self.on_contacts_cdr, qos, raw=True)
         self.own_subscription(Float64MultiArray, 'actuator_force', self.on_command, 10)
-        self.own_subscription(JointState, 'joint_states', self.on_joint_state, qos)
+        self.js_reader = JointStateReader()
+        self.own_subscription(JointState, 'joint_states', self.on_joint_state_cdr, qos, raw=True)
+        self.serialized_out = serialized_output_ok()
         self.get_logger().info(f'monitoring joint_states: warn_margin {cfg.warn_margin} N, '
                                f'stale after {cfg.stale_timeout} s')
 
@@ -234,13 +237,27 @@ class StabilityMonitorNode(ManagedNode):
             return
         self.contacts = (closed, points, self.now())
 
-    def on_joint_state(self, msg: JointState) -> None:
+    def on_joint_state_cdr(self, data: bytes) -> None:
+        """joint_states as serialized (a raw subscription): read by monitor.cdr, or deserialized by rclpy
+        when that does not know the encoding."""
         if not self.active:
             self.refuse('joint_states')
             return
+        arrays = self.js_reader.read(data)
+        self.judge(arrays if arrays is not None else joint_state_arrays(deserialize_message(data, JointState)))
+
+    def on_joint_state(self, msg: JointState) -> None:
+        """A deserialized joint state (tests, tools): judged as the raw subscription's."""
+        if not self.active:
+            self.refuse('joint_states')
+            return
+        self.judge(joint_state_arrays(msg))
+
+    def judge(self, js: JointStateArrays) -> None:
+        """One joint state evaluated; grasp_stability (and markers, at most marker_rate) published."""
         now = self.now()
         self.last_js = now
-        parsed = parse_joint_state(msg.name, msg.position, msg.velocity, msg.effort, actuator_force=self.command,
+        parsed = parse_joint_state(js.names, js.position, js.velocity, js.effort, actuator_force=self.command,
                                    nominal_f10=self.params.f10, ignore_unknown=self.v['ignore_unknown_joints'],
                                    prefix=self.v['joint_prefix'])
         contacts = positions = None
@@ -251,14 +268,25 @@ class StabilityMonitorNode(ManagedNode):
         rate = self.v['max_rate']
         if rate <= 0 or self.last_pub is None or now - self.last_pub >= 1.0 / rate or res.changed:
             closing = any(r.status == S_CLOSING for r in res.fingers)
-            stamp = msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
-            quality = None if parsed.error else self.grasp_judge.judge(res.fingers, positions, closing, stamp)
-            self.pub_gs.publish(grasp_stability_msg(res, msg.header, quality, self.grasp_judge.mu))
+            quality = None if parsed.error else self.grasp_judge.judge(res.fingers, positions, closing,
+                                                                       js.sec + js.nanosec * 1e-9)
+            self.publish_grasp(res, js, quality)
             self.last_pub = now
-            self.publish_markers(res, positions, msg.header.stamp, now)     # each with its grasp_stability
+            self.publish_markers(res, positions, Time(sec=js.sec, nanosec=js.nanosec), now)   # with grasp_stability
         if res.changed:
             self.log_changes(res)
             self.publish_diagnostics()
+
+    def publish_grasp(self, res: GraspResult, js: JointStateArrays, quality: GraspQuality | None) -> None:
+        """grasp_stability stamped as the joint state: written as bytes (monitor.cdr) where the
+        middleware's serialization is the one that writer knows, else as a message."""
+        mu = self.grasp_judge.mu
+        if self.serialized_out:
+            self.pub_gs.publish(grasp_stability_cdr(js.sec, js.nanosec, js.frame_id, res.fingers, res.stable,
+                                                    res.grasp_mode, quality, mu))
+        else:
+            header = Header(stamp=Time(sec=js.sec, nanosec=js.nanosec), frame_id=js.frame_id)
+            self.pub_gs.publish(grasp_stability_msg(res, header, quality, mu))
 
     def publish_markers(self, res: GraspResult, positions: np.ndarray | None, stamp, now: float,
                         force: bool = False) -> None:
@@ -333,6 +361,28 @@ def grasp_stability_msg(res: GraspResult, header, quality: GraspQuality | None =
             contact_considered=np.asarray(r.considered, bool).tolist(),
             stable=bool(r.stable), margin=float(r.margin), status=r.status, message=r.message))
     return out
+
+
+def joint_state_arrays(msg: JointState) -> JointStateArrays:
+    """The fields of a deserialized JointState as monitor.cdr reads them from bytes."""
+    h = msg.header
+    return JointStateArrays(h.stamp.sec, h.stamp.nanosec, h.frame_id, tuple(msg.name), np.asarray(msg.position, float),
+                            np.asarray(msg.velocity, float), np.asarray(msg.effort, float))
+
+
+def serialized_output_ok() -> bool:
+    """Whether monitor.cdr's GraspStability bytes are what this middleware's serialization writes (the
+    same length, read back as the same message): then grasp_stability is published as bytes."""
+    res = GraspResult([FingerResult(2, np.array([1.5, -2.0, 0.0, 3.25]), np.array([True, False, True, True]), True,
+                                    -2.0, S_CLOSING, OK, 'finger 2: é', None, 1.0)], True, 'cylindrical', OK, '', False)
+    quality = GraspQuality(np.array([0.5, -1.0, 2.0]), np.array([0.1, 0.2, -0.3]), True, False, 0.25, 0.5, 0.05, 3)
+    header = Header(stamp=Time(sec=12, nanosec=345), frame_id='left_hand')
+    msg = grasp_stability_msg(res, header, quality, 0.5)
+    try:
+        data = grasp_stability_cdr(12, 345, 'left_hand', res.fingers, True, 'cylindrical', quality, 0.5)
+        return len(data) == len(serialize_message(msg)) and deserialize_message(data, GraspStability) == msg
+    except Exception:           # any failure of the check means: publish messages  # noqa: BLE001
+        return False
 
 
 def diagnostics_msg(res: GraspResult, hardware_id: str, stamp, prefix: str = 'hand_grasp') -> DiagnosticArray:
