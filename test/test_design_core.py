@@ -9,7 +9,7 @@ import pytest
 
 from hand_grasp.design.grasp import Closing, grasp_part, judge
 from hand_grasp.design.parts import Part, PartsError, family_from_document, load_parts
-from hand_grasp.design.runner import de_population
+from hand_grasp.design.runner import MAX_BATCH, batch_sizes, de_population
 from hand_grasp.design.sampling import grid_designs, lhs_designs
 from hand_grasp.design.score import StudyContext, design_id, evaluate_design, objective, score_table
 from hand_grasp.design.spec import SpecError, load_spec, spec_from_document
@@ -299,3 +299,15 @@ def test_design_imports_the_cores_only_and_dask_lazily():
     assert not {m for m in mods if m.split('.')[1:2] in (['nodes'], ['testing']) or m.startswith('rclpy')}, sorted(mods)
     assert not {m for m in mods if m.startswith('distributed')}, sorted(mods)
     assert 'hand_grasp.testing' not in (ROOT / 'bench' / 'bench_study.py').read_text()
+
+
+@pytest.mark.parametrize('n,workers', [(0, 2), (1, 2), (3, 2), (24, 1), (24, 2), (96, 2), (1000, 3)])
+def test_batches_cover_every_design_largest_first_single_designs_last(n, workers):
+    """Guided self-scheduling: every design in exactly one task, sizes non-increasing within 1..MAX_BATCH,
+    the last 2 x workers tasks single designs (the workers end together)."""
+    sizes = batch_sizes(n, workers)
+    assert sum(sizes) == n and all(1 <= s <= MAX_BATCH for s in sizes)
+    assert sizes == sorted(sizes, reverse=True)
+    assert sizes[-2 * workers:] == [1] * min(n, 2 * workers)
+    if n >= 8 * workers * MAX_BATCH:
+        assert sizes[0] == MAX_BATCH                   # large first: few tasks for most of the work

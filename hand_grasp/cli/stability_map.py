@@ -41,15 +41,31 @@ def quantity(m: StabilityMap, name: str) -> np.ndarray:
     return m.crit.margin if name == 'margin' else m.crit.f[..., int(name[1]) - 1]
 
 
+def _uniform(x: np.ndarray) -> bool:
+    """Whether x (n,) is evenly spaced (a linspace), so that its cells can be drawn as an image."""
+    return len(x) > 1 and bool(np.allclose(np.diff(x), (x[-1] - x[0]) / (len(x) - 1), rtol=1e-6, atol=0.0))
+
+
+def _cells(ax, m: StabilityMap, values: np.ndarray, **kw):
+    """values (na, nb) as coloured cells centred on the grid points: an image on an even grid (one
+    bitmap, fast at 1000 x 1000), a pcolormesh otherwise."""
+    if _uniform(m.a) and _uniform(m.b):
+        da, db = (m.a[-1] - m.a[0]) / (len(m.a) - 1) / 2, (m.b[-1] - m.b[0]) / (len(m.b) - 1) / 2
+        return ax.imshow(np.swapaxes(values, 0, 1), origin='lower', aspect='auto', interpolation='nearest',
+                         extent=(m.a[0] - da, m.a[-1] + da, m.b[0] - db, m.b[-1] + db), **kw)
+    A, B = np.meshgrid(m.a, m.b, indexing='ij')
+    return ax.pcolormesh(A, B, values, shading='auto', **kw)
+
+
 def draw(ax, m: StabilityMap, name: str, fig=None, path: np.ndarray | None = None) -> None:
     """The map on a matplotlib axis: ``name`` in colour with its zero contour, the all-f_i >= 0 region
-    hatched, undefined points marked; ``path`` (k, 2) rad: configurations to draw on it (a trajectory)."""
+    hatched, undefined points in grey; ``path`` (k, 2) rad: configurations to draw on it (a trajectory)."""
     A, B = np.meshgrid(m.a, m.b, indexing='ij')
     v = quantity(m, name)
     finite = np.isfinite(v)
     if finite.any():
         lim = np.nanpercentile(np.abs(v[finite]), 98) or 1.0
-        pc = ax.pcolormesh(A, B, np.ma.masked_invalid(v), shading='auto', cmap='RdBu', vmin=-lim, vmax=lim)
+        pc = _cells(ax, m, np.ma.masked_invalid(v), cmap='RdBu', vmin=-lim, vmax=lim)
         if fig is not None:
             fig.colorbar(pc, ax=ax, label=f'{name} (N)')
         if np.nanmin(v) < 0 < np.nanmax(v):
@@ -63,10 +79,13 @@ def draw(ax, m: StabilityMap, name: str, fig=None, path: np.ndarray | None = Non
                 bbox=dict(fc='w', ec='0.5'))
     bad = ~m.crit.valid
     if bad.any():
-        ax.plot(A[bad], B[bad], 'x', color='0.4', ms=3, label='undefined / singular')
+        _cells(ax, m, np.ma.masked_array(np.ones(bad.shape), mask=~bad), cmap='Greys', vmin=0.0, vmax=2.5)
+        ax.plot([], [], color='0.6', lw=0, marker='s', label='undefined / singular')
     if path is not None and len(path):
         ax.plot(path[:, 0], path[:, 1], '-', color='tab:orange', lw=1.5, label='configurations passed')
         ax.plot(path[-1, 0], path[-1, 1], 'o', color='tab:orange', ms=5)
+    ax.set_xlim(*_edges(m.a))
+    ax.set_ylim(*_edges(m.b))
     ax.set_xlabel(f'{m.axes[0]} (rad)')
     ax.set_ylabel(f'{m.axes[1]} (rad)')
     fixed = ', '.join(f'{k} = {v:.4f} rad' for k, v in m.fixed.items())
@@ -75,16 +94,22 @@ def draw(ax, m: StabilityMap, name: str, fig=None, path: np.ndarray | None = Non
         ax.legend(loc='lower right', fontsize=8)
 
 
-def write_png(m: StabilityMap, path: Path, name: str = 'f1') -> None:
-    import matplotlib
-    matplotlib.use('Agg')
-    import matplotlib.pyplot as plt
+def _edges(x: np.ndarray) -> tuple[float, float]:
+    """The outer edges of cells centred on x (n,) rad (half a step beyond the ends)."""
+    if len(x) < 2:
+        return float(x[0]) - 0.5, float(x[0]) + 0.5
+    return float(x[0] - (x[1] - x[0]) / 2), float(x[-1] + (x[-1] - x[-2]) / 2)
 
-    fig, ax = plt.subplots(figsize=(7.0, 5.2), dpi=100)
-    draw(ax, m, name, fig)
-    fig.tight_layout()
+
+def write_png(m: StabilityMap, path: Path, name: str = 'f1') -> None:
+    # a Figure on the Agg canvas, without pyplot (its import alone took a third of a 1000 x 1000 map's time)
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(7.0, 5.2), dpi=100, layout='constrained')
+    FigureCanvasAgg(fig)
+    draw(fig.add_subplot(), m, name, fig)
     fig.savefig(path)
-    plt.close(fig)
 
 
 def summary(m: StabilityMap) -> str:

@@ -58,9 +58,17 @@ LOCAL_CLUSTER_CONFIG = {'distributed.worker.profile.enabled': False, 'distribute
 MAX_BATCH = 8
 
 
-def batch_size(n_designs: int, n_workers: int) -> int:
-    """Designs per task: at least 4 tasks per worker (balance, streaming), at most MAX_BATCH designs."""
-    return max(1, min(MAX_BATCH, n_designs // (4 * max(1, n_workers))))
+def batch_sizes(n_designs: int, n_workers: int) -> list[int]:
+    """Designs per task, in submission order (guided self-scheduling): each task takes a quarter of
+    a worker's share of what is left (at most MAX_BATCH, at least 1), so the first tasks are large
+    (little overhead) and the last ones single designs: the workers finish together instead of one
+    waiting for another's last batch. Sums to n_designs."""
+    sizes, left, per = [], n_designs, 4 * max(1, n_workers)
+    while left > 0:
+        n = max(1, min(MAX_BATCH, left // per))
+        sizes.append(n)
+        left -= n
+    return sizes
 
 
 def evaluate_designs(designs: Sequence[Mapping[str, float]], ctx: StudyContext,
@@ -100,11 +108,11 @@ class DaskEvaluator:
             self.name = f'scheduler {scheduler} ({n} workers now)'
 
     def run(self, designs: Sequence[Mapping[str, float]]) -> Iterator[DesignResult]:
-        """The designs' results as they arrive, in batches of :func:`batch_size` designs per task."""
+        """The designs' results as they arrive, in batches of :func:`batch_sizes` designs per task."""
         from distributed import as_completed
         designs = [dict(d) for d in designs]
-        n = batch_size(len(designs), self.n_workers())
-        batches = [designs[i:i + n] for i in range(0, len(designs), n)]
+        ends = np.cumsum([0, *batch_sizes(len(designs), self.n_workers())])
+        batches = [designs[a:b] for a, b in zip(ends[:-1], ends[1:])]
         keys = [f'designs-{design_id(b[0], self.ctx, self.fingerprint)}-{len(b)}' for b in batches]
         futures = self.client.map(evaluate_designs, batches, key=keys, ctx=self.ctx, fingerprint=self.fingerprint,
                                   pure=False)
