@@ -157,8 +157,8 @@ def ros_session(scn, bag: Path) -> None:
                     t = now - start - offset               # s, profile time
                     got = c.count('/grasp_stability') - n0
                     if held_from is None and offset == 0.0 and t > scn.hold_end and got < expected:
-                        held_from = now
-                        progress.note(t, f'hold extended: {got} verdicts of the {expected} expected by now '
+                        held_from = now              # the profile's time stops at hold_end meanwhile
+                        progress.note(scn.hold_end, f'hold extended: {got} verdicts of the {expected} expected by now '
                                          '(hand_sim behind the clock: a loaded machine), until they came or '
                                          f'{MAX_HOLD_EXTENSION:g} s more')
                     if held_from is not None:

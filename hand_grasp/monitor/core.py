@@ -488,7 +488,7 @@ class Monitor:
                                 f'and no contact closed: nothing grasped; {note}', q, f10)
         margin, stable, threshold = out.margin[i], out.stable[i], out.threshold[i]
         closed = _CLOSED_WORDS[out.closed_bits[i]]
-        low = [f'f{n + 1} = {f[n]:.4g} N' for n in _BIT_INDICES[out.low_bits[i]]]
+        low = [f'f{n + 1} = {f[n]:.4g} N' for n in _BIT_INDICES[out.low_bits[i]]] if out.low_bits[i] else []
         if case == step.C_CLOSING_ON:
             lows = f', {", ".join(low)} low' if low else ''
             return self._result(k, f, cons, S_CLOSING, OK, f'finger {k}: closing on {closed}, margin {margin:.4g} N'

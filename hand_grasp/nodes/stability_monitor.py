@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import sys
+from typing import Callable
 
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
@@ -272,7 +273,7 @@ class StabilityMonitorNode(ManagedNode):
                                                                        js.sec + js.nanosec * 1e-9)
             self.publish_grasp(res, js, quality)
             self.last_pub = now
-            self.publish_markers(res, positions, Time(sec=js.sec, nanosec=js.nanosec), now)   # with grasp_stability
+            self.publish_markers(res, positions, lambda: Time(sec=js.sec, nanosec=js.nanosec), now)   # stamped alike
         if res.changed:
             self.log_changes(res)
             self.publish_diagnostics()
@@ -288,17 +289,18 @@ class StabilityMonitorNode(ManagedNode):
             header = Header(stamp=Time(sec=js.sec, nanosec=js.nanosec), frame_id=js.frame_id)
             self.pub_gs.publish(grasp_stability_msg(res, header, quality, mu))
 
-    def publish_markers(self, res: GraspResult, positions: np.ndarray | None, stamp, now: float,
+    def publish_markers(self, res: GraspResult, positions: np.ndarray | None, stamp: Callable[[], Time], now: float,
                         force: bool = False) -> None:
         """stability_markers of ``res`` (hand_grasp.viz.stability_markers) at the contact points it
-        used (``positions``, else nominal), stamped ``stamp``; at most marker_rate unless ``force``."""
+        used (``positions``, else nominal), stamped ``stamp()`` (called only when they are published: at
+        most marker_rate, unless ``force``)."""
         rate = self.v['marker_rate']
         if rate <= 0 or not (force or self.last_markers is None or now - self.last_markers >= 1.0 / rate):
             return
         self.last_markers = now
         specs = stability_markers(self.params, self.hand, res.fingers, positions,
                                   force_scale=self.v['marker_force_scale'], prefix=self.v['joint_prefix'])
-        self.pub_markers.publish(marker_array(specs, self.v['frame_id'], stamp))
+        self.pub_markers.publish(marker_array(specs, self.v['frame_id'], stamp()))
 
     def stale_for(self, now: float) -> float | None:
         """s since the last joint state (None: none received yet)."""
@@ -312,7 +314,7 @@ class StabilityMonitorNode(ManagedNode):
             if res.changed:
                 self.log_changes(res)
                 self.publish_diagnostics()
-                self.publish_markers(res, None, self.get_clock().now().to_msg(), now, force=True)
+                self.publish_markers(res, None, lambda: self.get_clock().now().to_msg(), now, force=True)
 
     def log_changes(self, res: GraspResult) -> None:
         """Each reported level change once, in the node's log at its level (OK: info)."""
