@@ -18,6 +18,8 @@ from hand_grasp.testing.ros import Collector, executable, ros_env, stop_process,
 from test_bag_format import sequences
 
 HERE = Path(__file__).resolve().parent
+#: what the exit report says of the transport's drops with the default loop (no message info)
+NO_INFO = 'not counted: no message info in this loop'
 MSG_DIR = HERE.parent / 'msg_defs' / 'msg'
 
 
@@ -113,8 +115,9 @@ def test_record_under_load_finalizes_on_signal_with_no_loss(tmp_path, stop):
     out, text, (nj, nc, _, _), rc = record(tmp_path, 0 if stop == signal.SIGINT else 1, rate=2000.0, stop=stop)
     ended = time.time_ns()
     assert rc == 0, text
-    assert f'/joint_states: received {nj}, written {nj}, lost 0 (dropped in transport: 0)' in text, text
-    assert f'/contact_forces: received {nc}, written {nc}, lost 0 (dropped in transport: 0)' in text, text
+    # the default loop (bag_recorder.EventsLoop) has no message info: no transport drops counted
+    for topic, n in (('/joint_states', nj), ('/contact_forces', nc)):
+        assert f'{topic}: received {n}, written {n}, lost 0 (dropped in transport: {NO_INFO})' in text, text
     meta = yaml.safe_load((out / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
     assert meta['version'] == 9 and meta['storage_identifier'] == 'mcap' and meta['message_count'] == nj + nc
     topics = {t['topic_metadata']['name']: t for t in meta['topics_with_message_count']}
@@ -139,11 +142,11 @@ def test_record_under_load_finalizes_on_signal_with_no_loss(tmp_path, stop):
     assert 'serialized_metadata' in read_metadata_record(out / f'{out.name}_0.mcap')
     # each record's MCAP sequence is its index in its topic
     assert sequences(out) == {'/joint_states': list(range(nj)), '/contact_forces': list(range(nc))}
-    # stamps as rosbag2 writes them: log time = reception, publish time = the publisher's source time
+    # stamps as rosbag2 writes them: the node's clock at reception (the default loop: publish time =
+    # log time, no message info), on this host's clock while the test ran
     with open(out / f'{out.name}_0.mcap', 'rb') as fh:
         stamps = [(m.log_time, m.publish_time) for _, _, m in make_reader(fh).iter_messages()]
-    # (both on this host's clock: sent and received while the test ran, each received after it was sent)
-    assert all(began < pub < log < ended for log, pub in stamps)
+    assert all(began < pub == log < ended for log, pub in stamps)
     assert len({pub for _, pub in stamps}) > 0.9 * len(stamps)
     # interop: every message decodes with rosbags and with mcap-ros2-support
     assert decode_all(out) == nj + nc
@@ -151,13 +154,15 @@ def test_record_under_load_finalizes_on_signal_with_no_loss(tmp_path, stop):
     assert sum(1 for _ in read_ros2_messages(str(out / f'{out.name}_0.mcap'))) == nj + nc
 
 
-def test_the_public_api_loop_records_as_the_default_loop(tmp_path):
-    """HAND_GRASP_RECORDER_LOOP=executor (rclpy's SingleThreadedExecutor, message info in the
-    callbacks; slower, bag_recorder.WaitSetLoop says how much): at a pace it keeps, the same bag: nothing
-    lost, every message written with its reception and source times, each topic's sequence."""
+@pytest.mark.parametrize('loop', ['waitset', 'executor'])
+def test_the_loops_with_message_info_stamp_reception_and_source_times(tmp_path, loop):
+    """HAND_GRASP_RECORDER_LOOP=waitset (rclpy's implementation module) or =executor (rclpy's
+    SingleThreadedExecutor; slower, docs/testing.md says how much), message info in the callbacks:
+    at a pace both keep, nothing lost, the transport's drops counted, every message written with its
+    DDS reception time (log) and the publisher's source time (publish), each topic's sequence."""
     began = time.time_ns()
     out, text, (nj, nc, _, _), rc = record(tmp_path, 18, rate=300.0, seconds=1.0,
-                                           rec_env={'HAND_GRASP_RECORDER_LOOP': 'executor'})
+                                           rec_env={'HAND_GRASP_RECORDER_LOOP': loop})
     ended = time.time_ns()
     assert rc == 0, text
     assert f'/joint_states: received {nj}, written {nj}, lost 0 (dropped in transport: 0)' in text, text
@@ -172,7 +177,7 @@ def test_the_public_api_loop_records_as_the_default_loop(tmp_path):
 def test_an_unknown_recorder_loop_is_refused_before_anything_is_written(tmp_path):
     r = subprocess.run([executable('bag_recorder'), '-o', str(tmp_path / 'x')], capture_output=True, text=True,
                        timeout=60, env=dict(ros_env(domain(19)), HAND_GRASP_RECORDER_LOOP='fast'))
-    assert r.returncode == 1 and "HAND_GRASP_RECORDER_LOOP: one of waitset, executor (got 'fast')" in r.stderr
+    assert r.returncode == 1 and "HAND_GRASP_RECORDER_LOOP: one of events, waitset, executor (got 'fast')" in r.stderr
     assert not (tmp_path / 'x').exists()
 
 
@@ -504,13 +509,16 @@ def test_player_loops_until_interrupted(tmp_path):
     assert got == (list(range(200)) * (played // 200 + 1))[:played]
 
 
-@pytest.mark.parametrize('how', [['--use-sim-time'], ['--ros-args', '-p', 'use_sim_time:=true']],
-                         ids=['option', 'ros-parameter'])
-def test_recorder_use_sim_time_stamps_with_the_players_clock(tmp_path, how):
+@pytest.mark.parametrize('how, loop', [(['--use-sim-time'], 'events'), (['--ros-args', '-p', 'use_sim_time:=true'], 'events'),
+                                       (['--use-sim-time'], 'waitset')],
+                         ids=['option', 'ros-parameter', 'option-waitset'])
+def test_recorder_use_sim_time_stamps_with_the_players_clock(tmp_path, how, loop):
+    """The default loop reads the node's clock (on /clock); the wait-set loop looks the /clock up by
+    DDS reception time (bag.simclock): both give the bag's own time axis."""
     bag = _small_bag(tmp_path)                     # bag time 1.000 ... 1.995 s
     out = tmp_path / 'sim'
     dom = domain(11)
-    env = ros_env(dom)
+    env = dict(ros_env(dom), HAND_GRASP_RECORDER_LOOP=loop)
     rec = subprocess.Popen([executable('bag_recorder'), '-o', str(out), '--topics', 'joint_states', *how],
                            env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     try:
@@ -537,9 +545,10 @@ def test_recorder_use_sim_time_stamps_with_the_players_clock(tmp_path, how):
 
 
 def test_two_publishers_on_a_topic_give_no_false_loss(tmp_path):
-    # publication sequence numbers are per publisher: interleaved, they must not read as drops
+    # publication sequence numbers are per publisher: interleaved, they must not read as drops (the
+    # loops with message info count drops from them: the wait-set loop here)
     out = tmp_path / 'two'
-    env = ros_env(domain(12))
+    env = dict(ros_env(domain(12)), HAND_GRASP_RECORDER_LOOP='waitset')
     rec = subprocess.Popen([executable('bag_recorder'), '-o', str(out), '--topics', 'joint_states', 'contact_forces'],
                            env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     pubs = [subprocess.Popen([sys.executable, str(HERE / 'ros_load_publisher.py'), '500', '2'], env=env,

@@ -17,11 +17,18 @@ Topic names are resolved as every ROS node resolves them: a relative name (the d
 warned about after MISSING_WARN_AFTER s of waiting, and every topic asked for but not recorded is
 listed at the end with the reason (no publisher seen, several types, a type this installation lacks).
 
-Messages are stamped as rosbag2 on Jazzy stamps them: log time = reception time, publish time =
-the publisher's source timestamp (with --use-sim-time, log time = the simulated time when the
-message was received: the last /clock received before it, by DDS reception time, so that a batch
-taken after a stall is not stamped with the newest /clock; 0 before the first one, as rclpy's sim
-time).
+Messages are stamped as rosbag2's recorder stamps them, with the node's clock when the message is
+received: log time = publish time = the node's clock (ns since the epoch; with --use-sim-time or
+use_sim_time:=true, the simulated time of the last /clock the node had received, 0 before the first
+one, as rclpy's sim time) read in the subscription's callback, which rclpy's EventsExecutor runs in
+the order the messages arrived. That default loop (:class:`EventsLoop`) is rclpy's public API, and
+keeps 2,000 joint_states/s here; EventsExecutor gives a callback no message info, so the transport's
+drops are not counted there (a loss is then messages received but not written) and the publish time
+is the log time. HAND_GRASP_RECORDER_LOOP=waitset or =executor choose a loop that takes the message
+info: log time = DDS reception time (with sim time: the last /clock received before it, by DDS
+reception time), publish time = the publisher's source timestamp, drops counted from the
+publication sequence numbers; 'waitset' on rclpy's implementation module (not its public API),
+'executor' on SingleThreadedExecutor (public, about 3,000 messages/s at most here).
 """
 from __future__ import annotations
 
@@ -118,11 +125,16 @@ class _Sink:
         return self.sim_clock.at(received) if self.sim_clock is not None else (received or time.time_ns())
 
     def write(self, topic: str, data: bytes, received: int, published: int) -> bool:
-        """Write one message; False once the recording has failed (the message then not written)."""
+        """Write one message received (DDS reception time) at ``received`` ns, published (source
+        time) at ``published`` ns; False once the recording has failed (the message then not written)."""
+        return self.write_at(topic, data, self.stamp(received), published)
+
+    def write_at(self, topic: str, data: bytes, log_time: int, published: int) -> bool:
+        """Write one message with its log time (ns, already on the bag's clock); False as :meth:`write`."""
         if self.failure:
             return False
         try:
-            self.writer.write(topic, data, self.stamp(received), published)
+            self.writer.write(topic, data, log_time, published)
             return True
         except BagError as exc:
             self.fail(exc)
@@ -163,15 +175,33 @@ class _TopicRecorder:
             t.written += 1
 
 
-class Recorder:
-    """Subscribes to the topics asked for as they appear, on rclpy's public API: raw subscriptions
-    (the serialized messages) whose callbacks (:class:`_TopicRecorder`) take the message info
-    (reception and source timestamps, publication sequence numbers) and write the bag. A loop
-    (:class:`WaitSetLoop`, :class:`ExecutorLoop`) delivers the messages to them."""
+class _TopicRecorderAtReceipt:
+    """One topic, without message info (:class:`EventsLoop`): its raw subscription's callback stamps
+    each message with the node's clock as it runs (log time and publish time, ns), as rosbag2 does."""
 
-    def __init__(self, node, writer: BagWriter, wanted: list[str] | None, use_sim_time: bool = False) -> None:
+    def __init__(self, topic: _Topic, sink: _Sink, clock) -> None:
+        self.topic, self.sink, self.clock = topic, sink, clock
+
+    def __call__(self, data: bytes) -> None:
+        t = self.topic
+        t.received += 1
+        now = self.clock.now().nanoseconds
+        if self.sink.write_at(t.name, data, now, now):
+            t.written += 1
+
+
+class Recorder:
+    """Subscribes to the topics asked for as they appear, with raw subscriptions (the serialized
+    messages). With ``message_info`` their callbacks (:class:`_TopicRecorder`) take the message info
+    (reception and source timestamps, publication sequence numbers), else
+    (:class:`_TopicRecorderAtReceipt`) they stamp with the node's clock. A loop (:class:`EventsLoop`,
+    :class:`WaitSetLoop`, :class:`ExecutorLoop`) delivers the messages to them."""
+
+    def __init__(self, node, writer: BagWriter, wanted: list[str] | None, use_sim_time: bool = False,
+                 message_info: bool = True) -> None:
         self.node, self.writer, self.wanted = node, writer, wanted
-        self.sink = _Sink(node, writer, use_sim_time)
+        self.message_info = message_info
+        self.sink = _Sink(node, writer, use_sim_time and message_info)
         self.topics: dict[str, _Topic] = {}
         self.skipped: set[str] = set()
         self.why_not: dict[str, str] = {}       # topic asked for -> why it is not (yet) recorded
@@ -179,7 +209,9 @@ class Recorder:
         self._warned: set[str] = set()
         self.stopping = False       # set by the SIGINT/SIGTERM handler; the loop ends within one wait
         self._clock_sub = None
-        if use_sim_time:
+        if use_sim_time and not message_info:
+            _use_sim_time(node)         # the node's clock follows /clock: its TimeSource subscribes
+        elif use_sim_time:
             from rosgraph_msgs.msg import Clock
             from rclpy.qos import QoSProfile, ReliabilityPolicy
             self._clock_sub = node.create_subscription(
@@ -229,8 +261,10 @@ class Recorder:
             self.why_not[topic] = f'cannot record its type {type_name}: {exc}'
             return
         self.why_not.pop(topic, None)
-        t = _Topic(topic, None, single=len(infos) == 1)
-        t.sub = node.create_subscription(mtype, topic, _TopicRecorder(t, self.sink), qos, raw=True)
+        t = _Topic(topic, None, single=len(infos) == 1 and self.message_info)
+        record = (_TopicRecorder(t, self.sink) if self.message_info
+                  else _TopicRecorderAtReceipt(t, self.sink, node.get_clock()))
+        t.sub = node.create_subscription(mtype, topic, record, qos, raw=True)
         self.topics[topic] = t
         node.get_logger().info(f'recording {topic} ({type_name}, {"reliable" if rel else "best effort"})')
 
@@ -265,18 +299,25 @@ class Recorder:
 
 
 class ExecutorLoop:
-    """The recorder on rclpy's public API: an executor runs the subscriptions' callbacks (message and
-    message info), a timer the ticks, and the node's parameter services. rclpy's EventsExecutor (7.1.6)
-    does not deliver the message info (a callback taking it is never called, or fails with "null
-    argument to internal routine"): SingleThreadedExecutor then, whose dispatch costs about 130 us of CPU
-    a message here (bench_bags: 906 of 9,786 joint_states lost at 2,000/s, at most ~3,000 messages/s)."""
+    """The recorder on rclpy's public API with the message info: SingleThreadedExecutor runs the
+    subscriptions' callbacks (message and message info), a timer the ticks, and the node's parameter
+    services. Its dispatch costs about 130 us of CPU a message here (bench_bags: 906 of 9,786
+    joint_states lost at 2,000/s, at most ~3,000 messages/s)."""
+
+    #: the subscriptions' callbacks take the message info
+    MESSAGE_INFO = True
 
     def __init__(self, rec: Recorder) -> None:
-        from rclpy.executors import SingleThreadedExecutor
         self.rec = rec
-        self.executor = SingleThreadedExecutor()
+        self.executor = self.make_executor(rec.node.context)
         self.executor.add_node(rec.node)
         rec.node.create_timer(DISCOVERY_PERIOD, rec.tick)
+
+    @staticmethod
+    def make_executor(context):
+        """The executor of this loop, on ``context`` (the node's)."""
+        from rclpy.executors import SingleThreadedExecutor
+        return SingleThreadedExecutor(context=context)
 
     def spin(self) -> None:
         """Record until SIGINT or SIGTERM (``stopping``), a shutdown of the context, or a write failure."""
@@ -296,8 +337,23 @@ class ExecutorLoop:
                 return
 
 
+class EventsLoop(ExecutorLoop):
+    """The recorder's default loop, on rclpy's public API: rclpy.experimental.EventsExecutor runs the
+    callbacks as the messages arrive, without the message info (rclpy 7.1.6 never calls a subscription
+    callback that takes it: "null argument to internal routine"), so each message is stamped with the
+    node's clock in its callback (:class:`_TopicRecorderAtReceipt`), as rosbag2 stamps with its node's
+    clock. bench_bags here: see docs/testing.md ("The recorder's loops")."""
+
+    MESSAGE_INFO = False
+
+    @staticmethod
+    def make_executor(context):
+        from rclpy.experimental import EventsExecutor
+        return EventsExecutor(context=context)
+
+
 class WaitSetLoop:
-    """The recorder's default loop: every waiting message of a ready subscription taken at once, from
+    """A loop with the message info (HAND_GRASP_RECORDER_LOOP=waitset; before, the default): every waiting message of a ready subscription taken at once, from
     one wait set, then given to the same callbacks as :class:`ExecutorLoop`'s. It uses rclpy's
     implementation module (rclpy.impl.implementation_singleton: WaitSet, take_message,
     service_take_request), not its public API, because no public path keeps the pace with the message
@@ -306,7 +362,9 @@ class WaitSetLoop:
     ExecutorLoop (SingleThreadedExecutor): 13 % of the joint_states lost at 2,000/s (32 % CPU), 47 % at
     5,000/s; EventsExecutor: none lost at 17-19 % CPU, but without the message info (no reception or
     source timestamps, no sequence numbers: the bag's log and publish times and the loss count need
-    them). HAND_GRASP_RECORDER_LOOP=executor chooses ExecutorLoop."""
+    them). :class:`EventsLoop`, the default now, keeps that pace on the public API without the info."""
+
+    MESSAGE_INFO = True
 
     def __init__(self, rec: Recorder) -> None:
         from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
@@ -418,8 +476,9 @@ def main(argv: list[str] | None = None) -> int:
         return 1
     # --use-sim-time, or the ROS way: --ros-args -p use_sim_time:=true
     sim = a.use_sim_time or bool(node.get_parameter('use_sim_time').value)
-    rec = Recorder(node, writer, wanted, use_sim_time=sim)
-    loop = RECORDER_LOOPS[kind](rec)
+    loop_class = RECORDER_LOOPS[kind]
+    rec = Recorder(node, writer, wanted, use_sim_time=sim, message_info=loop_class.MESSAGE_INFO)
+    loop = loop_class(rec)
 
     def stop(_signum, _frame) -> None:
         rec.stopping = True
@@ -440,7 +499,7 @@ def main(argv: list[str] | None = None) -> int:
         shut_down(node, getattr(loop, 'executor', None))
     for t in sorted(rec.topics.values(), key=lambda t: t.name):
         print(f'{t.name}: received {t.received}, written {t.written}, lost {t.lost} '
-              f'(dropped in transport: {t.gaps if t.single else "unknown, several publishers"})')
+              f'(dropped in transport: {transport_drops(t, rec.message_info)})')
     missing = rec.missing()
     for name, why in missing.items():
         print(f'{name}: not recorded ({why})')
@@ -462,16 +521,31 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def loop_kind() -> str:
-    """HAND_GRASP_RECORDER_LOOP: 'waitset' (the default, :class:`WaitSetLoop`) or 'executor'
-    (:class:`ExecutorLoop`, rclpy's public API, slower: see WaitSetLoop); ValueError for another."""
+    """HAND_GRASP_RECORDER_LOOP: 'events' (the default, :class:`EventsLoop`, public API, no message
+    info), 'waitset' (:class:`WaitSetLoop`, message info, rclpy's implementation module) or 'executor'
+    (:class:`ExecutorLoop`, message info, public API, slower); ValueError for another."""
     import os
-    kind = os.environ.get('HAND_GRASP_RECORDER_LOOP') or 'waitset'
+    kind = os.environ.get('HAND_GRASP_RECORDER_LOOP') or DEFAULT_LOOP
     if kind not in RECORDER_LOOPS:
         raise ValueError(f"HAND_GRASP_RECORDER_LOOP: one of {', '.join(RECORDER_LOOPS)} (got {kind!r})")
     return kind
 
 
-RECORDER_LOOPS = {'waitset': WaitSetLoop, 'executor': ExecutorLoop}
+RECORDER_LOOPS = {'events': EventsLoop, 'waitset': WaitSetLoop, 'executor': ExecutorLoop}
+DEFAULT_LOOP = 'events'
+
+
+def transport_drops(t: _Topic, message_info: bool) -> str:
+    """What the exit report says of the samples the transport dropped on topic ``t``."""
+    if not message_info:
+        return 'not counted: no message info in this loop'
+    return str(t.gaps) if t.single else 'unknown, several publishers'
+
+
+def _use_sim_time(node) -> None:
+    """Set the node's use_sim_time parameter (its clock then reads /clock, 0 before the first one)."""
+    from rclpy.parameter import Parameter
+    node.set_parameters([Parameter('use_sim_time', Parameter.Type.BOOL, True)])
 
 
 def resolve_topics(node, names: list[str]) -> list[str]:
