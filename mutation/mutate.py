@@ -69,7 +69,7 @@ PACKAGES = {
          'test/test_model_mutants.py')),
     'monitor': Package('monitor', tuple(f'hand_grasp/monitor/{m}.py' for m in ('core', 'step', 'cdr')),
                        ('test/test_monitor_core.py', 'test/test_monitor_mutants.py', 'test/test_monitor_fast.py',
-                        'test/test_contacts_cdr.py')),
+                        'test/test_contacts_cdr.py', 'test/test_monitor_cdr.py')),
     'sim': Package('sim', tuple(f'hand_grasp/sim/{m}.py' for m in (
         'engine', 'grasp', 'pacing', 'quasistatic', 'workpiece')),
         ('test/test_sim.py', 'test/test_pacing.py', 'test/test_sim_mutants.py')),
