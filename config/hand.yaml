@@ -9,7 +9,7 @@
     # joint damping (N m s/rad) and link thickness (m)
     hand:
       palm_radius: 0.035
-      finger_spacing: 0.05
+      finger_spacing: 0.075
       stiffness: [0.01, 0.01, 0.005, 0.0015]
       rest_offset: [-0.6, 0.0, -1.26, -3.67]
       damping: [0.002, 0.002, 0.001, 0.0004]

@@ -6,10 +6,12 @@ the monitor and the drawings (``hand_grasp.viz``) all take the links from here.
 
 Every link is a bar of square section ``link_thickness`` (the simulator's contact faces lie at half
 of it). Two fingers interpenetrate where the axes of two of their links pass closer than one
-thickness: the quasi-static simulator has no finger-finger contact, so it reports them instead.
+thickness: the quasi-static simulator has no finger-finger contact, so it reports them instead, and
+the monitor does not call a grasp stable while they do (:class:`OverlapCache`, monitor.core).
 """
 from __future__ import annotations
 
+import math
 from typing import NamedTuple
 
 import numpy as np
@@ -106,3 +108,42 @@ def overlap_text(overlaps: list[Overlap]) -> str:
     """One line a person reads: 'finger 1 distal x finger 2 distal by 3.1 mm; ...' ('' for none)."""
     return '; '.join(f'finger {o.finger_a} {o.link_a} x finger {o.finger_b} {o.link_b} by {o.depth * 1e3:.1f} mm'
                      for o in overlaps)
+
+
+class OverlapCache:
+    """:func:`finger_overlaps` of one design on one layout at q (3, 4) rad, computed once per distinct q
+    (rounded to 1e-6 rad) and thickness: a hand at rest sends the same q over and over, and the
+    monitor's per-state budget (bench_monitor: 50 us) has no room for a new one (about 0.2 ms).
+    ``computed`` counts the evaluations that were not cached (for tests)."""
+
+    def __init__(self, params: FingerParams, hand: HandLayout, size: int = 16) -> None:
+        self.params, self.hand, self.size = params, hand, size
+        self._cache: dict[bytes, list[Overlap]] = {}
+        self._last: tuple[bytes, float, list[Overlap]] = (b'', math.nan, [])   # the exact q last asked
+        self.computed = 0
+
+    def __call__(self, q: np.ndarray, thickness: float) -> list[Overlap]:
+        """The overlaps at q (3, 4) rad of bars ``thickness`` m thick, deepest first."""
+        q = np.asarray(q, float)
+        raw = q.tobytes()
+        if raw == self._last[0] and thickness == self._last[1]:
+            return self._last[2]
+        key = np.round(q, 6).tobytes() + repr(float(thickness)).encode()
+        hit = self._cache.get(key)
+        if hit is None:
+            if len(self._cache) >= self.size:
+                self._cache.pop(next(iter(self._cache)))        # the oldest
+            hit = self._cache[key] = finger_overlaps(link_segments(self.params, self.hand, q.reshape(N_FINGERS, 4)),
+                                                     thickness)
+            self.computed += 1
+        self._last = (raw, thickness, hit)
+        return hit
+
+
+def interpenetration_message(overlaps: list[Overlap], shown: int = 3) -> str:
+    """Why a grasp is not called stable: 'fingers interpenetrate: finger 2 distal x finger 3 distal by
+    8.0 mm (and 2 more pairs)'; '' for none."""
+    if not overlaps:
+        return ''
+    more = f' (and {len(overlaps) - shown} more pairs)' if len(overlaps) > shown else ''
+    return f'fingers interpenetrate: {overlap_text(overlaps[:shown])}{more}'

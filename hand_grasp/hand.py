@@ -65,7 +65,10 @@ def actuator_force_problem(data: Sequence[float], max_force: float = MAX_ACTUATO
 @dataclass(frozen=True)
 class HandLayout:
     palm_radius: float = 0.035    # m, R: |x| of the fingers' base points B_i (P1 on the flexion axis)
-    finger_spacing: float = 0.05  # m, 2 s: distance between the base points of fingers 2 and 3
+    # m, 2 s: distance between the base points of fingers 2 and 3; 75 mm so that the two spherical
+    # mechanisms, which swing towards each other as theta2 turns them parallel, do not cross on a
+    # cylinder (docs/sim.md, "Fingers meeting")
+    finger_spacing: float = 0.075
 
     def validate(self) -> None:
         for name in ('palm_radius', 'finger_spacing'):

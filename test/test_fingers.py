@@ -67,3 +67,56 @@ def test_link_distances_sweep_many_configurations_at_once():
     assert d.shape == (3, 3, 6, 6)
     for k in range(3):
         np.testing.assert_array_equal(d[k], F.link_distances(segs[k]))
+
+
+def test_finger_3_is_finger_2_s_mirror_image_and_theta2_below_home_turns_both_parallel():
+    """The modelling check of issue 19's crossing: with equal q, finger 3's links are finger 2's
+    reflected across y_H = 0 (a mirror-symmetric hand), and theta2 below home turns both closing
+    directions (the coupler O3O4 is the flexion axis, y_F) towards -x_H, the cylindrical arrangement,
+    while their tops swing towards each other (the crossing of the 50 mm layout)."""
+    p, hand = load_params('config/hand_stable.yaml'), HandLayout()
+    rng = np.random.default_rng(7)
+    for dq in rng.uniform([-0.3, -0.4, 0.0, 0.0], [0.8, 0.4, 1.2, 1.2], (5, 4)):
+        seg = F.link_segments(p, hand, np.tile(home(p).q + dq, (3, 1)))
+        np.testing.assert_allclose(seg[2], seg[1] * np.array([1.0, -1.0, 1.0]), atol=1e-12)
+
+    def closing_yaw_and_top(d2: float) -> tuple[float, float]:
+        q = np.tile(home(p).q, (3, 1))
+        q[:, 1] += d2
+        s = F.link_segments(p, hand, q)[1]
+        axis = s[2, 1] - s[2, 0]                       # finger 2's O3 -> O4, along -y_F
+        closing = np.array([-axis[1], axis[0]])        # x_F = y_F turned by -90 deg, top view
+        return float(np.degrees(np.arctan2(closing[1], closing[0]))) % 360, float(s[4, 0, 1])
+    yaw0, top0 = closing_yaw_and_top(0.0)
+    yaw_c, top_c = closing_yaw_and_top(-0.25)
+    assert 180 + np.degrees(hand.beta) / 2 == pytest.approx(yaw0, abs=0.5)   # neutral: halfway
+    assert abs(yaw_c - 180.0) < abs(yaw0 - 180.0) - 10                       # parallel to -x_H
+    assert top_c < top0 - 0.008                    # O6 of finger 2 swings > 8 mm towards finger 3
+
+
+def test_the_default_layout_keeps_the_spherical_mechanisms_of_fingers_2_and_3_apart_when_parallel():
+    """theta2 turned 0.3 rad towards the cylindrical arrangement (past it: the default cylinder takes
+    0.25): no link of finger 2 within a link thickness of finger 3's. The old 50 mm spacing crossed."""
+    p = load_params('config/hand_stable.yaml')
+    q = np.tile(home(p).q, (3, 1))
+    q[1:, 1] -= 0.3
+    assert F.finger_overlaps(F.link_segments(p, HandLayout(), q), 0.008) == []
+    crossed = F.finger_overlaps(F.link_segments(p, HandLayout(finger_spacing=0.05), q), 0.008)
+    assert crossed[0][:4] == (2, 'O2O3', 3, 'O2O3') and crossed[0].depth == pytest.approx(0.008, abs=1e-4)
+
+
+def test_the_overlap_cache_computes_once_per_distinct_q_and_thickness():
+    p, hand = load_params('config/hand.yaml'), HandLayout()
+    cache = F.OverlapCache(p, hand, size=2)
+    q = np.tile(home(p).q, (3, 1))
+    crossed = q.copy()
+    crossed[1:, 1] -= 0.3
+    assert cache(q, 0.008) == [] and cache.computed == 1
+    assert cache(q + 1e-9, 0.008) == [] and cache.computed == 1          # the same q to 1e-6 rad
+    wide = cache(crossed, 0.05)                                          # 50 mm thick bars meet
+    assert wide == F.finger_overlaps(F.link_segments(p, hand, crossed), 0.05) and wide and cache.computed == 2
+    assert cache(crossed, 0.008) == [] and cache.computed == 3           # another thickness: computed
+    cache(q, 0.008)
+    assert cache.computed == 4                                           # size 2: q was dropped
+    assert 'fingers interpenetrate: finger' in F.interpenetration_message(wide)
+    assert F.interpenetration_message([]) == ''

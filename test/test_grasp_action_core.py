@@ -184,9 +184,13 @@ class Hand:
         return feedback, None
 
 
-@pytest.mark.parametrize('scenario,mode', [('cylinder', 'cylindrical'), ('sphere', 'spherical'), ('box', 'spherical')])
-def test_a_goal_closes_settles_and_holds_on_each_scenario(scenario, mode):
+@pytest.mark.parametrize('scenario,mode,f10', [('cylinder', 'cylindrical', None), ('sphere', 'spherical', 1.0),
+                                               ('box', 'spherical', 1.0)])
+def test_a_goal_closes_settles_and_holds_on_each_scenario(scenario, mode, f10):
+    """At the scenario's force (the cylinder) or at 1 N (the sphere and the box: at their own 2 and 3 N
+    fingers interpenetrate, the test below)."""
     hand = Hand(scenario)
+    hand.f10 = f10 or hand.f10
     run = GraspRun(GraspGoal((hand.f10,) * 3, 5.0), hand.sim.t)
     feedback, out = hand.drive(run, 5.0)
     assert out is not None and out.end == SUCCEEDED and out.success and out.stable, out and out.reason
@@ -207,6 +211,19 @@ def test_a_goal_closes_settles_and_holds_on_each_scenario(scenario, mode):
     feedback, out = hand.drive(release, 5.0)
     assert out.end == SUCCEEDED and out.reason == 'released: the hand is open' and release.phases == [RELEASING]
     assert np.abs(hand.sim.state.q - hand.sim.q_rest).max() < 1e-3 and not out.stable
+
+
+@pytest.mark.parametrize('scenario,links', [('sphere', 'finger 2 distal x finger 3 distal'),
+                                            ('box', 'finger 1 O2O3 x finger 2 distal')])
+def test_a_goal_whose_fingers_interpenetrate_at_rest_aborts_naming_the_links(scenario, links):
+    """Issue 19: at their own forces (2 N, 3 N) the distal phalanges reach across the sphere and the
+    box and pass through another finger's links: every finger stable on its contacts, the goal aborted."""
+    hand = Hand(scenario)
+    run = GraspRun(GraspGoal((hand.f10,) * 3, 5.0), hand.sim.t)
+    _, out = hand.drive(run, 5.0)
+    assert out is not None and out.end == ABORTED and not out.success and not out.stable
+    assert out.reason.startswith(f'fingers interpenetrate: {links} by ')
+    assert all(f.status == S_OK for f in out.verdict.fingers) and out.verdict.overlaps
 
 
 def test_a_phase_between_two_published_states_comes_with_the_next_one():

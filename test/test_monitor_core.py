@@ -289,3 +289,26 @@ def test_parse_joint_name_is_joint_names_inverse_and_refuses_other_names():
                          ('left_finger_1_theta1', ''), ('finger_1_theta1', 'left_'), ('finger_1_theta1x', None),
                          ('xfinger_1_theta1', 'left_'), ('finger_1_', None), ('', None)):
         assert parse_joint_name(name, prefix) is None, name
+
+
+def test_a_grasp_whose_fingers_interpenetrate_at_rest_is_not_stable_and_names_the_links():
+    """Issue 19: the same stable fingers on a layout where fingers 2 and 3 stand 2 mm apart (their links
+    pass through each other): not stable, WARN, the links named; the overlaps computed at rest only,
+    once per distinct q."""
+    from hand_grasp.hand import HandLayout
+    _, apart = run([Q_OK] * 3, f10=2.0)
+    assert apart.stable and apart.overlaps == []
+    mon = Monitor(P, MonitorConfig(), hand=HandLayout(finger_spacing=0.002))
+    _, r = run([Q_OK] * 3, mon=mon, f10=2.0)
+    assert not r.stable and r.level == WARN and all(f.level == OK and f.stable for f in r.fingers)
+    assert r.overlaps and r.overlaps[0].finger_a == 2 and r.overlaps[0].finger_b == 3
+    assert r.message.startswith('fingers interpenetrate: finger 2 ') and 'x finger 3' in r.message
+    assert mon._overlaps.computed == 1
+    run([Q_OK] * 3, mon=mon, f10=2.0)
+    assert mon._overlaps.computed == 1                                   # the same q: cached
+    thick = Monitor(P, MonitorConfig(link_thickness=0.2))                 # 200 mm bars meet on any layout
+    assert not run([Q_OK] * 3, mon=thick, f10=2.0)[1].stable
+    moving = Monitor(P, MonitorConfig(), hand=HandLayout(finger_spacing=0.002))
+    fast = (lambda n, p, v, e: (n, p, [0.05 if 'theta' in x else 0.0 for x in n], e))
+    _, m = run([Q_OK] * 3, mon=moving, f10=2.0, velocity=fast)
+    assert moving._overlaps.computed == 0 and m.overlaps == []          # judged once at rest

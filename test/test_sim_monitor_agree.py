@@ -16,8 +16,9 @@ SCENARIOS = sorted((Path(__file__).resolve().parents[1] / 'config' / 'scenarios'
 FORCES = (1.0, 3.0, 5.0)
 TOL = 1e-6          # N
 #: (scenario, f10) -> fingers the monitor finds singular (cond(J_c) above COND_MAX) where the simulator
-#: holds the part: the one case of the table where the two do not both compute f (issue 19, left)
-SINGULAR = {('box', 5.0): {2}}
+#: holds the part, where the two do not both compute f: none on the 75 mm layout (on the 50 mm one,
+#: finger 2 on the box at 5 N)
+SINGULAR: dict[tuple[str, float], set[int]] = {}
 
 
 def at_rest(path: Path, f10: float):

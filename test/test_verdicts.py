@@ -136,3 +136,13 @@ def test_finger_status_settles_closed_empty_at_rest_with_no_contact():
     assert list(sim.steps(np.zeros(3), 1e-3, 10).status) == [OPEN] * 3
     sim.reset()
     assert list(sim.steps(np.full(3, 1e-5), 1e-3, 10).status) == [OPEN] * 3
+
+
+def test_held_with_two_fingers_interpenetrating_is_warn_and_not_stable():
+    """The README's row: the sphere at 3 N, every finger stable on its contacts, but the distal
+    phalanges of fingers 2 and 3 pass through each other above it (docs/sim.md, "Fingers meeting")."""
+    st = rest(STABLE, 'sphere', 3.0)[1]
+    r = judge(STABLE, st)
+    assert all(f.status == S_OK and f.level == OK and f.stable for f in r.fingers)
+    assert not r.stable and r.level == WARN
+    assert r.message.startswith('fingers interpenetrate: finger 2 distal x finger 3 distal by 8.0 mm')

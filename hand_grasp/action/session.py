@@ -13,7 +13,7 @@ from typing import Sequence
 
 import numpy as np
 
-from hand_grasp.hand import HandLayout
+from hand_grasp.hand import LINK_THICKNESS, HandLayout
 from hand_grasp.model import FingerParams
 from hand_grasp.monitor.core import (S_CLOSING, S_EJECTION_RISK, S_NO_CONTACT, S_NO_DATA, S_SINGULAR,
                                      S_UNDEFINED, WARN, GraspResult, Monitor, MonitorConfig, parse_joint_state)
@@ -31,12 +31,12 @@ PREEMPTED_BY_TOPIC = 'preempted by actuator_force'
 
 
 def verdict_monitor(params: FingerParams, hand: HandLayout, stiffness: Sequence[float],
-                    rest_offset: Sequence[float]) -> Monitor:
+                    rest_offset: Sequence[float], link_thickness: float = LINK_THICKNESS) -> Monitor:
     """A Monitor configured as stability_monitor is by default (criterion 'hand': the hand's return springs
-    hand.stiffness N m/rad, hand.rest_offset rad; warn_margin, hysteresis, debounce, rest_speed and
-    mode_threshold at their defaults), on the same finger and hand layout."""
+    hand.stiffness N m/rad, hand.rest_offset rad; hand.link_thickness m; warn_margin, hysteresis,
+    debounce, rest_speed and mode_threshold at their defaults), on the same finger and hand layout."""
     cfg = MonitorConfig(spring_stiffness=tuple(float(x) for x in stiffness),
-                        spring_rest_offset=tuple(float(x) for x in rest_offset))
+                        spring_rest_offset=tuple(float(x) for x in rest_offset), link_thickness=float(link_thickness))
     return Monitor(params, cfg, hand=hand)
 
 
@@ -99,6 +99,8 @@ def failure_reason(verdict: GraspResult, status: Sequence[int], force: Sequence[
     problems = finger_problems(verdict)
     if problems:
         return '; '.join(problems)
+    if verdict.overlaps:
+        return verdict.message                  # 'fingers interpenetrate: finger 2 distal x ...'
     touching = [r.finger for r in verdict.fingers if np.asarray(r.considered, bool).any() and r.status != S_NO_DATA]
     if not touching:
         if all(int(s) == OPEN for s in status) and any(f > 0 for f in force):

@@ -8,7 +8,7 @@ from __future__ import annotations
 import functools
 import math
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import NamedTuple, Sequence
 
 import numpy as np
@@ -20,7 +20,8 @@ from hand_grasp.model.links import lengths, links_from_points, locate
 from hand_grasp.description.tree import ACTIVE, PASSIVE
 from hand_grasp.model.limits import JOINT_NAMES, joint_limits
 from hand_grasp.model.reasons import SINGULAR_MASK
-from hand_grasp.hand import N_FINGERS, THETA2_SIGNS, HandLayout
+from hand_grasp.hand import LINK_THICKNESS, N_FINGERS, THETA2_SIGNS, HandLayout
+from hand_grasp.fingers import Overlap, OverlapCache, interpenetration_message
 
 from . import step
 
@@ -219,6 +220,9 @@ class MonitorConfig:
     # criterion is to include them (the paper neglects them: None)
     spring_stiffness: tuple[float, float, float, float] | None = None
     spring_rest_offset: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
+    # m, hand.link_thickness: at rest, links of two fingers whose axes pass closer than this
+    # interpenetrate (hand_grasp.fingers), and the grasp is not called stable
+    link_thickness: float = LINK_THICKNESS
 
 
 @dataclass
@@ -264,6 +268,7 @@ class GraspResult:
     level: int
     message: str
     changed: bool                  # some reported level changed with this evaluation
+    overlaps: list[Overlap] = field(default_factory=list)   # at rest: links of two fingers interpenetrating
 
 
 #: the fingers that oppose each other: finger 1 faces fingers 2 and 3
@@ -325,6 +330,7 @@ class Monitor:
         self._setup_key: tuple | None = None
         self._packed: tuple = ()
         self._judge_row = np.zeros(4)
+        self._overlaps = OverlapCache(params, hand)
 
     # -- levels ---------------------------------------------------------------------------------
     def _report(self, i: int, raw: int) -> int:
@@ -441,9 +447,20 @@ class Monitor:
             res.level = self._report(i, res.level)
             results.append(res)
         stable, level, message = grasp_verdict(results, state.error)
+        overlaps = self._interpenetrating(out.q) if stable else []
+        if overlaps:                    # not stable while two fingers pass through each other
+            stable, level, message = False, max(level, WARN), interpenetration_message(overlaps)
         self._grasp_level = level
         after = [t.level for t in self._tracks] + [self._grasp_level]
-        return GraspResult(results, stable, _MODES[int(self._io.mode[0])], level, message, before != after)
+        return GraspResult(results, stable, _MODES[int(self._io.mode[0])], level, message, before != after, overlaps)
+
+    def _interpenetrating(self, q: np.ndarray) -> list[Overlap]:
+        """The overlapping links of the fingers at q (3, 4) rad when every finger is at rest (no
+        velocities, or all below rest_speed), from a cache per distinct q; [] while one moves."""
+        io = self._io
+        if (np.abs(io.qdot).max(1) > self.config.rest_speed)[io.has_qdot].any():
+            return []
+        return self._overlaps(q, self.config.link_thickness)
 
     def _finger(self, i: int, fi: FingerInput, loc: str, out: _Outputs) -> FingerResult:
         """Finger i's result from the step's outputs: status, level and message of its branch."""

@@ -46,7 +46,7 @@ class GraspActionServer:
         params, cfg, hand = node.design
         self.node = node
         self.refusal = refusal or (lambda: '')
-        self.monitor = verdict_monitor(params, hand, cfg.stiffness, cfg.rest_offset)
+        self.monitor = verdict_monitor(params, hand, cfg.stiffness, cfg.rest_offset, cfg.link_thickness)
         self.run: GraspRun | None = None
         self.handle = None                       # the goal handle of ``run``
         self.latest = None                       # the goal handle accepted last

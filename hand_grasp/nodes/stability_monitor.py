@@ -119,7 +119,7 @@ class StabilityMonitorNode(ManagedNode):
         cfg = MonitorConfig(warn_margin=v['warn_margin'], hysteresis=v['hysteresis'], debounce=v['debounce'],
                             stale_timeout=v['stale_timeout'], rest_speed=v['rest_speed'],
                             spring_stiffness=springs[0] if v['criterion'] == 'hand' else None,
-                            spring_rest_offset=springs[1])
+                            spring_rest_offset=springs[1], link_thickness=v['hand.link_thickness'])
         self.springs = springs
         self.monitor = Monitor(self.params, cfg, mode_threshold=v['mode_threshold'], hand=hand)
         self.hand = hand

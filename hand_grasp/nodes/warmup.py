@@ -73,7 +73,7 @@ def grasp_action_paths(p: FingerParams, sim) -> None:
     from hand_grasp.monitor.core import JOINT_NAMES, joint_name
 
     cfg = sim.config
-    mon = verdict_monitor(p, sim.hand, cfg.stiffness, cfg.rest_offset)
+    mon = verdict_monitor(p, sim.hand, cfg.stiffness, cfg.rest_offset, cfg.link_thickness)
     st = sim.state
     names, pos, vel, eff = [], [], [], []
     for i in range(N_FINGERS):
