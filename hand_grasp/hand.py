@@ -67,7 +67,7 @@ class HandLayout:
     palm_radius: float = 0.035    # m, R: |x| of the fingers' base points B_i (P1 on the flexion axis)
     # m, 2 s: distance between the base points of fingers 2 and 3; 75 mm so that the two spherical
     # mechanisms, which swing towards each other as theta2 turns them parallel, do not cross on a
-    # cylinder (docs/sim.md, "Fingers meeting")
+    # cylinder, nor finger 1's distal phalanx reach them (docs/sim.md, "Fingers meeting")
     finger_spacing: float = 0.075
 
     def validate(self) -> None:

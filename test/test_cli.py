@@ -241,3 +241,21 @@ def test_demo_runs_the_scenario_it_is_given(tmp_path):
     assert any(ln.startswith('  [quick_box] t ') and 'f10  2.50 N' in ln for ln in r.stdout.splitlines())
     assert (out / 'scenario_quick_box' / 'grasp1_hand.png').stat().st_size > 10_000
     assert not (out / 'demo_bag').exists() and not (out / 'scenario_cylinder').exists()
+
+
+def test_layout_sweep_finds_the_cylinder_crossing_at_50_mm_and_none_at_75(tmp_path, capsys):
+    """docs/sim.md's sweep: fingers 2 and 3 cross on the cylinder at 3 N on the old 50 mm spacing (by
+    the full link thickness), clear at the default 75 mm; the CLI writes its numbers and figure."""
+    from hand_grasp.cli import layout_sweep
+    from hand_grasp.scenario import load_scenario, scenarios_dir
+    cyl = load_scenario(scenarios_dir() / 'cylinder.yaml')
+    d = layout_sweep.sweep([cyl], np.array([0.035]), np.array([0.05, 0.075]), (3.0,))
+    assert d.shape == (1, 2, 1, 1)
+    assert d[0, 0, 0, 0] == pytest.approx(0.008, abs=1e-4) and d[0, 1, 0, 0] < -0.005
+    csv, png = tmp_path / 's.csv', tmp_path / 's.png'
+    assert layout_sweep.main(['--radii', '0.035', '--spacings', '0.075', '--csv', str(csv), '--png', str(png)]) == 0
+    rows = csv.read_text().splitlines()
+    assert rows[0] == 'palm_radius,finger_spacing,scenario,f10,depth' and len(rows) == 1 + 3 * 3
+    cyl_rows = [r.split(',') for r in rows[1:] if ',cylinder,' in r]
+    assert len(cyl_rows) == 3 and all(float(r[4]) < 0 for r in cyl_rows)      # the default layout: clear
+    assert png.read_bytes()[:8] == b'\x89PNG\r\n\x1a\n' and 'cylinder at 3 N' in capsys.readouterr().out

@@ -95,11 +95,11 @@ def test_finger_3_is_finger_2_s_mirror_image_and_theta2_below_home_turns_both_pa
 
 
 def test_the_default_layout_keeps_the_spherical_mechanisms_of_fingers_2_and_3_apart_when_parallel():
-    """theta2 turned 0.3 rad towards the cylindrical arrangement (past it: the default cylinder takes
-    0.25): no link of finger 2 within a link thickness of finger 3's. The old 50 mm spacing crossed."""
+    """theta2 turned 0.25 rad towards the cylindrical arrangement (past it, as the default cylinder turns
+    it): no link of finger 2 within a link thickness of finger 3's. The old 50 mm spacing crossed."""
     p = load_params('config/hand_stable.yaml')
     q = np.tile(home(p).q, (3, 1))
-    q[1:, 1] -= 0.3
+    q[1:, 1] -= 0.25
     assert F.finger_overlaps(F.link_segments(p, HandLayout(), q), 0.008) == []
     crossed = F.finger_overlaps(F.link_segments(p, HandLayout(finger_spacing=0.05), q), 0.008)
     assert crossed[0][:4] == (2, 'O2O3', 3, 'O2O3') and crossed[0].depth == pytest.approx(0.008, abs=1e-4)
@@ -110,7 +110,7 @@ def test_the_overlap_cache_computes_once_per_distinct_q_and_thickness():
     cache = F.OverlapCache(p, hand, size=2)
     q = np.tile(home(p).q, (3, 1))
     crossed = q.copy()
-    crossed[1:, 1] -= 0.3
+    crossed[1:, 1] -= 0.25
     assert cache(q, 0.008) == [] and cache.computed == 1
     assert cache(q + 1e-9, 0.008) == [] and cache.computed == 1          # the same q to 1e-6 rad
     wide = cache(crossed, 0.05)                                          # 50 mm thick bars meet

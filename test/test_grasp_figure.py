@@ -202,3 +202,27 @@ def test_figures_from_a_scenario_draw_the_simulators_forces(tmp_path, capsys):
     given = grasp_figure.write_figures(rec, tmp_path / 'scaled', force_scale=FORCE_SCALE).pictures[0]
     for a in given.arrows:
         np.testing.assert_allclose(a.vector, FORCE_SCALE * a.force * st.normal[a.finger - 1, a.contact - 1])
+
+
+def test_the_hand_picture_draws_interpenetrating_links_red_and_names_them(golden):
+    """Issue 19: the golden cylinder grasp drawn on the old 50 mm layout, where fingers 2 and 3's
+    spherical mechanisms cross: those links red (gid 'overlap finger <k> <link>'), the title names
+    them; on the default layout none, and the title says so."""
+    import dataclasses
+
+    from hand_grasp import fingers
+    rec = golden[0]
+    i = int(np.argmax(np.abs(rec.q[:, 1, 1] - rec.q[0, 1, 1])))          # finger 2's theta2 turned most
+    old = dataclasses.replace(rec, hand=HandLayout(finger_spacing=0.05))
+    ov = fingers.finger_overlaps(fingers.link_segments(old.params, old.hand, old.q[i]), 0.008)
+    assert ov and ov[0][:4] == (2, 'O2O3', 3, 'O2O3')
+    fig, _ = hand_figure(old, i)
+    red = {a.get_gid() for ax in fig.axes for a in ax.get_lines() if (a.get_gid() or '').startswith('overlap')}
+    assert red == {f'overlap finger {k} {name}' for k, name in
+                   {(o.finger_a, o.link_a) for o in ov} | {(o.finger_b, o.link_b) for o in ov}} | set()
+    drawn = [a for ax in fig.axes for a in ax.get_lines() if a.get_gid() == 'overlap finger 2 O2O3']
+    assert len(drawn) == 2 and all(a.get_color() == 'red' for a in drawn)           # both views
+    assert 'fingers interpenetrate (red): finger 2 O2O3 x finger 3 O2O3' in fig._suptitle.get_text()
+    fig, _ = hand_figure(rec, i)
+    assert not [a for ax in fig.axes for a in ax.get_lines() if (a.get_gid() or '').startswith('overlap')]
+    assert fig._suptitle.get_text().endswith('no two fingers meet')

@@ -130,7 +130,9 @@ def test_released_fingers_return_to_neutral(records):
         rest = HandSim(p).q_rest
         for name, rec in recs.items():
             free = ~rec.released.in_contact.any(-1)
-            assert free.sum() >= (3 if '+10 mm' not in name else 1), (design, name)
+            # off-centre, and on the 40 mm cylinder (the 75 mm layout's open fingers 2 and 3 touch it by
+            # 0.55 mm: docs/sim.md, "Hand layout"), the workpiece holds fingers in the open hand
+            assert free.sum() >= (3 if '+10 mm' not in name and name != 'cylinder 40 mm' else 1), (design, name)
             err = np.abs(rec.released.q - rest)[free]
             assert np.max(err, initial=0.0) < 1e-3, (design, name, err)
 

@@ -66,9 +66,11 @@ def test_closing_on_cylinder_publishes_joint_states_and_contacts(sim):
     assert any(s in (ContactForces.STATUS_CONTACT, ContactForces.STATUS_STALLED) for s in cf.finger_status)
 
 
-def test_fingers_passing_through_each_other_are_named_on_diagnostics(sim):
-    """Closed on the cylinder (2 N above), fingers 2 and 3's spherical-mechanism links cross (docs/sim.md's
-    table): a WARN naming them, as hand_grasp.fingers finds them in the published joint state."""
+def test_the_fingers_diagnostic_says_whether_two_fingers_meet_as_hand_grasp_fingers_finds_it(sim):
+    """Closed on the cylinder (2 N above) on the default 75 mm layout, no two fingers meet (on the old
+    50 mm one fingers 2 and 3's spherical mechanisms crossed): 'hand_grasp: hand_sim fingers' OK, 'no two
+    fingers meet', as hand_grasp.fingers finds it in the published joint state (the WARN naming the links:
+    test_fingers, test_monitor_core, the same hand_grasp.fingers.interpenetration_message)."""
     from hand_grasp.fingers import finger_overlaps, link_segments
     from hand_grasp.hand import HandLayout, LINK_THICKNESS
     from hand_grasp.model import load_params
@@ -77,12 +79,12 @@ def test_fingers_passing_through_each_other_are_named_on_diagnostics(sim):
     def status():
         found = [s for a in c.messages['/diagnostics'] for s in a.status if s.name == 'hand_grasp: hand_sim fingers']
         return found[-1] if found else None
-    assert c.wait(lambda: status() is not None and status().level == DiagnosticStatus.WARN, 30), proc.output()[-500:]
+    assert c.wait(lambda: status() is not None and c.count('joint_states') > 0, 30), proc.output()[-500:]
     st = status()
-    assert st.message.startswith('fingers interpenetrate: finger ') and ' by ' in st.message and 'mm' in st.message
     q = np.array(c.messages['joint_states'][-1].position[:15]).reshape(3, 5)[:, :4]
-    ov = finger_overlaps(link_segments(load_params('config/hand.yaml'), HandLayout(), q), LINK_THICKNESS)
-    assert any(f'finger {o.finger_a} {o.link_a} x finger {o.finger_b} {o.link_b}' in st.message for o in ov)
+    assert finger_overlaps(link_segments(load_params('config/hand.yaml'), HandLayout(), q), LINK_THICKNESS) == []
+    assert st.level == DiagnosticStatus.OK and st.message == 'no two fingers meet'
+    assert {v.key: v.value for v in st.values} == {'overlapping_link_pairs': '0', 'deepest_overlap': '0'}
 
 
 def test_joint_states_carry_every_joint_of_the_robot_description(sim):

@@ -89,7 +89,7 @@ def test_held_with_an_ejection_risk_is_warn_and_not_stable():
     r = judge(TABLE, st, springs=False)
     assert any(f.status == S_EJECTION_RISK and not f.stable for f in r.fingers), r.message
     assert r.level == WARN and not r.stable and 'ejection risk' in r.message
-    assert judge(TABLE, st).stable          # with the hand's springs it holds
+    assert judge(TABLE, st).stable          # with the hand's springs it holds (no two fingers meet)
 
 
 def test_one_finger_touching_is_not_held(held):

@@ -149,7 +149,8 @@ def table(p: FingerParams, label: str, profile: ForceProfile = ForceProfile(),
                                           if pressed else '') + '.']
     lines += ['', 'Fingers meeting at the end of the hold: link axes of two fingers closer than the link thickness '
               f'({LINK_THICKNESS * 1000:g} mm; hand_grasp.fingers). The quasi-static simulator has no finger-finger '
-              'contact: they pass through each other.', '',
+              'contact: they pass through each other, and the monitor does not call such a grasp stable '
+              '("fingers interpenetrate").', '',
               '| workpiece | link pairs | the deepest two |', '|---|---|---|'] + (meet or ['| none | 0 | |'])
     return '\n'.join(lines)
 

@@ -447,20 +447,21 @@ class Monitor:
             res.level = self._report(i, res.level)
             results.append(res)
         stable, level, message = grasp_verdict(results, state.error)
-        overlaps = self._interpenetrating(out.q) if stable else []
-        if overlaps:                    # not stable while two fingers pass through each other
-            stable, level, message = False, max(level, WARN), interpenetration_message(overlaps)
+        moving = stable and bool((np.abs(io.qdot).max(1) > self.config.rest_speed)[io.has_qdot].any())
+        stable, level, message, overlaps = self._gate(stable, level, message, out.q, moving)
         self._grasp_level = level
         after = [t.level for t in self._tracks] + [self._grasp_level]
         return GraspResult(results, stable, _MODES[int(self._io.mode[0])], level, message, before != after, overlaps)
 
-    def _interpenetrating(self, q: np.ndarray) -> list[Overlap]:
-        """The overlapping links of the fingers at q (3, 4) rad when every finger is at rest (no
-        velocities, or all below rest_speed), from a cache per distinct q; [] while one moves."""
-        io = self._io
-        if (np.abs(io.qdot).max(1) > self.config.rest_speed)[io.has_qdot].any():
-            return []
-        return self._overlaps(q, self.config.link_thickness)
+    def _gate(self, stable: bool, level: int, message: str, q: np.ndarray,
+              moving: bool) -> tuple[bool, int, str, list[Overlap]]:
+        """grasp_verdict's (stable, level, message) and the overlaps: a stable grasp at rest (no finger
+        faster than rest_speed) whose fingers interpenetrate at q (3, 4) rad is not stable (WARN, the
+        links named); the overlaps from a cache per distinct q, not computed otherwise."""
+        overlaps = self._overlaps(q, self.config.link_thickness) if stable and not moving else []
+        if overlaps:
+            return False, max(level, WARN), interpenetration_message(overlaps), overlaps
+        return stable, level, message, overlaps
 
     def _finger(self, i: int, fi: FingerInput, loc: str, out: _Outputs) -> FingerResult:
         """Finger i's result from the step's outputs: status, level and message of its branch."""

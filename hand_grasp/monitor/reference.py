@@ -116,10 +116,12 @@ class ReferenceMonitor(Monitor):
             res = self._finger_reference(i, fi, considered[i], q[i], crit, free[i], oor[i], loc, contacts is not None)
             res.level = self._report(i, res.level)
             results.append(res)
-        stable, level, message = grasp_verdict(results, state.error)
+        moving = any(fi.qdot is not None and float(np.max(np.abs(fi.qdot))) > self.config.rest_speed
+                     for fi in state.fingers)
+        stable, level, message, overlaps = self._gate(*grasp_verdict(results, state.error), q, moving)
         self._grasp_level = level
         after = [t.level for t in self._tracks] + [self._grasp_level]
-        return GraspResult(results, stable, self.grasp_mode(q, usable), level, message, before != after)
+        return GraspResult(results, stable, self.grasp_mode(q, usable), level, message, before != after, overlaps)
 
     def _finger_reference(self, i: int, fi, cons: np.ndarray, q: np.ndarray, crit, free: np.ndarray,
                           oor: np.ndarray, loc: str, known: bool):

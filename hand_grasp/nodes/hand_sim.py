@@ -17,7 +17,7 @@ from std_srvs.srv import Trigger
 from visualization_msgs.msg import MarkerArray
 
 from hand_grasp.description.tree import PASSIVE, passive_joint_state
-from hand_grasp.fingers import finger_overlaps, link_segments, overlap_text
+from hand_grasp.fingers import finger_overlaps, interpenetration_message, link_segments
 from hand_grasp.hand import MAX_ACTUATOR_FORCE, N_FINGERS, HandLayout, actuator_force_problem
 from hand_grasp.physics.config import PhysicsConfig
 from hand_grasp.sim.pacing import SimClock, StepPacer
@@ -433,11 +433,10 @@ class HandSimNode(ManagedNode):
         other (hand_grasp.fingers; the quasi-static engine has no finger-finger contact), else OK."""
         st = self.sim.state
         ov = finger_overlaps(link_segments(self.sim.params, self.sim.hand, st.q), self.sim.config.link_thickness)
-        text = overlap_text(ov[:3]) + (f' (and {len(ov) - 3} more pairs)' if len(ov) > 3 else '')
         return DiagnosticStatus(
             level=DiagnosticStatus.WARN if ov else DiagnosticStatus.OK, name=self.fingers_diag_name,
             hardware_id=self.v['hardware_id'],
-            message=f'fingers interpenetrate: {text}' if ov else 'no two fingers meet',
+            message=interpenetration_message(ov) or 'no two fingers meet',
             values=[KeyValue(key='overlapping_link_pairs', value=str(len(ov))),
                     KeyValue(key='deepest_overlap', value=f'{ov[0].depth:.4f}' if ov else '0')])
 

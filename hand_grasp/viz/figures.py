@@ -11,7 +11,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hand_grasp.hand import N_FINGERS
+from hand_grasp.fingers import Overlap, finger_overlaps, overlap_text
+from hand_grasp.hand import LINK_THICKNESS, N_FINGERS
 from hand_grasp.model import home
 from hand_grasp.model.limits import JOINT_NAMES
 from hand_grasp.sim.workpiece import Workpiece
@@ -23,6 +24,7 @@ from .recording import Recording
 MM = 1e3                           # mm per m: the pictures' unit
 VIEWS = (('side', 0.0, -90.0), ('top', 90.0, -90.0))    # name, elevation, azimuth (deg)
 FINGER_COLOURS = ('tab:blue', 'tab:orange', 'tab:purple')
+OVERLAP_COLOUR = 'red'             # the links that pass through another finger's
 STATUS_SHADE = {1: ('tab:red', 'ejection risk'), 2: ('0.6', 'singular'), 3: ('0.6', 'undefined'),
                 4: ('0.8', 'no data'), 5: ('tab:blue', 'closing'), 6: ('tab:orange', 'no contact')}
 
@@ -93,17 +95,26 @@ def workpiece_lines(wp: Workpiece, n: int = 16) -> list[np.ndarray]:
     return [c + line @ R.T for line in lines]
 
 
-def draw_hand(ax, rec: Recording, i: int, arrows: list[Arrow]) -> None:
-    """The hand of sample i on a 3-D axis (mm): palm outline, every link, the workpiece, the arrows."""
+def crossing_links(overlaps: list[Overlap]) -> set[tuple[int, str]]:
+    """(finger 1..3, link name) of every link in ``overlaps`` (hand_grasp.fingers.finger_overlaps)."""
+    return {(o.finger_a, o.link_a) for o in overlaps} | {(o.finger_b, o.link_b) for o in overlaps}
+
+
+def draw_hand(ax, rec: Recording, i: int, arrows: list[Arrow], overlaps: list[Overlap] = ()) -> None:
+    """The hand of sample i on a 3-D axis (mm): palm outline, every link (those of ``overlaps``, which
+    interpenetrate another finger's, in red, gid 'overlap finger <k> <link>'), the workpiece, the arrows."""
     seg = link_segments(rec.params, rec.hand, rec.q[i]) * MM                       # (3, 6, 2, 3)
     rp = palm_radius(rec.params, rec.hand) * MM
     u = np.linspace(0, 2 * np.pi, 65)
     ax.plot(rp * np.cos(u), rp * np.sin(u), np.zeros_like(u), color='0.3', lw=1.0)
+    red = crossing_links(list(overlaps))
     for f in range(N_FINGERS):
         for j, name in enumerate(LINK_NAMES):
             thin = name in ('O3O4', 'O2O5')
-            ax.plot(*seg[f, j].T, color=FINGER_COLOURS[f], lw=1.2 if thin else 3.0, alpha=0.7 if thin else 1.0,
-                    solid_capstyle='round', label=f'finger {f + 1}' if j == 0 else None)
+            cross = (f + 1, name) in red
+            ax.plot(*seg[f, j].T, color=OVERLAP_COLOUR if cross else FINGER_COLOURS[f], lw=1.2 if thin else 3.0,
+                    alpha=0.7 if thin else 1.0, solid_capstyle='round', label=f'finger {f + 1}' if j == 0 else None,
+                    gid=f'overlap finger {f + 1} {name}' if cross else None)
     for line in workpiece_lines(rec.workpiece):
         ax.plot(*(line * MM).T, color='0.55', lw=0.7)
     for a in arrows:
@@ -128,17 +139,20 @@ def draw_hand(ax, rec: Recording, i: int, arrows: list[Arrow]) -> None:
     ax.set_zlabel('z_H (mm)')
 
 
-def hand_figure(rec: Recording, i: int, force_scale: float = FORCE_SCALE, title: str = ''):
-    """(figure, arrows): the hand at sample i in two views (side, top) with the contact forces."""
+def hand_figure(rec: Recording, i: int, force_scale: float = FORCE_SCALE, title: str = '',
+                link_thickness: float = LINK_THICKNESS):
+    """(figure, arrows): the hand at sample i in two views (side, top) with the contact forces; the
+    links of two fingers closer than ``link_thickness`` (m) in red, and named in the title."""
     import matplotlib
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt
 
     arrows = contact_arrows(rec, i, force_scale)
+    overlaps = finger_overlaps(link_segments(rec.params, rec.hand, rec.q[i]), link_thickness)
     fig = plt.figure(figsize=(11, 5.4), dpi=100)
     for n, (view, elev, azim) in enumerate(VIEWS):
         ax = fig.add_subplot(1, 2, n + 1, projection='3d')
-        draw_hand(ax, rec, i, arrows)
+        draw_hand(ax, rec, i, arrows, overlaps)
         ax.view_init(elev=elev, azim=azim)
         if view == 'side':                  # the axis seen end-on carries no information
             ax.set_yticks([])
@@ -151,8 +165,11 @@ def hand_figure(rec: Recording, i: int, force_scale: float = FORCE_SCALE, title:
             ax.legend(loc='upper left', fontsize=7)
     forces = '; '.join(f'f{a.finger} S{a.contact} {a.force:.3f} N' for a in arrows) or 'no contact closed'
     wp = rec.workpiece.type if rec.workpiece is not None else 'workpiece unknown'
+    meet = (f'fingers interpenetrate (red): {overlap_text(overlaps[:2])}' + (f' and {len(overlaps) - 2} more'
+                                                                            if len(overlaps) > 2 else '')
+            if overlaps else 'no two fingers meet')
     fig.suptitle(f'{title or rec.name}: t = {rec.t[i]:.3f} s, f10 = {np.round(rec.f10[i], 3).tolist()} N, {wp}\n'
-                 f'contact forces (arrows, {force_scale * MM:.3g} mm/N): {forces}', fontsize=9)
+                 f'contact forces (arrows, {force_scale * MM:.3g} mm/N): {forces}\n{meet}', fontsize=9)
     fig.tight_layout()
     return fig, arrows
 

@@ -2,10 +2,10 @@ rosbag2_bagfile_information:
   version: 9
   storage_identifier: mcap
   duration:
-    nanoseconds: 3308796197
+    nanoseconds: 1887693133
   starting_time:
-    nanoseconds_since_epoch: 1797888399874328985
-  message_count: 390
+    nanoseconds_since_epoch: 1797889657542779551
+  message_count: 238
   topics_with_message_count:
   - topic_metadata:
       name: /actuator_force
@@ -50,7 +50,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: RIHS01_4fa66b5043cf222f6af09ef181920f5d6d11132e9c89370e7e59cf6396f9a095
-    message_count: 127
+    message_count: 76
   - topic_metadata:
       name: /joint_states
       type: sensor_msgs/msg/JointState
@@ -72,7 +72,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: RIHS01_a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e
-    message_count: 125
+    message_count: 76
   - topic_metadata:
       name: /grasp_stability
       type: hand_grasp_msgs/msg/GraspStability
@@ -94,7 +94,7 @@ rosbag2_bagfile_information:
           nsec: 4294967295
         avoid_ros_namespace_conventions: false
       type_description_hash: RIHS01_c1b9f87623d42f36745cc424a22207ea20f5f4faabdec516124ff6ca41b933b0
-    message_count: 125
+    message_count: 76
   - topic_metadata:
       name: /diagnostics
       type: diagnostic_msgs/msg/DiagnosticArray
@@ -116,7 +116,7 @@ rosbag2_bagfile_information:
           nsec: 4294967295
         avoid_ros_namespace_conventions: false
       type_description_hash: RIHS01_5a8a36efb05fb25070fa0fb3810290c0e6cd4862b54a8fb975a1ee8dc55a333e
-    message_count: 7
+    message_count: 4
   compression_format: ''
   compression_mode: ''
   relative_file_paths:
@@ -124,9 +124,9 @@ rosbag2_bagfile_information:
   files:
   - path: golden_cylinder_stable_0.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797888399874328985
+      nanoseconds_since_epoch: 1797889657542779551
     duration:
-      nanoseconds: 3308796197
-    message_count: 390
+      nanoseconds: 1887693133
+    message_count: 238
   custom_data: null
   ros_distro: jazzy

@@ -2,10 +2,10 @@ rosbag2_bagfile_information:
   version: 9
   storage_identifier: mcap
   duration:
-    nanoseconds: 1750067458
+    nanoseconds: 2012277016
   starting_time:
-    nanoseconds_since_epoch: 1797888437730649881
-  message_count: 185
+    nanoseconds_since_epoch: 1797889678302740062
+  message_count: 243
   topics_with_message_count:
   - topic_metadata:
       name: /actuator_force
@@ -50,7 +50,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: RIHS01_4fa66b5043cf222f6af09ef181920f5d6d11132e9c89370e7e59cf6396f9a095
-    message_count: 58
+    message_count: 80
   - topic_metadata:
       name: /joint_states
       type: sensor_msgs/msg/JointState
@@ -72,7 +72,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: RIHS01_a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e
-    message_count: 58
+    message_count: 76
   - topic_metadata:
       name: /grasp_stability
       type: hand_grasp_msgs/msg/GraspStability
@@ -94,7 +94,7 @@ rosbag2_bagfile_information:
           nsec: 4294967295
         avoid_ros_namespace_conventions: false
       type_description_hash: RIHS01_c1b9f87623d42f36745cc424a22207ea20f5f4faabdec516124ff6ca41b933b0
-    message_count: 58
+    message_count: 76
   - topic_metadata:
       name: /diagnostics
       type: diagnostic_msgs/msg/DiagnosticArray
@@ -124,9 +124,9 @@ rosbag2_bagfile_information:
   files:
   - path: golden_sphere_table_0.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797888437730649881
+      nanoseconds_since_epoch: 1797889678302740062
     duration:
-      nanoseconds: 1750067458
-    message_count: 185
+      nanoseconds: 2012277016
+    message_count: 243
   custom_data: null
   ros_distro: jazzy
