@@ -26,8 +26,8 @@ TOL = 1e-6                 # N
 REST = 1e-7                # rad/s: the published joint speeds below which the hand is taken at rest
 JUDGED = (FingerStability.OK, FingerStability.EJECTION_RISK)
 #: (scenario, f10) -> the fingers the monitor finds singular (cond(J_c) above COND_MAX) where the simulator
-#: holds the part, as test_sim_monitor_agree's core comparison finds them (issue 19, left)
-SINGULAR = {('box', 5.0): {2}}
+#: holds the part, as test_sim_monitor_agree's core comparison finds them: none on the 75 mm layout
+SINGULAR: dict[tuple[str, float], set[int]] = {}
 
 
 def stamp(m) -> tuple[int, int]:
