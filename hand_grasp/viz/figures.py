@@ -24,7 +24,7 @@ from .recording import Recording
 MM = 1e3                           # mm per m: the pictures' unit
 VIEWS = (('side', 0.0, -90.0), ('top', 90.0, -90.0))    # name, elevation, azimuth (deg)
 FINGER_COLOURS = ('tab:blue', 'tab:orange', 'tab:purple')
-OVERLAP_COLOUR = 'red'             # the links that pass through another finger's
+OVERLAP_COLOUR = 'red'             # the links that pass through another finger's (dashed: not an arrow)
 STATUS_SHADE = {1: ('tab:red', 'ejection risk'), 2: ('0.6', 'singular'), 3: ('0.6', 'undefined'),
                 4: ('0.8', 'no data'), 5: ('tab:blue', 'closing'), 6: ('tab:orange', 'no contact')}
 
@@ -102,7 +102,7 @@ def crossing_links(overlaps: list[Overlap]) -> set[tuple[int, str]]:
 
 def draw_hand(ax, rec: Recording, i: int, arrows: list[Arrow], overlaps: list[Overlap] = ()) -> None:
     """The hand of sample i on a 3-D axis (mm): palm outline, every link (those of ``overlaps``, which
-    interpenetrate another finger's, in red, gid 'overlap finger <k> <link>'), the workpiece, the arrows."""
+    interpenetrate another finger's, in dashed red, gid 'overlap finger <k> <link>'), the workpiece, the arrows."""
     seg = link_segments(rec.params, rec.hand, rec.q[i]) * MM                       # (3, 6, 2, 3)
     rp = palm_radius(rec.params, rec.hand) * MM
     u = np.linspace(0, 2 * np.pi, 65)
@@ -114,7 +114,7 @@ def draw_hand(ax, rec: Recording, i: int, arrows: list[Arrow], overlaps: list[Ov
             cross = (f + 1, name) in red
             ax.plot(*seg[f, j].T, color=OVERLAP_COLOUR if cross else FINGER_COLOURS[f], lw=1.2 if thin else 3.0,
                     alpha=0.7 if thin else 1.0, solid_capstyle='round', label=f'finger {f + 1}' if j == 0 else None,
-                    gid=f'overlap finger {f + 1} {name}' if cross else None)
+                    ls=(0, (2, 1)) if cross else '-', gid=f'overlap finger {f + 1} {name}' if cross else None)
     for line in workpiece_lines(rec.workpiece):
         ax.plot(*(line * MM).T, color='0.55', lw=0.7)
     for a in arrows:
