@@ -299,3 +299,19 @@ def test_design_imports_the_cores_only_and_dask_lazily():
     assert not {m for m in mods if m.split('.')[1:2] in (['nodes'], ['testing']) or m.startswith('rclpy')}, sorted(mods)
     assert not {m for m in mods if m.startswith('distributed')}, sorted(mods)
     assert 'hand_grasp.testing' not in (ROOT / 'bench' / 'bench_study.py').read_text()
+
+
+def test_a_part_held_with_two_fingers_interpenetrating_is_not_grasped():
+    """Issue 19: the default cylinder at 4 N is grasped on the default layout; the same rest state on a
+    layout where fingers 2 and 3 stand 2 mm apart (their links pass through each other) is not."""
+    from hand_grasp.hand import HandLayout
+    from hand_grasp.model import load_params
+    from hand_grasp.sim.grasp import grasp_to_rest
+    from hand_grasp.sim.quasistatic import HandSim
+    from hand_grasp.sim.workpiece import Workpiece
+    p = load_params('config/hand_stable.yaml')
+    rs = grasp_to_rest(HandSim(p, workpiece=Workpiece.make('cylinder')), 4.0, 0.3, max_hold=4.0)
+    ok, _, _, _, res = judge(p, rs.q, rs.position, rs.in_contact, 4.0)
+    assert ok and res.overlaps == []
+    ok, _, _, _, res = judge(p, rs.q, rs.position, rs.in_contact, 4.0, HandLayout(finger_spacing=0.002))
+    assert not ok and res.overlaps

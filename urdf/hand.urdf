@@ -433,23 +433,23 @@
   </joint>
   <link name="finger_2_proximal_base">
     <visual>
-      <origin xyz="-3.469446951953614e-18 -1.734723475976807e-18 0.0" rpy="-1.260671583803486 -1.5707963267948966 0.0" />
+      <origin xyz="-5.204170427930421e-18 -3.469446951953614e-18 0.0" rpy="-1.1608626945964187 -1.5707963267948966 0.0" />
       <geometry>
         <cylinder radius="0.002" length="0.030881484822726697" />
       </geometry>
     </visual>
     <visual>
-      <origin xyz="-0.014040051684072888 -0.004499345912794873 0.015250000000000001" rpy="-0.7555925212063304 -0.1566932118806374 1.7167675742357484" />
+      <origin xyz="-0.01352184803564573 -0.005875950189996981 0.015250000000000001" rpy="-0.7452655588743795 -0.20878569504645939 1.759782803581277" />
       <geometry>
         <cylinder radius="0.002" length="0.04242309111483612" />
       </geometry>
     </visual>
   </link>
   <joint name="finger_2_theta1" type="revolute">
-    <origin xyz="0.035 0.025 0.0" rpy="-0.30576492393722077 0.7541248090232133 -0.12188727364892328" />
+    <origin xyz="0.035 0.0375 0.0" rpy="-0.39101651329330045 0.7199954815207286 -0.14880786448337513" />
     <parent link="hand" />
     <child link="finger_2_proximal_base" />
-    <axis xyz="0.30517743100798334 -0.9522955085494038 0.0" />
+    <axis xyz="0.3985484598138529 -0.917147275621536 0.0" />
     <limit lower="0.40228772009173563" upper="2.0022877200917355" effort="0" velocity="10.0" />
   </joint>
   <link name="finger_2_O1" />
@@ -466,60 +466,60 @@
   </joint>
   <link name="finger_2_C" />
   <joint name="finger_2_C_fixed" type="fixed">
-    <origin xyz="-0.028080103368145776 -0.008998691825589746 0.030500000000000003" />
+    <origin xyz="-0.02704369607129146 -0.011751900379993963 0.030500000000000003" />
     <parent link="finger_2_proximal_base" />
     <child link="finger_2_C" />
   </joint>
   <link name="finger_2_alpha_a">
     <visual>
-      <origin xyz="0.03279226947010165 -0.0057054578214198685 3.469446951953614e-18" rpy="0.31012474299141046 -1.5707963267948966 0.0" />
+      <origin xyz="0.03319758017772276 -0.0024095344561618458 3.469446951953614e-18" rpy="0.4099336321984779 -1.5707963267948966 0.0" />
       <geometry>
         <box size="0.061 0.008 0.008" />
       </geometry>
     </visual>
     <collision>
-      <origin xyz="0.03279226947010165 -0.0057054578214198685 3.469446951953614e-18" rpy="0.31012474299141046 -1.5707963267948966 0.0" />
+      <origin xyz="0.03319758017772276 -0.0024095344561618458 3.469446951953614e-18" rpy="0.4099336321984779 -1.5707963267948966 0.0" />
       <geometry>
         <box size="0.061 0.008 0.008" />
       </geometry>
     </collision>
   </link>
   <joint name="finger_2_theta2" type="revolute">
-    <origin xyz="-0.028080103368145776 -0.008998691825589746 0.030500000000000003" rpy="-1.1217290012316332 0.8843974725501463 0.9472624246512602" />
+    <origin xyz="-0.02704369607129146 -0.011751900379993963 0.030500000000000003" rpy="-1.1676947637566408 0.7934755262782168 0.9853563610323789" />
     <parent link="finger_2_proximal_base" />
     <child link="finger_2_alpha_a" />
-    <axis xyz="-0.7263651193276935 0.1263787355447685 0.6755902076156604" />
+    <axis xyz="-0.7353429535936146 0.05337238962280215 0.6755902076156604" />
     <limit lower="-2.5108283394740387" upper="-1.310828339474039" effort="0" velocity="10.0" />
   </joint>
   <link name="finger_2_O2" />
   <joint name="finger_2_O2_fixed" type="fixed">
-    <origin xyz="0.03279226947010165 -0.005705457821419863 -0.030500000000000003" />
+    <origin xyz="0.03319758017772276 -0.0024095344561618423 -0.030500000000000003" />
     <parent link="finger_2_alpha_a" />
     <child link="finger_2_O2" />
   </joint>
   <link name="finger_2_O3" />
   <joint name="finger_2_O3_fixed" type="fixed">
-    <origin xyz="0.03279226947010165 -0.005705457821419874 0.030500000000000003" />
+    <origin xyz="0.03319758017772276 -0.0024095344561618492 0.030500000000000003" />
     <parent link="finger_2_alpha_a" />
     <child link="finger_2_O3" />
   </joint>
   <link name="finger_2_S1" />
   <joint name="finger_2_S1_fixed" type="fixed">
-    <origin xyz="0.03279226947010165 -0.005705457821419867 0.0" rpy="0.31012474299141046 -1.5707963267948966 0.0" />
+    <origin xyz="0.03319758017772276 -0.0024095344561618423 0.0" rpy="0.4099336321984779 -1.5707963267948966 0.0" />
     <parent link="finger_2_alpha_a" />
     <child link="finger_2_S1" />
   </joint>
   <link name="finger_2_S1_face" />
   <joint name="finger_2_S1_face_fixed" type="fixed">
-    <origin xyz="0.028983087435904036 -0.006926167545451802 3.469446951953614e-18" rpy="0.31012474299141046 -1.5707963267948966 0.0" />
+    <origin xyz="0.02952899107523661 -0.004003728295417258 3.469446951953614e-18" rpy="0.4099336321984779 -1.5707963267948966 0.0" />
     <parent link="finger_2_alpha_a" />
     <child link="finger_2_S1_face" />
   </joint>
   <link name="finger_2_coupler">
     <visual>
-      <origin xyz="0.028080103368145776 0.008998691825589742 0.030500000000000003" rpy="-1.2606715838034865 -1.5707963267948966 0.0" />
+      <origin xyz="0.02704369607129146 0.011751900379993959 0.030500000000000003" rpy="-1.160862694596419 -1.5707963267948966 0.0" />
       <geometry>
-        <cylinder radius="0.002" length="0.03088148482272671" />
+        <cylinder radius="0.002" length="0.030881484822726707" />
       </geometry>
     </visual>
   </link>
@@ -527,145 +527,145 @@
     <origin xyz="0.0 0.0 0.0" />
     <parent link="finger_2_alpha_a" />
     <child link="finger_2_coupler" />
-    <axis xyz="0.7263651193276937 -0.12637873554476867 0.6755902076156604" />
+    <axis xyz="0.7353429535936147 -0.05337238962280226 0.6755902076156604" />
   </joint>
   <link name="finger_2_O4" />
   <joint name="finger_2_O4_fixed" type="fixed">
-    <origin xyz="0.023367937266189902 0.023702841472599358 0.030500000000000003" />
+    <origin xyz="0.020889811964860165 0.025913335216149767 0.030500000000000003" />
     <parent link="finger_2_coupler" />
     <child link="finger_2_O4" />
   </joint>
   <link name="finger_2_O6" />
   <joint name="finger_2_O6_fixed" type="fixed">
-    <origin xyz="0.028080103368145776 0.008998691825589742 0.030500000000000003" />
+    <origin xyz="0.02704369607129146 0.011751900379993963 0.030500000000000003" />
     <parent link="finger_2_coupler" />
     <child link="finger_2_O6" />
   </joint>
   <link name="finger_2_alpha_b">
     <visual>
-      <origin xyz="0.0233679372661899 0.02370284147259935 3.469446951953614e-18" rpy="0.31012474299141063 -1.5707963267948966 0.0" />
+      <origin xyz="0.02088981196486016 0.02591333521614976 3.469446951953614e-18" rpy="0.40993363219847806 -1.5707963267948966 0.0" />
       <geometry>
         <box size="0.061 0.008 0.008" />
       </geometry>
     </visual>
     <collision>
-      <origin xyz="0.0233679372661899 0.02370284147259935 3.469446951953614e-18" rpy="0.31012474299141063 -1.5707963267948966 0.0" />
+      <origin xyz="0.02088981196486016 0.02591333521614976 3.469446951953614e-18" rpy="0.40993363219847806 -1.5707963267948966 0.0" />
       <geometry>
         <box size="0.061 0.008 0.008" />
       </geometry>
     </collision>
   </link>
   <joint name="finger_2_alpha_b" type="continuous">
-    <origin xyz="-0.028080103368145776 -0.008998691825589746 0.030500000000000003" />
+    <origin xyz="-0.02704369607129146 -0.011751900379993963 0.030500000000000003" />
     <parent link="finger_2_proximal_base" />
     <child link="finger_2_alpha_b" />
-    <axis xyz="0.5176114619414739 0.5250297571001468 -0.6755902076156604" />
+    <axis xyz="0.46271975089809764 0.5739932956948466 -0.6755902076156604" />
   </joint>
   <link name="finger_2_O5" />
   <joint name="finger_2_O5_fixed" type="fixed">
-    <origin xyz="0.02336793726618989 0.02370284147259935 -0.030500000000000003" />
+    <origin xyz="0.020889811964860158 0.02591333521614976 -0.030500000000000003" />
     <parent link="finger_2_alpha_b" />
     <child link="finger_2_O5" />
   </joint>
   <link name="finger_2_O4_b" />
   <joint name="finger_2_O4_b_fixed" type="fixed">
-    <origin xyz="0.023367937266189902 0.023702841472599358 0.030500000000000003" />
+    <origin xyz="0.020889811964860165 0.025913335216149767 0.030500000000000003" />
     <parent link="finger_2_alpha_b" />
     <child link="finger_2_O4_b" />
   </joint>
   <link name="finger_2_S2" />
   <joint name="finger_2_S2_fixed" type="fixed">
-    <origin xyz="0.023367937266189895 0.02370284147259935 0.0" rpy="0.31012474299141063 -1.5707963267948966 0.0" />
+    <origin xyz="0.020889811964860158 0.025913335216149767 0.0" rpy="0.40993363219847806 -1.5707963267948966 0.0" />
     <parent link="finger_2_alpha_b" />
     <child link="finger_2_S2" />
   </joint>
   <link name="finger_2_S2_face" />
   <joint name="finger_2_S2_face_fixed" type="fixed">
-    <origin xyz="0.019558755231992284 0.02248213174856742 3.469446951953614e-18" rpy="0.31012474299141063 -1.5707963267948966 0.0" />
+    <origin xyz="0.017221222862374017 0.024319141376894345 3.469446951953614e-18" rpy="0.40993363219847806 -1.5707963267948966 0.0" />
     <parent link="finger_2_alpha_b" />
     <child link="finger_2_S2_face" />
   </joint>
   <link name="finger_2_intermediate">
     <visual>
-      <origin xyz="-6.938893903907228e-18 0.0 0.02050000000000001" rpy="0.31012474299141024 -1.5707963267948963 0.0" />
+      <origin xyz="-6.938893903907228e-18 0.0 0.02050000000000001" rpy="0.4099336321984776 -1.5707963267948963 0.0" />
       <geometry>
         <box size="0.041 0.008 0.008" />
       </geometry>
     </visual>
     <collision>
-      <origin xyz="-6.938893903907228e-18 0.0 0.02050000000000001" rpy="0.31012474299141024 -1.5707963267948963 0.0" />
+      <origin xyz="-6.938893903907228e-18 0.0 0.02050000000000001" rpy="0.4099336321984776 -1.5707963267948963 0.0" />
       <geometry>
         <box size="0.041 0.008 0.008" />
       </geometry>
     </collision>
   </link>
   <joint name="finger_2_theta6" type="revolute">
-    <origin xyz="0.028080103368145776 0.008998691825589742 0.030500000000000003" rpy="2.8546933565641215 -0.723358801013878 -2.412160928416341" />
+    <origin xyz="0.02704369607129146 0.011751900379993963 0.030500000000000003" rpy="2.7738154168652422 -0.6912176918755659 -2.1879900487389965" />
     <parent link="finger_2_coupler" />
     <child link="finger_2_intermediate" />
-    <axis xyz="0.3051774310079831 -0.9522955085494044 0.0" />
+    <axis xyz="0.3985484598138528 -0.9171472756215365 0.0" />
     <limit lower="-2.3730840468866323" upper="-0.7730840468866322" effort="0" velocity="10.0" />
   </joint>
   <link name="finger_2_O7" />
   <joint name="finger_2_O7_fixed" type="fixed">
-    <origin xyz="0.0 3.469446951953614e-18 0.041" />
+    <origin xyz="-6.938893903907228e-18 0.0 0.041" />
     <parent link="finger_2_intermediate" />
     <child link="finger_2_O7" />
   </joint>
   <link name="finger_2_S3" />
   <joint name="finger_2_S3_fixed" type="fixed">
-    <origin xyz="0.0 3.469446951953614e-18 0.020499999999999997" rpy="0.31012474299141024 -1.5707963267948963 0.0" />
+    <origin xyz="0.0 0.0 0.020499999999999997" rpy="0.4099336321984776 -1.5707963267948963 0.0" />
     <parent link="finger_2_intermediate" />
     <child link="finger_2_S3" />
   </joint>
   <link name="finger_2_S3_face" />
   <joint name="finger_2_S3_face_fixed" type="fixed">
-    <origin xyz="-0.003809182034197625 -0.001220709724031932 0.02050000000000001" rpy="0.31012474299141024 -1.5707963267948963 0.0" />
+    <origin xyz="-0.0036685891024861514 -0.001594193839255409 0.02050000000000001" rpy="0.4099336321984776 -1.5707963267948963 0.0" />
     <parent link="finger_2_intermediate" />
     <child link="finger_2_S3_face" />
   </joint>
   <link name="finger_2_distal">
     <visual>
-      <origin xyz="0.0 3.469446951953614e-18 0.019000000000000003" rpy="0.31012474299141024 -1.5707963267948966 0.0" />
+      <origin xyz="0.0 0.0 0.019000000000000003" rpy="0.4099336321984776 -1.5707963267948966 0.0" />
       <geometry>
         <box size="0.038 0.008 0.008" />
       </geometry>
     </visual>
     <collision>
-      <origin xyz="0.0 3.469446951953614e-18 0.019000000000000003" rpy="0.31012474299141024 -1.5707963267948966 0.0" />
+      <origin xyz="0.0 0.0 0.019000000000000003" rpy="0.4099336321984776 -1.5707963267948966 0.0" />
       <geometry>
         <box size="0.038 0.008 0.008" />
       </geometry>
     </collision>
     <visual>
-      <origin xyz="0.007618364068395236 0.0024414194480638658 0.0" rpy="-2.831467910598383 -1.5707963267948966 0.0" />
+      <origin xyz="0.007337178204972299 0.0031883876785108213 0.0" rpy="-2.731659021391316 -1.5707963267948966 0.0" />
       <geometry>
-        <cylinder radius="0.002" length="0.01600000000000001" />
+        <cylinder radius="0.002" length="0.01600000000000002" />
       </geometry>
     </visual>
   </link>
   <joint name="finger_2_theta7" type="revolute">
-    <origin xyz="0.0 3.469446951953614e-18 0.041" rpy="-1.5707963267948994 1.2606715838034865 -1.2606715838034892" />
+    <origin xyz="-6.938893903907228e-18 0.0 0.041" rpy="-1.5707963267948983 1.160862694596419 -1.1608626945964207" />
     <parent link="finger_2_intermediate" />
     <child link="finger_2_distal" />
-    <axis xyz="0.3051774310079831 -0.9522955085494044 0.0" />
+    <axis xyz="0.3985484598138528 -0.9171472756215365 0.0" />
     <limit lower="1.5707963267948966" upper="3.1707963267948966" effort="0" velocity="10.0" />
   </joint>
   <link name="finger_2_P8" />
   <joint name="finger_2_P8_fixed" type="fixed">
-    <origin xyz="0.015236728136790473 0.0048828388961277315 0.0" />
+    <origin xyz="0.014674356409944599 0.006376775357021643 0.0" />
     <parent link="finger_2_distal" />
     <child link="finger_2_P8" />
   </joint>
   <link name="finger_2_S4" />
   <joint name="finger_2_S4_fixed" type="fixed">
-    <origin xyz="-6.938893903907228e-18 0.0 0.019000000000000003" rpy="0.31012474299141024 -1.5707963267948966 0.0" />
+    <origin xyz="0.0 0.0 0.019000000000000003" rpy="0.4099336321984776 -1.5707963267948966 0.0" />
     <parent link="finger_2_distal" />
     <child link="finger_2_S4" />
   </joint>
   <link name="finger_2_S4_face" />
   <joint name="finger_2_S4_face_fixed" type="fixed">
-    <origin xyz="-0.003809182034197618 -0.0012207097240319285 0.019000000000000003" rpy="0.31012474299141024 -1.5707963267948966 0.0" />
+    <origin xyz="-0.0036685891024861444 -0.001594193839255409 0.019000000000000003" rpy="0.4099336321984776 -1.5707963267948966 0.0" />
     <parent link="finger_2_distal" />
     <child link="finger_2_S4_face" />
   </joint>
@@ -674,17 +674,17 @@
     <origin xyz="0.0 0.0 0.0" />
     <parent link="finger_2_proximal_base" />
     <child link="finger_2_cross_p1" />
-    <axis xyz="-0.6619061136336115 -0.21211777805702467 0.7189480822469724" />
+    <axis xyz="-0.6374758500762286 -0.27701659806406964 0.7189480822469724" />
   </joint>
   <link name="finger_2_lever">
     <visual>
-      <origin xyz="0.018068045575029272 0.00579017719018942 0.0010097411573642672" rpy="3.2641777353707495e-17 -1.5176270074925884 -2.831467910598383" />
+      <origin xyz="0.017401172877719355 0.007561719729985306 0.0010097411573642672" rpy="-6.528355470741499e-17 -1.5176270074925884 -2.731659021391315" />
       <geometry>
         <cylinder radius="0.002" length="0.038" />
       </geometry>
     </visual>
     <visual>
-      <origin xyz="0.013313296739495252 0.004266446350665889 0.0007440198001631444" rpy="0.0 -1.5176270074925884 -2.831467910598383" />
+      <origin xyz="0.012821916857266892 0.00557179348525233 0.0007440198001631444" rpy="-6.528355470741499e-17 -1.5176270074925884 -2.731659021391315" />
       <geometry>
         <cylinder radius="0.002" length="0.028" />
       </geometry>
@@ -694,7 +694,7 @@
     <origin xyz="0.0 0.0 0.0" />
     <parent link="finger_2_cross_p1" />
     <child link="finger_2_lever" />
-    <axis xyz="0.3051774310079833 -0.9522955085494038 -4.108344866866233e-17" />
+    <axis xyz="0.39854845981385284 -0.917147275621536 -4.108344866866233e-17" />
   </joint>
   <link name="finger_2_P2" />
   <joint name="finger_2_P2_fixed" type="fixed">
@@ -704,22 +704,22 @@
   </joint>
   <link name="finger_2_P3" />
   <joint name="finger_2_P3_fixed" type="fixed">
-    <origin xyz="0.036136091150058544 0.01158035438037884 0.0020194823147285344" />
+    <origin xyz="0.03480234575543871 0.015123439459970613 0.0020194823147285344" />
     <parent link="finger_2_lever" />
     <child link="finger_2_P3" />
   </joint>
   <link name="finger_2_P11" />
   <joint name="finger_2_P11_fixed" type="fixed">
-    <origin xyz="0.026626593478990504 0.008532892701331778 0.0014880396003262887" />
+    <origin xyz="0.025643833714533784 0.01114358697050466 0.0014880396003262887" />
     <parent link="finger_2_lever" />
     <child link="finger_2_P11" />
   </joint>
   <link name="finger_2_cross_p6" />
   <joint name="finger_2_psi6" type="continuous">
-    <origin xyz="0.028080103368145776 0.008998691825589742 0.030500000000000003" />
+    <origin xyz="0.02704369607129146 0.011751900379993963 0.030500000000000003" />
     <parent link="finger_2_coupler" />
     <child link="finger_2_cross_p6" />
-    <axis xyz="-0.6619061136336116 -0.21211777805702464 -0.7189480822469724" />
+    <axis xyz="-0.6374758500762288 -0.27701659806406964 -0.7189480822469724" />
   </joint>
   <link name="finger_2_P6" />
   <joint name="finger_2_P6_fixed" type="fixed">
@@ -729,7 +729,7 @@
   </joint>
   <link name="finger_2_rocker">
     <visual>
-      <origin xyz="0.016888819903031434 0.005412276572231927 -0.006817259316517086" rpy="1.9399864817504713 -0.10682799145045423 1.8396878850494314" />
+      <origin xyz="0.016265471194044256 0.007068197949058712 -0.006817259316517086" rpy="-3.141592653589793 -1.203811009436185 0.4099336321984777" />
       <geometry>
         <cylinder radius="0.002" length="0.03800000000000001" />
       </geometry>
@@ -739,7 +739,7 @@
     <origin xyz="0.0 0.0 0.0" />
     <parent link="finger_2_cross_p6" />
     <child link="finger_2_rocker" />
-    <axis xyz="-0.3051774310079833 0.9522955085494038 4.108344866866233e-17" />
+    <axis xyz="-0.39854845981385284 0.917147275621536 4.108344866866233e-17" />
   </joint>
   <link name="finger_2_P5" />
   <joint name="finger_2_P5_fixed" type="fixed">
@@ -749,48 +749,48 @@
   </joint>
   <link name="finger_2_P4" />
   <joint name="finger_2_P4_fixed" type="fixed">
-    <origin xyz="0.014222164128868578 0.004557706587142676 -0.005740849950751227" />
+    <origin xyz="0.013697238900247793 0.005952166693944182 -0.005740849950751227" />
     <parent link="finger_2_rocker" />
     <child link="finger_2_P4" />
   </joint>
   <link name="finger_2_P7" />
   <joint name="finger_2_P7_fixed" type="fixed">
-    <origin xyz="0.03377763980606287 0.010824553144463855 -0.013634518633034172" />
+    <origin xyz="0.03253094238808851 0.014136395898117424 -0.013634518633034172" />
     <parent link="finger_2_rocker" />
     <child link="finger_2_P7" />
   </joint>
   <link name="finger_2_rod_p3p4">
     <visual>
-      <origin xyz="-0.010956963510594983 -0.003511323896618084 0.02661983386726012" rpy="-0.39307988637865665 -0.11220155786313869 1.6171909249248753" />
+      <origin xyz="-0.010552553427595458 -0.0045856363830132155 0.02661983386726012" rpy="-0.3817710840008363 -0.14753125749794008 1.6297423852384945" />
       <geometry>
         <cylinder radius="0.002" length="0.058" />
       </geometry>
     </visual>
   </link>
   <joint name="finger_2_rod_p3" type="continuous">
-    <origin xyz="0.036136091150058544 0.01158035438037884 0.0020194823147285344" />
+    <origin xyz="0.03480234575543871 0.015123439459970613 0.0020194823147285344" />
     <parent link="finger_2_lever" />
     <child link="finger_2_rod_p3p4" />
-    <axis xyz="0.3051774310079833 -0.9522955085494038 -4.108344866866233e-17" />
+    <axis xyz="0.39854845981385284 -0.917147275621536 -4.108344866866233e-17" />
   </joint>
   <link name="finger_2_P4_b" />
   <joint name="finger_2_P4_b_fixed" type="fixed">
-    <origin xyz="-0.021913927021189966 -0.007022647793236168 0.05323966773452024" />
+    <origin xyz="-0.021105106855190917 -0.009171272766026431 0.05323966773452024" />
     <parent link="finger_2_rod_p3p4" />
     <child link="finger_2_P4_b" />
   </joint>
   <link name="finger_2_cross_p7" />
   <joint name="finger_2_rod_p7a" type="continuous">
-    <origin xyz="0.03377763980606287 0.010824553144463855 -0.013634518633034172" />
+    <origin xyz="0.03253094238808851 0.014136395898117424 -0.013634518633034172" />
     <parent link="finger_2_rocker" />
     <child link="finger_2_cross_p7" />
-    <axis xyz="0.3051774310079833 -0.9522955085494038 -1.9228647580140494e-17" />
+    <axis xyz="0.39854845981385284 -0.917147275621536 -3.102768917991882e-17" />
   </joint>
   <link name="finger_2_rod_p7p8">
     <visual>
-      <origin xyz="-0.009270455834636197 -0.00297085712416806 0.027317259316517087" rpy="-0.3287756742030671 -0.09716220472130377 1.6038797332802188" />
+      <origin xyz="-0.00892829298907196 -0.0038798102705478905 0.027317259316517087" rpy="-0.318568934365247 -0.1275119928442645 1.6127115963731495" />
       <geometry>
-        <cylinder radius="0.002" length="0.058" />
+        <cylinder radius="0.002" length="0.057999999999999996" />
       </geometry>
     </visual>
   </link>
@@ -798,24 +798,24 @@
     <origin xyz="0.0 0.0 0.0" />
     <parent link="finger_2_cross_p7" />
     <child link="finger_2_rod_p7p8" />
-    <axis xyz="0.8970380466551234 0.2874693455308132 0.33568455167500133" />
+    <axis xyz="0.8639293089514024 0.3754224698942589 0.3356845516750013" />
   </joint>
   <link name="finger_2_P8_b" />
   <joint name="finger_2_P8_b_fixed" type="fixed">
-    <origin xyz="-0.018540911669272395 -0.00594171424833612 0.054634518633034174" />
+    <origin xyz="-0.01785658597814392 -0.007759620541095781 0.054634518633034174" />
     <parent link="finger_2_rod_p7p8" />
     <child link="finger_2_P8_b" />
   </joint>
   <link name="finger_2_cross_p9" />
   <joint name="finger_2_actuator_p9a" type="continuous">
-    <origin xyz="0.03178384190649833 0.023969333724795726 -0.09994295399950295" />
+    <origin xyz="0.031902546943735594 0.03615399464433528 -0.09994295399950295" />
     <parent link="hand" />
     <child link="finger_2_cross_p9" />
-    <axis xyz="0.30517743100798334 -0.9522955085494038 -9.459239802665872e-18" />
+    <axis xyz="0.3985484598138529 -0.917147275621536 -1.6372470740833464e-17" />
   </joint>
   <link name="finger_2_actuator_cylinder">
     <visual>
-      <origin xyz="0.011191031839684569 0.003586334616201021 0.03803662259993597" rpy="0.287248236403543 0.08652992295042555 1.5963214281393265" />
+      <origin xyz="0.010777982539049324 0.004683597122313515 0.03803662259993597" rpy="0.27795319548828096 0.11343361876877785 1.6030828365656344" />
       <geometry>
         <cylinder radius="0.002" length="0.07962124461288345" />
       </geometry>
@@ -825,7 +825,7 @@
     <origin xyz="0.0 0.0 0.0" />
     <parent link="finger_2_cross_p9" />
     <child link="finger_2_actuator_cylinder" />
-    <axis xyz="0.9098603026973205 0.2915784304981937 -0.2951884964624301" />
+    <axis xyz="0.8762783089108123 0.38078875625293435 -0.29518849646243006" />
   </joint>
   <link name="finger_2_P9" />
   <joint name="finger_2_P9_fixed" type="fixed">
@@ -835,7 +835,7 @@
   </joint>
   <link name="finger_2_actuator_piston">
     <visual>
-      <origin xyz="-0.009698894261059958 -0.0031081566673742175 -0.03296507291994451" rpy="0.2872482364035429 0.08652992295042557 1.5963214281393265" />
+      <origin xyz="-0.009340918200509411 -0.004059117506005048 -0.03296507291994451" rpy="0.27795319548828085 0.11343361876877793 1.6030828365656344" />
       <geometry>
         <cylinder radius="0.002" length="0.06900507866449898" />
       </geometry>
@@ -845,7 +845,7 @@
     <origin xyz="0.0 0.0 0.0" />
     <parent link="finger_2_actuator_cylinder" />
     <child link="finger_2_actuator_piston" />
-    <axis xyz="0.28110667935662376 0.09008486701351358 0.9554390360228379" />
+    <axis xyz="0.27073132532533517 0.11764692061986846 0.9554390360228379" />
     <limit lower="0.08997738601864896" upper="0.12899999106867" effort="20.0" velocity="10.0" />
   </joint>
   <link name="finger_2_P11_b" />
@@ -856,23 +856,23 @@
   </joint>
   <link name="finger_3_proximal_base">
     <visual>
-      <origin xyz="-5.204170427930421e-18 1.734723475976807e-18 0.0" rpy="1.2606715838034859 -1.5707963267948966 0.0" />
+      <origin xyz="-3.469446951953614e-18 1.734723475976807e-18 0.0" rpy="1.1608626945964184 -1.5707963267948966 0.0" />
       <geometry>
-        <cylinder radius="0.002" length="0.0308814848227267" />
+        <cylinder radius="0.002" length="0.030881484822726697" />
       </geometry>
     </visual>
     <visual>
-      <origin xyz="-0.014040051684072886 0.004499345912794876 0.015250000000000001" rpy="-0.7555925212063302 0.15669321188063753 1.4248250793540447" />
+      <origin xyz="-0.013521848035645729 0.005875950189996985 0.015250000000000001" rpy="-0.7452655588743796 0.20878569504645952 1.381809850008516" />
       <geometry>
         <cylinder radius="0.002" length="0.04242309111483612" />
       </geometry>
     </visual>
   </link>
   <joint name="finger_3_theta1" type="revolute">
-    <origin xyz="0.035 -0.025 0.0" rpy="0.30576492393722093 0.7541248090232131 0.12188727364892335" />
+    <origin xyz="0.035 -0.0375 0.0" rpy="0.39101651329330067 0.7199954815207285 0.14880786448337519" />
     <parent link="hand" />
     <child link="finger_3_proximal_base" />
-    <axis xyz="-0.30517743100798356 -0.9522955085494037 -0.0" />
+    <axis xyz="-0.3985484598138531 -0.9171472756215359 -0.0" />
     <limit lower="0.40228772009173563" upper="2.0022877200917355" effort="0" velocity="10.0" />
   </joint>
   <link name="finger_3_O1" />
@@ -889,58 +889,58 @@
   </joint>
   <link name="finger_3_C" />
   <joint name="finger_3_C_fixed" type="fixed">
-    <origin xyz="-0.028080103368145773 0.008998691825589752 0.030500000000000003" />
+    <origin xyz="-0.027043696071291458 0.01175190037999397 0.030500000000000003" />
     <parent link="finger_3_proximal_base" />
     <child link="finger_3_C" />
   </joint>
   <link name="finger_3_alpha_a">
     <visual>
-      <origin xyz="0.03279226947010165 0.00570545782141986 3.469446951953614e-18" rpy="-0.31012474299141074 -1.5707963267948963 0.0" />
+      <origin xyz="0.03319758017772276 0.0024095344561618354 3.469446951953614e-18" rpy="-0.4099336321984781 -1.5707963267948966 0.0" />
       <geometry>
         <box size="0.061 0.008 0.008" />
       </geometry>
     </visual>
     <collision>
-      <origin xyz="0.03279226947010165 0.00570545782141986 3.469446951953614e-18" rpy="-0.31012474299141074 -1.5707963267948963 0.0" />
+      <origin xyz="0.03319758017772276 0.0024095344561618354 3.469446951953614e-18" rpy="-0.4099336321984781 -1.5707963267948966 0.0" />
       <geometry>
         <box size="0.061 0.008 0.008" />
       </geometry>
     </collision>
   </link>
   <joint name="finger_3_theta2" type="revolute">
-    <origin xyz="-0.028080103368145773 0.008998691825589752 0.030500000000000003" rpy="1.1217290012316334 0.884397472550146 -0.9472624246512604" />
+    <origin xyz="-0.027043696071291458 0.01175190037999397 0.030500000000000003" rpy="1.1676947637566408 0.7934755262782165 -0.985356361032379" />
     <parent link="finger_3_proximal_base" />
     <child link="finger_3_alpha_a" />
-    <axis xyz="0.7263651193276935 0.12637873554476833 -0.6755902076156604" />
+    <axis xyz="0.7353429535936146 0.05337238962280195 -0.6755902076156604" />
     <limit lower="-2.5108283394740387" upper="-1.310828339474039" effort="0" velocity="10.0" />
   </joint>
   <link name="finger_3_O2" />
   <joint name="finger_3_O2_fixed" type="fixed">
-    <origin xyz="0.03279226947010165 0.005705457821419856 -0.030500000000000003" />
+    <origin xyz="0.03319758017772276 0.002409534456161832 -0.030500000000000003" />
     <parent link="finger_3_alpha_a" />
     <child link="finger_3_O2" />
   </joint>
   <link name="finger_3_O3" />
   <joint name="finger_3_O3_fixed" type="fixed">
-    <origin xyz="0.03279226947010166 0.005705457821419865 0.030500000000000003" />
+    <origin xyz="0.03319758017772276 0.002409534456161839 0.030500000000000003" />
     <parent link="finger_3_alpha_a" />
     <child link="finger_3_O3" />
   </joint>
   <link name="finger_3_S1" />
   <joint name="finger_3_S1_fixed" type="fixed">
-    <origin xyz="0.03279226947010165 0.00570545782141986 0.0" rpy="-0.31012474299141074 -1.5707963267948963 0.0" />
+    <origin xyz="0.03319758017772276 0.0024095344561618354 0.0" rpy="-0.4099336321984781 -1.5707963267948966 0.0" />
     <parent link="finger_3_alpha_a" />
     <child link="finger_3_S1" />
   </joint>
   <link name="finger_3_S1_face" />
   <joint name="finger_3_S1_face_fixed" type="fixed">
-    <origin xyz="0.02898308743590404 0.0069261675454517935 3.469446951953614e-18" rpy="-0.31012474299141074 -1.5707963267948963 0.0" />
+    <origin xyz="0.029528991075236613 0.004003728295417248 3.469446951953614e-18" rpy="-0.4099336321984781 -1.5707963267948966 0.0" />
     <parent link="finger_3_alpha_a" />
     <child link="finger_3_S1_face" />
   </joint>
   <link name="finger_3_coupler">
     <visual>
-      <origin xyz="0.028080103368145776 -0.008998691825589746 0.030500000000000003" rpy="1.260671583803486 -1.5707963267948966 0.0" />
+      <origin xyz="0.027043696071291458 -0.011751900379993968 0.030500000000000003" rpy="1.1608626945964189 -1.5707963267948966 0.0" />
       <geometry>
         <cylinder radius="0.002" length="0.030881484822726707" />
       </geometry>
@@ -950,145 +950,145 @@
     <origin xyz="0.0 0.0 0.0" />
     <parent link="finger_3_alpha_a" />
     <child link="finger_3_coupler" />
-    <axis xyz="-0.7263651193276937 -0.1263787355447685 -0.6755902076156604" />
+    <axis xyz="-0.7353429535936147 -0.053372389622802115 -0.6755902076156604" />
   </joint>
   <link name="finger_3_O4" />
   <joint name="finger_3_O4_fixed" type="fixed">
-    <origin xyz="0.023367937266189895 -0.023702841472599358 0.030500000000000003" />
+    <origin xyz="0.020889811964860158 -0.025913335216149774 0.030500000000000003" />
     <parent link="finger_3_coupler" />
     <child link="finger_3_O4" />
   </joint>
   <link name="finger_3_O6" />
   <joint name="finger_3_O6_fixed" type="fixed">
-    <origin xyz="0.028080103368145773 -0.008998691825589749 0.030500000000000003" />
+    <origin xyz="0.027043696071291458 -0.01175190037999397 0.030500000000000003" />
     <parent link="finger_3_coupler" />
     <child link="finger_3_O6" />
   </joint>
   <link name="finger_3_alpha_b">
     <visual>
-      <origin xyz="0.023367937266189888 -0.023702841472599358 3.469446951953614e-18" rpy="-0.31012474299141085 -1.5707963267948966 0.0" />
+      <origin xyz="0.020889811964860155 -0.025913335216149767 3.469446951953614e-18" rpy="-0.4099336321984783 -1.5707963267948966 0.0" />
       <geometry>
         <box size="0.061 0.008 0.008" />
       </geometry>
     </visual>
     <collision>
-      <origin xyz="0.023367937266189888 -0.023702841472599358 3.469446951953614e-18" rpy="-0.31012474299141085 -1.5707963267948966 0.0" />
+      <origin xyz="0.020889811964860155 -0.025913335216149767 3.469446951953614e-18" rpy="-0.4099336321984783 -1.5707963267948966 0.0" />
       <geometry>
         <box size="0.061 0.008 0.008" />
       </geometry>
     </collision>
   </link>
   <joint name="finger_3_alpha_b" type="continuous">
-    <origin xyz="-0.028080103368145773 0.008998691825589752 0.030500000000000003" />
+    <origin xyz="-0.027043696071291458 0.01175190037999397 0.030500000000000003" />
     <parent link="finger_3_proximal_base" />
     <child link="finger_3_alpha_b" />
-    <axis xyz="-0.5176114619414738 0.525029757100147 0.6755902076156604" />
+    <axis xyz="-0.46271975089809747 0.5739932956948466 0.6755902076156604" />
   </joint>
   <link name="finger_3_O5" />
   <joint name="finger_3_O5_fixed" type="fixed">
-    <origin xyz="0.023367937266189884 -0.023702841472599358 -0.030500000000000003" />
+    <origin xyz="0.02088981196486015 -0.025913335216149767 -0.030500000000000003" />
     <parent link="finger_3_alpha_b" />
     <child link="finger_3_O5" />
   </joint>
   <link name="finger_3_O4_b" />
   <joint name="finger_3_O4_b_fixed" type="fixed">
-    <origin xyz="0.023367937266189895 -0.023702841472599358 0.030500000000000003" />
+    <origin xyz="0.020889811964860158 -0.025913335216149774 0.030500000000000003" />
     <parent link="finger_3_alpha_b" />
     <child link="finger_3_O4_b" />
   </joint>
   <link name="finger_3_S2" />
   <joint name="finger_3_S2_fixed" type="fixed">
-    <origin xyz="0.023367937266189888 -0.023702841472599358 0.0" rpy="-0.31012474299141085 -1.5707963267948966 0.0" />
+    <origin xyz="0.02088981196486015 -0.025913335216149774 0.0" rpy="-0.4099336321984783 -1.5707963267948966 0.0" />
     <parent link="finger_3_alpha_b" />
     <child link="finger_3_S2" />
   </joint>
   <link name="finger_3_S2_face" />
   <joint name="finger_3_S2_face_fixed" type="fixed">
-    <origin xyz="0.019558755231992273 -0.022482131748567426 3.469446951953614e-18" rpy="-0.31012474299141085 -1.5707963267948966 0.0" />
+    <origin xyz="0.01722122286237401 -0.02431914137689435 3.469446951953614e-18" rpy="-0.4099336321984783 -1.5707963267948966 0.0" />
     <parent link="finger_3_alpha_b" />
     <child link="finger_3_S2_face" />
   </joint>
   <link name="finger_3_intermediate">
     <visual>
-      <origin xyz="-6.938893903907228e-18 0.0 0.02050000000000001" rpy="-0.31012474299141046 -1.5707963267948963 0.0" />
+      <origin xyz="-6.938893903907228e-18 0.0 0.02050000000000001" rpy="-0.4099336321984779 -1.5707963267948963 0.0" />
       <geometry>
         <box size="0.041 0.008 0.008" />
       </geometry>
     </visual>
     <collision>
-      <origin xyz="-6.938893903907228e-18 0.0 0.02050000000000001" rpy="-0.31012474299141046 -1.5707963267948963 0.0" />
+      <origin xyz="-6.938893903907228e-18 0.0 0.02050000000000001" rpy="-0.4099336321984779 -1.5707963267948963 0.0" />
       <geometry>
         <box size="0.041 0.008 0.008" />
       </geometry>
     </collision>
   </link>
   <joint name="finger_3_theta6" type="revolute">
-    <origin xyz="0.028080103368145773 -0.008998691825589749 0.030500000000000003" rpy="-2.854693356564121 -0.723358801013878 2.4121609284163408" />
+    <origin xyz="0.027043696071291458 -0.01175190037999397 0.030500000000000003" rpy="-2.7738154168652422 -0.6912176918755659 2.1879900487389956" />
     <parent link="finger_3_coupler" />
     <child link="finger_3_intermediate" />
-    <axis xyz="-0.30517743100798334 -0.9522955085494043 -0.0" />
+    <axis xyz="-0.398548459813853 -0.9171472756215364 -0.0" />
     <limit lower="-2.3730840468866323" upper="-0.7730840468866322" effort="0" velocity="10.0" />
   </joint>
   <link name="finger_3_O7" />
   <joint name="finger_3_O7_fixed" type="fixed">
-    <origin xyz="0.0 -3.469446951953614e-18 0.041" />
+    <origin xyz="-6.938893903907228e-18 0.0 0.041" />
     <parent link="finger_3_intermediate" />
     <child link="finger_3_O7" />
   </joint>
   <link name="finger_3_S3" />
   <joint name="finger_3_S3_fixed" type="fixed">
-    <origin xyz="0.0 -3.469446951953614e-18 0.020499999999999997" rpy="-0.31012474299141046 -1.5707963267948963 0.0" />
+    <origin xyz="0.0 0.0 0.020499999999999997" rpy="-0.4099336321984779 -1.5707963267948963 0.0" />
     <parent link="finger_3_intermediate" />
     <child link="finger_3_S3" />
   </joint>
   <link name="finger_3_S3_face" />
   <joint name="finger_3_S3_face_fixed" type="fixed">
-    <origin xyz="-0.003809182034197625 0.0012207097240319355 0.02050000000000001" rpy="-0.31012474299141046 -1.5707963267948963 0.0" />
+    <origin xyz="-0.0036685891024861514 0.0015941938392554159 0.02050000000000001" rpy="-0.4099336321984779 -1.5707963267948963 0.0" />
     <parent link="finger_3_intermediate" />
     <child link="finger_3_S3_face" />
   </joint>
   <link name="finger_3_distal">
     <visual>
-      <origin xyz="0.0 -3.469446951953614e-18 0.019000000000000003" rpy="-0.31012474299141046 -1.5707963267948966 0.0" />
+      <origin xyz="0.0 0.0 0.019000000000000003" rpy="-0.4099336321984779 -1.5707963267948966 0.0" />
       <geometry>
         <box size="0.038 0.008 0.008" />
       </geometry>
     </visual>
     <collision>
-      <origin xyz="0.0 -3.469446951953614e-18 0.019000000000000003" rpy="-0.31012474299141046 -1.5707963267948966 0.0" />
+      <origin xyz="0.0 0.0 0.019000000000000003" rpy="-0.4099336321984779 -1.5707963267948966 0.0" />
       <geometry>
         <box size="0.038 0.008 0.008" />
       </geometry>
     </collision>
     <visual>
-      <origin xyz="0.007618364068395236 -0.0024414194480638675 0.0" rpy="2.831467910598383 -1.5707963267948966 0.0" />
+      <origin xyz="0.007337178204972296 -0.0031883876785108248 0.0" rpy="2.7316590213913154 -1.5707963267948966 0.0" />
       <geometry>
         <cylinder radius="0.002" length="0.016000000000000014" />
       </geometry>
     </visual>
   </link>
   <joint name="finger_3_theta7" type="revolute">
-    <origin xyz="0.0 -3.469446951953614e-18 0.041" rpy="1.5707963267948988 1.2606715838034863 1.2606715838034888" />
+    <origin xyz="-6.938893903907228e-18 0.0 0.041" rpy="1.5707963267948983 1.1608626945964189 1.1608626945964204" />
     <parent link="finger_3_intermediate" />
     <child link="finger_3_distal" />
-    <axis xyz="-0.30517743100798334 -0.9522955085494043 -0.0" />
+    <axis xyz="-0.398548459813853 -0.9171472756215364 -0.0" />
     <limit lower="1.5707963267948966" upper="3.1707963267948966" effort="0" velocity="10.0" />
   </joint>
   <link name="finger_3_P8" />
   <joint name="finger_3_P8_fixed" type="fixed">
-    <origin xyz="0.015236728136790473 -0.004882838896127735 0.0" />
+    <origin xyz="0.014674356409944592 -0.0063767753570216495 0.0" />
     <parent link="finger_3_distal" />
     <child link="finger_3_P8" />
   </joint>
   <link name="finger_3_S4" />
   <joint name="finger_3_S4_fixed" type="fixed">
-    <origin xyz="0.0 0.0 0.019000000000000003" rpy="-0.31012474299141046 -1.5707963267948966 0.0" />
+    <origin xyz="0.0 0.0 0.019000000000000003" rpy="-0.4099336321984779 -1.5707963267948966 0.0" />
     <parent link="finger_3_distal" />
     <child link="finger_3_S4" />
   </joint>
   <link name="finger_3_S4_face" />
   <joint name="finger_3_S4_face_fixed" type="fixed">
-    <origin xyz="-0.003809182034197618 0.001220709724031932 0.019000000000000003" rpy="-0.31012474299141046 -1.5707963267948966 0.0" />
+    <origin xyz="-0.0036685891024861444 0.0015941938392554159 0.019000000000000003" rpy="-0.4099336321984779 -1.5707963267948966 0.0" />
     <parent link="finger_3_distal" />
     <child link="finger_3_S4_face" />
   </joint>
@@ -1097,19 +1097,19 @@
     <origin xyz="0.0 0.0 0.0" />
     <parent link="finger_3_proximal_base" />
     <child link="finger_3_cross_p1" />
-    <axis xyz="0.6619061136336115 -0.2121177780570248 -0.7189480822469724" />
+    <axis xyz="0.6374758500762285 -0.2770165980640698 -0.7189480822469724" />
   </joint>
   <link name="finger_3_lever">
     <visual>
-      <origin xyz="0.018068045575029272 -0.005790177190189424 0.0010097411573642672" rpy="9.792533206112248e-17 -1.5176270074925884 2.8314679105983824" />
+      <origin xyz="0.017401172877719348 -0.007561719729985306 0.0010097411573642672" rpy="0.0 -1.5176270074925884 2.731659021391315" />
       <geometry>
-        <cylinder radius="0.002" length="0.038" />
+        <cylinder radius="0.002" length="0.03799999999999999" />
       </geometry>
     </visual>
     <visual>
-      <origin xyz="0.013313296739495252 -0.004266446350665892 0.0007440198001631444" rpy="3.2641777353707495e-17 -1.5176270074925884 2.8314679105983824" />
+      <origin xyz="0.012821916857266892 -0.005571793485252333 0.0007440198001631444" rpy="0.0 -1.5176270074925884 2.731659021391315" />
       <geometry>
-        <cylinder radius="0.002" length="0.028" />
+        <cylinder radius="0.002" length="0.028000000000000004" />
       </geometry>
     </visual>
   </link>
@@ -1117,7 +1117,7 @@
     <origin xyz="0.0 0.0 0.0" />
     <parent link="finger_3_cross_p1" />
     <child link="finger_3_lever" />
-    <axis xyz="-0.3051774310079835 -0.9522955085494037 4.108344866866233e-17" />
+    <axis xyz="-0.39854845981385306 -0.9171472756215359 4.108344866866233e-17" />
   </joint>
   <link name="finger_3_P2" />
   <joint name="finger_3_P2_fixed" type="fixed">
@@ -1127,22 +1127,22 @@
   </joint>
   <link name="finger_3_P3" />
   <joint name="finger_3_P3_fixed" type="fixed">
-    <origin xyz="0.036136091150058544 -0.011580354380378848 0.0020194823147285344" />
+    <origin xyz="0.034802345755438696 -0.015123439459970613 0.0020194823147285344" />
     <parent link="finger_3_lever" />
     <child link="finger_3_P3" />
   </joint>
   <link name="finger_3_P11" />
   <joint name="finger_3_P11_fixed" type="fixed">
-    <origin xyz="0.026626593478990504 -0.008532892701331785 0.0014880396003262887" />
+    <origin xyz="0.025643833714533784 -0.011143586970504667 0.0014880396003262887" />
     <parent link="finger_3_lever" />
     <child link="finger_3_P11" />
   </joint>
   <link name="finger_3_cross_p6" />
   <joint name="finger_3_psi6" type="continuous">
-    <origin xyz="0.028080103368145773 -0.008998691825589749 0.030500000000000003" />
+    <origin xyz="0.027043696071291458 -0.01175190037999397 0.030500000000000003" />
     <parent link="finger_3_coupler" />
     <child link="finger_3_cross_p6" />
-    <axis xyz="0.6619061136336116 -0.21211777805702478 0.7189480822469724" />
+    <axis xyz="0.6374758500762286 -0.27701659806406975 0.7189480822469724" />
   </joint>
   <link name="finger_3_P6" />
   <joint name="finger_3_P6_fixed" type="fixed">
@@ -1152,7 +1152,7 @@
   </joint>
   <link name="finger_3_rocker">
     <visual>
-      <origin xyz="0.016888819903031427 -0.005412276572231934 -0.006817259316517086" rpy="1.9399864817504715 0.10682799145045441 1.3019047685403615" />
+      <origin xyz="0.01626547119404425 -0.007068197949058715 -0.006817259316517086" rpy="3.141592653589793 -1.203811009436185 -0.40993363219847817" />
       <geometry>
         <cylinder radius="0.002" length="0.038000000000000006" />
       </geometry>
@@ -1162,7 +1162,7 @@
     <origin xyz="0.0 0.0 0.0" />
     <parent link="finger_3_cross_p6" />
     <child link="finger_3_rocker" />
-    <axis xyz="0.3051774310079835 0.9522955085494037 -4.108344866866233e-17" />
+    <axis xyz="0.39854845981385306 0.9171472756215359 -4.108344866866233e-17" />
   </joint>
   <link name="finger_3_P5" />
   <joint name="finger_3_P5_fixed" type="fixed">
@@ -1172,46 +1172,46 @@
   </joint>
   <link name="finger_3_P4" />
   <joint name="finger_3_P4_fixed" type="fixed">
-    <origin xyz="0.014222164128868571 -0.00455770658714268 -0.005740849950751227" />
+    <origin xyz="0.013697238900247787 -0.005952166693944182 -0.005740849950751227" />
     <parent link="finger_3_rocker" />
     <child link="finger_3_P4" />
   </joint>
   <link name="finger_3_P7" />
   <joint name="finger_3_P7_fixed" type="fixed">
-    <origin xyz="0.033777639806062854 -0.010824553144463869 -0.013634518633034172" />
+    <origin xyz="0.0325309423880885 -0.01413639589811743 -0.013634518633034172" />
     <parent link="finger_3_rocker" />
     <child link="finger_3_P7" />
   </joint>
   <link name="finger_3_rod_p3p4">
     <visual>
-      <origin xyz="-0.010956963510594987 0.0035113238966180856 0.02661983386726012" rpy="-0.39307988637865676 0.11220155786313875 1.524401728664918" />
+      <origin xyz="-0.010552553427595455 0.0045856363830132155 0.02661983386726012" rpy="-0.3817710840008362 0.14753125749794008 1.5118502683512989" />
       <geometry>
         <cylinder radius="0.002" length="0.058" />
       </geometry>
     </visual>
   </link>
   <joint name="finger_3_rod_p3" type="continuous">
-    <origin xyz="0.036136091150058544 -0.011580354380378848 0.0020194823147285344" />
+    <origin xyz="0.034802345755438696 -0.015123439459970613 0.0020194823147285344" />
     <parent link="finger_3_lever" />
     <child link="finger_3_rod_p3p4" />
-    <axis xyz="-0.3051774310079835 -0.9522955085494037 4.108344866866233e-17" />
+    <axis xyz="-0.39854845981385306 -0.9171472756215359 4.108344866866233e-17" />
   </joint>
   <link name="finger_3_P4_b" />
   <joint name="finger_3_P4_b_fixed" type="fixed">
-    <origin xyz="-0.021913927021189973 0.007022647793236171 0.05323966773452024" />
+    <origin xyz="-0.02110510685519091 0.009171272766026431 0.05323966773452024" />
     <parent link="finger_3_rod_p3p4" />
     <child link="finger_3_P4_b" />
   </joint>
   <link name="finger_3_cross_p7" />
   <joint name="finger_3_rod_p7a" type="continuous">
-    <origin xyz="0.033777639806062854 -0.010824553144463869 -0.013634518633034172" />
+    <origin xyz="0.0325309423880885 -0.01413639589811743 -0.013634518633034172" />
     <parent link="finger_3_rocker" />
     <child link="finger_3_cross_p7" />
-    <axis xyz="0.30517743100798356 0.9522955085494038 -1.7845918051777747e-17" />
+    <axis xyz="0.3985484598138531 0.917147275621536 -2.5776412964293828e-17" />
   </joint>
   <link name="finger_3_rod_p7p8">
     <visual>
-      <origin xyz="-0.00927045583463619 0.002970857124168065 0.027317259316517087" rpy="-0.3287756742030668 0.09716220472130398 1.5377129203095743" />
+      <origin xyz="-0.008928292989071957 0.0038798102705478905 0.027317259316517087" rpy="-0.3185689343652469 0.1275119928442645 1.5288810572166438" />
       <geometry>
         <cylinder radius="0.002" length="0.057999999999999996" />
       </geometry>
@@ -1221,24 +1221,24 @@
     <origin xyz="0.0 0.0 0.0" />
     <parent link="finger_3_cross_p7" />
     <child link="finger_3_rod_p7p8" />
-    <axis xyz="-0.8970380466551234 0.28746934553081344 -0.33568455167500133" />
+    <axis xyz="-0.8639293089514024 0.37542246989425915 -0.3356845516750013" />
   </joint>
   <link name="finger_3_P8_b" />
   <joint name="finger_3_P8_b_fixed" type="fixed">
-    <origin xyz="-0.01854091166927238 0.00594171424833613 0.054634518633034174" />
+    <origin xyz="-0.017856585978143914 0.007759620541095781 0.054634518633034174" />
     <parent link="finger_3_rod_p7p8" />
     <child link="finger_3_P8_b" />
   </joint>
   <link name="finger_3_cross_p9" />
   <joint name="finger_3_actuator_p9a" type="continuous">
-    <origin xyz="0.03178384190649833 -0.023969333724795726 -0.09994295399950295" />
+    <origin xyz="0.0319025469437356 -0.03615399464433528 -0.09994295399950295" />
     <parent link="hand" />
     <child link="finger_3_cross_p9" />
-    <axis xyz="0.30517743100798356 0.9522955085494037 -2.2177655770624774e-17" />
+    <axis xyz="0.3985484598138531 0.9171472756215359 -2.1085371407255372e-17" />
   </joint>
   <link name="finger_3_actuator_cylinder">
     <visual>
-      <origin xyz="0.011191031839684569 -0.0035863346162010225 0.03803662259993597" rpy="0.287248236403543 -0.0865299229504256 1.5452712254504668" />
+      <origin xyz="0.010777982539049321 -0.004683597122313518 0.03803662259993597" rpy="0.27795319548828096 -0.11343361876877793 1.5385098170241587" />
       <geometry>
         <cylinder radius="0.002" length="0.07962124461288345" />
       </geometry>
@@ -1248,7 +1248,7 @@
     <origin xyz="0.0 0.0 0.0" />
     <parent link="finger_3_cross_p9" />
     <child link="finger_3_actuator_cylinder" />
-    <axis xyz="-0.9098603026973204 0.29157843049819393 0.2951884964624301" />
+    <axis xyz="-0.8762783089108122 0.38078875625293457 0.2951884964624301" />
   </joint>
   <link name="finger_3_P9" />
   <joint name="finger_3_P9_fixed" type="fixed">
@@ -1258,7 +1258,7 @@
   </joint>
   <link name="finger_3_actuator_piston">
     <visual>
-      <origin xyz="-0.009698894261059958 0.003108156667374219 -0.03296507291994451" rpy="0.2872482364035429 -0.08652992295042561 1.5452712254504668" />
+      <origin xyz="-0.009340918200509411 0.004059117506005051 -0.03296507291994451" rpy="0.27795319548828085 -0.11343361876877803 1.5385098170241587" />
       <geometry>
         <cylinder radius="0.002" length="0.06900507866449898" />
       </geometry>
@@ -1268,7 +1268,7 @@
     <origin xyz="0.0 0.0 0.0" />
     <parent link="finger_3_actuator_cylinder" />
     <child link="finger_3_actuator_piston" />
-    <axis xyz="0.28110667935662376 -0.09008486701351365 0.9554390360228379" />
+    <axis xyz="0.27073132532533517 -0.11764692061986853 0.9554390360228379" />
     <limit lower="0.08997738601864896" upper="0.12899999106867" effort="20.0" velocity="10.0" />
   </joint>
   <link name="finger_3_P11_b" />

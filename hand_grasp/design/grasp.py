@@ -31,7 +31,7 @@ from hand_grasp.sim.quasistatic import HandSim, SimConfig
 from .parts import Part
 
 #: bumped whenever grasp_part's numbers change (a results file of an older evaluator is not resumed)
-GRASP_METHOD = 'rest-monitor-3'
+GRASP_METHOD = 'rest-monitor-4'
 #: the monitor's statuses of a finger whose criterion was evaluated (others: undefined, singular, ...)
 _JUDGED = (S_OK, S_EJECTION_RISK)
 
@@ -94,7 +94,7 @@ def judge(p: FingerParams, q: np.ndarray, position: np.ndarray, in_contact: np.n
     q (3, 4) rad, position (3, 4, 3) m contact points in the hand frame, in_contact bool (3, 4), f10 N.
     Returns (grasped, margin N, f (3, 4) N, error, the monitor's GraspResult): grasped when at least
     two fingers have a closed contact and the monitor finds each of them stable (every closed f_i >= 0,
-    the configuration defined); margin, the least f_i over the closed contacts (NaN when none closed
+    the configuration defined) and no two fingers interpenetrating; margin, the least f_i over the closed contacts (NaN when none closed
     or a holding finger is not defined); error, the messages of the holding fingers whose criterion
     is undefined ('' when none).
     """
@@ -106,7 +106,9 @@ def judge(p: FingerParams, q: np.ndarray, position: np.ndarray, in_contact: np.n
     undefined = [res.fingers[i].message for i in range(N_FINGERS) if holding[i] and res.fingers[i].status
                  not in _JUDGED]
     closed_f = f[np.asarray(in_contact, bool)]
-    ok = bool(holding.sum() >= 2 and all(res.fingers[i].stable for i in range(N_FINGERS) if holding[i]))
+    # and no two fingers interpenetrating (the monitor's GraspResult.overlaps, at rest: issue 19)
+    ok = bool(holding.sum() >= 2 and all(res.fingers[i].stable for i in range(N_FINGERS) if holding[i])
+              and not res.overlaps)
     margin = float(np.min(closed_f)) if closed_f.size and not undefined else math.nan
     return ok, margin, f, '; '.join(undefined), res
 
