@@ -311,3 +311,19 @@ def test_batches_cover_every_design_largest_first_single_designs_last(n, workers
     assert sizes[-2 * workers:] == [1] * min(n, 2 * workers)
     if n >= 8 * workers * MAX_BATCH:
         assert sizes[0] == MAX_BATCH                   # large first: few tasks for most of the work
+
+
+def test_a_part_held_with_two_fingers_interpenetrating_is_not_grasped():
+    """Issue 19: the default cylinder at 4 N is grasped on the default layout; the same rest state on a
+    layout where fingers 2 and 3 stand 2 mm apart (their links pass through each other) is not."""
+    from hand_grasp.hand import HandLayout
+    from hand_grasp.model import load_params
+    from hand_grasp.sim.grasp import grasp_to_rest
+    from hand_grasp.sim.quasistatic import HandSim
+    from hand_grasp.sim.workpiece import Workpiece
+    p = load_params('config/hand_stable.yaml')
+    rs = grasp_to_rest(HandSim(p, workpiece=Workpiece.make('cylinder')), 4.0, 0.3, max_hold=4.0)
+    ok, _, _, _, res = judge(p, rs.q, rs.position, rs.in_contact, 4.0)
+    assert ok and res.overlaps == []
+    ok, _, _, _, res = judge(p, rs.q, rs.position, rs.in_contact, 4.0, HandLayout(finger_spacing=0.002))
+    assert not ok and res.overlaps

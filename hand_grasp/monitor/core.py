@@ -8,7 +8,7 @@ from __future__ import annotations
 import functools
 import math
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import NamedTuple, Sequence
 
 import numpy as np
@@ -20,7 +20,8 @@ from hand_grasp.model.links import lengths, links_from_points, locate
 from hand_grasp.description.tree import ACTIVE, PASSIVE
 from hand_grasp.model.limits import JOINT_NAMES, joint_limits
 from hand_grasp.model.reasons import SINGULAR_MASK
-from hand_grasp.hand import N_FINGERS, THETA2_SIGNS, HandLayout
+from hand_grasp.hand import LINK_THICKNESS, N_FINGERS, THETA2_SIGNS, HandLayout
+from hand_grasp.fingers import Overlap, OverlapCache, interpenetration_message
 
 from . import step
 
@@ -219,6 +220,9 @@ class MonitorConfig:
     # criterion is to include them (the paper neglects them: None)
     spring_stiffness: tuple[float, float, float, float] | None = None
     spring_rest_offset: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
+    # m, hand.link_thickness: at rest, links of two fingers whose axes pass closer than this
+    # interpenetrate (hand_grasp.fingers), and the grasp is not called stable
+    link_thickness: float = LINK_THICKNESS
 
 
 @dataclass
@@ -264,6 +268,7 @@ class GraspResult:
     level: int
     message: str
     changed: bool                  # some reported level changed with this evaluation
+    overlaps: list[Overlap] = field(default_factory=list)   # at rest: links of two fingers interpenetrating
 
 
 #: the fingers that oppose each other: finger 1 faces fingers 2 and 3
@@ -325,6 +330,7 @@ class Monitor:
         self._setup_key: tuple | None = None
         self._packed: tuple = ()
         self._judge_row = np.zeros(4)
+        self._overlaps = OverlapCache(params, hand)
 
     # -- levels ---------------------------------------------------------------------------------
     def _report(self, i: int, raw: int) -> int:
@@ -441,9 +447,21 @@ class Monitor:
             res.level = self._report(i, res.level)
             results.append(res)
         stable, level, message = grasp_verdict(results, state.error)
+        moving = stable and bool((np.abs(io.qdot).max(1) > self.config.rest_speed)[io.has_qdot].any())
+        stable, level, message, overlaps = self._gate(stable, level, message, out.q, moving)
         self._grasp_level = level
         after = [t.level for t in self._tracks] + [self._grasp_level]
-        return GraspResult(results, stable, _MODES[int(self._io.mode[0])], level, message, before != after)
+        return GraspResult(results, stable, _MODES[int(self._io.mode[0])], level, message, before != after, overlaps)
+
+    def _gate(self, stable: bool, level: int, message: str, q: np.ndarray,
+              moving: bool) -> tuple[bool, int, str, list[Overlap]]:
+        """grasp_verdict's (stable, level, message) and the overlaps: a stable grasp at rest (no finger
+        faster than rest_speed) whose fingers interpenetrate at q (3, 4) rad is not stable (WARN, the
+        links named); the overlaps from a cache per distinct q, not computed otherwise."""
+        overlaps = self._overlaps(q, self.config.link_thickness) if stable and not moving else []
+        if overlaps:
+            return False, max(level, WARN), interpenetration_message(overlaps), overlaps
+        return stable, level, message, overlaps
 
     def _finger(self, i: int, fi: FingerInput, loc: str, out: _Outputs) -> FingerResult:
         """Finger i's result from the step's outputs: status, level and message of its branch."""
