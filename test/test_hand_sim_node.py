@@ -25,11 +25,30 @@ from hand_grasp_msgs.msg import ContactForces
 TOPICS = {'joint_states': JointState, 'contact_forces': ContactForces, '/diagnostics': DiagnosticArray}
 
 
+# s between two publications of the same command while waiting for it to act. Not every turn of the wait
+# (70 a second, each bad one answered on /diagnostics): hand_sim's actuator_force subscription keeps the
+# last 100 (KEEP_LAST, depth 100), so a flood of bad commands while the node did not take its messages for
+# 1.4 s dropped the valid command queued before them, and the node kept the one before that (the 1 N of
+# the 580d87b run; reproduced by stopping the node, 150 bad commands after a 2 N: it keeps 1 N)
+REPUBLISH = 1.0
+
+
 def command(c, pub, values, pred, timeout=WAIT_TIMEOUT):
+    """Publish ``values`` on actuator_force and wait until ``pred()``; published again at most every
+    REPUBLISH s meanwhile, never a flood."""
+    last = [None]
+
     def ok():
-        pub.publish(Float64MultiArray(data=values))
+        if last[0] is None or time.monotonic() - last[0] >= REPUBLISH:
+            pub.publish(Float64MultiArray(data=values))
+            last[0] = time.monotonic()
         return pred()
     return c.wait(ok, timeout)
+
+
+def acting(c, force: float) -> bool:
+    """The last contact_forces shows ``force`` N on every finger."""
+    return c.count('contact_forces') > 0 and list(c.messages['contact_forces'][-1].actuator_force) == [force] * 3
 
 
 @pytest.fixture(scope='module')
@@ -153,6 +172,8 @@ def test_each_contact_position_is_on_its_own_link(sim):
                                        ([1.0, MAX_ACTUATOR_FORCE + 0.5, 1.0], 'max_actuator_force')])
 def test_bad_commands_rejected_last_valid_kept(sim, bad, words):
     proc, c, pub = sim
+    # the last valid command: 2 N, acting before the bad one is sent (whatever the test before left)
+    assert command(c, pub, [2.0], lambda: acting(c, 2.0)), proc.output()[-2000:]
     start = c.count('/diagnostics')
 
     def warned():
@@ -161,7 +182,7 @@ def test_bad_commands_rejected_last_valid_kept(sim, bad, words):
     assert command(c, pub, bad, warned), proc.output()
     n = c.count('contact_forces')
     assert c.wait(lambda: c.count('contact_forces') > n + 2)
-    assert list(c.messages['contact_forces'][-1].actuator_force) == [2.0] * 3
+    assert acting(c, 2.0), (list(c.messages['contact_forces'][-1].actuator_force), proc.output()[-2000:])
     assert proc.alive()
     assert 'keeping' in proc.output()
 
