@@ -23,12 +23,13 @@ from hand_grasp.scenario import load_scenario
 from hand_grasp.sim.workpiece import Workpiece
 from hand_grasp.testing.ros import Collector, NodeProcess, suite_domain, workpiece_request
 from hand_grasp_msgs.action import Grasp
-from hand_grasp_msgs.msg import FingerStability, GraspStability
+from hand_grasp_msgs.msg import ContactForces, FingerStability, GraspStability
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENARIOS = ROOT / 'config' / 'scenarios'
 PARAMS = ROOT / 'config' / 'hand.yaml'          # the launch file's params_file default
-TOPICS = {'joint_states': JointState, 'grasp_stability': GraspStability, '/diagnostics': DiagnosticArray}
+TOPICS = {'joint_states': JointState, 'contact_forces': ContactForces, 'grasp_stability': GraspStability,
+          '/diagnostics': DiagnosticArray}
 #: a sphere the closed fingers do not reach (4 mm radius, 10 mm above the palm centre)
 TINY = Workpiece.make('sphere', [0.004], [0.0, 0.0, 0.01, 0.0, 0.0, 0.0])
 MODES = {'cylinder': 'cylindrical', 'sphere': 'spherical', 'box': 'spherical'}     # as the core finds them
@@ -144,25 +145,63 @@ def test_a_client_closes_on_each_scenario_stable_in_its_grasp_mode(hand, name):
     assert r.reason == 'released: the hand is open' and phases(released) == ['releasing']
 
 
+def _stamp(m) -> tuple[int, int]:
+    return m.header.stamp.sec, m.header.stamp.nanosec
+
+
+def _forces(fingers) -> np.ndarray:
+    """N (3, 5): each finger's f and margin."""
+    return np.array([list(x.f) + [x.margin] for x in fingers])
+
+
 def same_verdict_as_the_monitor(h: Hand, r) -> None:
     """The result's verdict is stability_monitor's on the joint state of the result (the stamp of its contacts).
 
     The same verdict, status and words; the forces within 1e-4 N: the monitor judges a joint state with the
     last contact_forces it has taken, and hand_sim publishes the joint state first, so over DDS that can be
     the previous state's contacts (10 ms earlier, while the fingers still creep at up to 1e-3 rad/s). On the
-    very same state the two are equal field for field (test_grasp_action_core.py, in process)."""
+    very same state the two are equal field for field (test_grasp_action_core.py, in process).
+
+    Further apart only when the monitor took an older state's contacts (a loaded machine: hand_sim steps more
+    between two publications, the monitor takes its messages late; seen 1.4e-4 N on two scenarios of one run):
+    the monitor's forces must then be, to 1e-9 N, the verdict's on this joint state with the contacts of one of
+    the contact_forces published before it (the action's judge and Monitor, in process, on the launch file's
+    design)."""
+    from hand_grasp.action.session import judge, verdict_monitor
+    from hand_grasp.model import load_params
+    from hand_grasp.scenario import hand_from_params
+    from hand_grasp.sim.quasistatic import SimConfig
     stamp = (r.contacts.header.stamp.sec, r.contacts.header.stamp.nanosec)
 
     def monitors():
-        return [g for g in h.c.messages['grasp_stability'] if (g.header.stamp.sec, g.header.stamp.nanosec) == stamp]
+        return [g for g in h.c.messages['grasp_stability'] if _stamp(g) == stamp]
     assert h.c.wait(lambda: monitors(), 10), 'stability_monitor did not judge the state of the result'
     g = monitors()[0]
     assert g.stable == r.stable and g.grasp_mode == r.grasp_mode
     for a, b in zip(g.fingers, r.fingers, strict=True):
         assert (a.finger, list(a.contact_considered), a.stable, a.status) == \
             (b.finger, list(b.contact_considered), b.stable, b.status), (a, b)
-        np.testing.assert_allclose(list(a.f) + [a.margin], list(b.f) + [b.margin], rtol=0, atol=1e-4)
         assert a.message.split(' margin ')[0] == b.message.split(' margin ')[0]
+    got, want = _forces(g.fingers), _forces(r.fingers)
+    if np.allclose(got, want, rtol=0, atol=1e-4):
+        return
+    js = [m for m in h.c.messages['joint_states'] if _stamp(m) == stamp]
+    assert js, ('no joint state with the stamp of the result', got, want)
+    hand_layout, sim = hand_from_params(PARAMS)
+    cfg = SimConfig(**sim)
+    mon = verdict_monitor(load_params(PARAMS), hand_layout, cfg.stiffness, cfg.rest_offset)
+    own = [cf for cf in h.c.messages['contact_forces'] if _stamp(cf) == stamp]
+    earlier = [cf for cf in h.c.messages['contact_forces'] if _stamp(cf) < stamp][-50:]
+
+    def with_contacts(cf) -> np.ndarray:
+        closed = np.array([x.in_contact for x in cf.contacts], bool).reshape(3, 4)
+        points = np.array([[x.position.x, x.position.y, x.position.z] for x in cf.contacts]).reshape(3, 4, 3)
+        return _forces(judge(mon, js[0].name, js[0].position, js[0].velocity, js[0].effort, closed, points).fingers)
+    # the in-process verdict is hand_sim's: with the result's own contacts, the result's forces
+    assert own and np.allclose(with_contacts(own[0]), want, rtol=0, atol=1e-9), (want, own and with_contacts(own[0]))
+    matches = [_stamp(cf) for cf in earlier if np.allclose(got, with_contacts(cf), rtol=0, atol=1e-9)]
+    assert matches, ('the monitor\'s forces are neither the result\'s (1e-4 N) nor those of this joint state with '
+                     'an earlier state\'s contacts', got, want, len(earlier))
 
 
 def test_nothing_between_the_fingers_fails_with_the_no_contact_reason(hand):
@@ -197,17 +236,22 @@ def test_cancel_during_closing_opens_the_fingers_to_neutral(hand):
 
 def test_a_second_goal_preempts_the_first_and_actuator_force_preempts_a_goal(hand):
     h = hand
+    # matched before the goals: the second goal ends by itself once the fingers rest (not held, a few
+    # tenths of a second), so the command must reach hand_sim while it runs; discovering a new publisher
+    # after the first result took longer than that under load (the second goal ended "not held")
+    pub = h.c.publisher(Float64MultiArray, 'actuator_force')
+    assert h.c.wait_for_subscribers(pub)
     h.prepare(TINY)
     first_fb: list = []
     first = h.send(first_fb, force=[2.0], timeout=10.0)
     assert h.c.wait(lambda: len(first_fb) > 0, 30)
-    second = h.send(force=[3.0], timeout=10.0)
+    second_fb: list = []
+    second = h.send(second_fb, force=[3.0], timeout=10.0)
     assert second.accepted
+    assert h.c.wait(lambda: len(second_fb) > 0, 30)          # running
+    pub.publish(Float64MultiArray(data=[1.0]))
     status, r = h.result(first)
     assert status == GoalStatus.STATUS_ABORTED and r.reason == 'preempted by a new goal' and not r.success
-    pub = h.c.publisher(Float64MultiArray, 'actuator_force')
-    assert h.c.wait_for_subscribers(pub)
-    pub.publish(Float64MultiArray(data=[1.0]))
     status, r = h.result(second)
     assert status == GoalStatus.STATUS_ABORTED and r.reason == 'preempted by actuator_force', r.reason
     # last command wins: the hand runs on 1 N now
