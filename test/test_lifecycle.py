@@ -3,7 +3,7 @@
 autostart false starts them unconfigured; a bad parameter fails configure naming it (log and
 /diagnostics), a parameter set fixes it; inactive: nothing published, commands refused with a reason
 and counted; active: they work; deactivate, cleanup (publishers gone), configure again, shutdown (the
-process exits 0). One process per node."""
+process exits 0). One process per node, both started at once."""
 from __future__ import annotations
 
 import pytest
@@ -91,16 +91,32 @@ def silent_while_refusing(c, node: str, proc) -> None:
     assert 'refused: the node is inactive' in proc.output()
 
 
+DOMAIN = {'hand_sim': 1, 'stability_monitor': 2}         # suite_domain(k): one each, both started at once
+
+
+@pytest.fixture(scope='module')
+def started():
+    """Both nodes' processes, started side by side when the module's first test asks (each test drives its
+    own node from its start to its shutdown, on a domain of its own)."""
+    procs = {}
+    for node, spec in NODES.items():
+        bad_name, bad_value = spec['bad']
+        params = ({'autostart': False, bad_name: bad_value, 'workpiece.type': 'cylinder'} if node == 'hand_sim' else
+                  {'autostart': False, bad_name: bad_value, 'diagnostics_period': 0.2})
+        procs[node] = NodeProcess(node, domain_id=suite_domain(DOMAIN[node]), params=params).__enter__()
+    yield procs
+    for proc in procs.values():
+        proc.__exit__(None, None, None)
+
+
 @pytest.mark.parametrize('node', list(NODES))
-def test_every_transition_through_the_lifecycle_services(node):
+def test_every_transition_through_the_lifecycle_services(node, started):
     spec = NODES[node]
-    domain = suite_domain(1)
+    domain = suite_domain(DOMAIN[node])
     bad_name, bad_value = spec['bad']
     topics = dict(spec['topics'], **{'/diagnostics': DiagnosticArray})
-    with NodeProcess(node, domain_id=domain, params={'autostart': False, bad_name: bad_value,
-                                                     'diagnostics_period': 0.2} if node != 'hand_sim' else
-                     {'autostart': False, bad_name: bad_value, 'workpiece.type': 'cylinder'}) as proc, \
-            Collector(topics, domain_id=domain) as c:
+    proc = started[node]
+    with Collector(topics, domain_id=domain) as c:
         c.cmd = (c.publisher(Float64MultiArray, 'actuator_force') if node == 'hand_sim'
                  else c.publisher(JointState, 'joint_states'))
         assert state(c, node) == State.PRIMARY_STATE_UNCONFIGURED, proc.output()
