@@ -1,7 +1,8 @@
 """Simulated time: hand_sim publish_clock:=true real_time_factor:=5 publishes /clock running 5 x the wall
 clock and stamps its outputs in it; a stability_monitor on use_sim_time follows it (its verdicts and
 /diagnostics in simulated time); the same monitor, before any /clock, says once that it has none.
-One monitor process and one hand_sim process for the module."""
+One monitor process and one hand_sim process for the module; the two starts that must fail run beside
+the first tests."""
 from __future__ import annotations
 
 import time
@@ -65,14 +66,32 @@ def test_clock_runs_at_real_time_factor_and_the_monitor_follows_it(cell):
         pub = c.publisher(Float64MultiArray, 'actuator_force')
         assert c.wait_for_publishers('/clock') and c.wait_for_subscribers(pub), sim.output()
         arrivals: list[tuple[float, int]] = []          # (wall s, /clock ns) as they arrive
+        paced: list[tuple[float, float, float]] = []    # (wall s, clock s, skipped s) of hand_sim's diagnostics
+
+        def on_diag(m):
+            for st in m.status:
+                if st.name == 'hand_grasp: hand_sim command':
+                    kv = {x.key: x.value for x in st.values}
+                    paced.append((time.monotonic(), float(kv['clock']), float(kv['skipped_time'])))
         sub = c.node.create_subscription(Clock, '/clock', lambda m: arrivals.append((time.monotonic(), ns(m.clock))),
                                          100)
-        assert c.wait(lambda: len(arrivals) > 2 and arrivals[-1][0] - arrivals[0][0] >= 2.0, 60), sim.output()
+        diag = c.node.create_subscription(DiagnosticArray, '/diagnostics', on_diag, 100)
+        assert c.wait(lambda: len(arrivals) > 2 and arrivals[-1][0] - arrivals[0][0] >= 2.0 and len(paced) > 2
+                      and paced[-1][0] - paced[0][0] >= 2.0, 60), sim.output()
         c.node.destroy_subscription(sub)
+        c.node.destroy_subscription(diag)
         (w0, s0), (w1, s1) = arrivals[0], arrivals[-1]
         ratio = (s1 - s0) * 1e-9 / (w1 - w0)
-        # generous: a loaded machine delays messages and may slow the stepping (never beyond RTF)
-        assert 0.6 * RTF < ratio < 1.25 * RTF, (ratio, len(arrivals), sim.output()[-1000:])
+        # the pacer's clock runs at RTF x the wall clock: the simulated time plus what the node skipped when
+        # its stepping fell more than 0.5 s behind (hand_sim's diagnostics); generous: a loaded machine delays
+        # the messages
+        (v0, c0, k0), (v1, c1, k1) = paced[0], paced[-1]
+        target = (c1 - c0 + k1 - k0) / (v1 - v0)
+        assert 0.6 * RTF < target < 1.25 * RTF, (target, paced, sim.output()[-1000:])
+        # the simulated time itself never beyond RTF, and at RTF unless the node skipped (seen at load 11 on
+        # the two cores: 1.9 x, the stepping behind; the node said so, skipped_time)
+        assert ratio < 1.25 * RTF, (ratio, len(arrivals), sim.output()[-1000:])
+        assert ratio > 0.6 * RTF or k1 > k0, (ratio, paced, sim.output()[-1000:])
         assert s1 * 1e-9 < 1000.0                       # simulated time from 0, not the wall clock's epoch
         # joint_states stamped in simulated time, and the monitor judges them and stamps in it too
         pub.publish(Float64MultiArray(data=[2.0]))
@@ -98,15 +117,30 @@ def test_clock_runs_at_real_time_factor_and_the_monitor_follows_it(cell):
     assert sim.proc.returncode == 0, sim.output()
 
 
-@pytest.mark.parametrize('args,name', [(['-p', 'real_time_factor:=2.0'], 'real_time_factor'),
-                                       (['-p', 'publish_clock:=true', '-p', 'use_sim_time:=true'], 'publish_clock')])
-def test_clock_parameters_that_cannot_work_stop_the_node_naming_them(args, name):
+BAD_CLOCK = [(['-p', 'real_time_factor:=2.0'], 'real_time_factor'),
+             (['-p', 'publish_clock:=true', '-p', 'use_sim_time:=true'], 'publish_clock')]
+
+
+@pytest.fixture(scope='module', autouse=True)
+def bad_clock_starts():
+    """The starts that must fail (the last test), run side by side with the module's first tests: a future
+    each, on a domain of their own (3)."""
+    import subprocess
+    from concurrent.futures import ThreadPoolExecutor
+    from hand_grasp.testing.ros import executable, ros_env
+
+    def run(args):
+        return subprocess.run([executable('hand_sim'), '--ros-args', *args], env=ros_env(suite_domain(3)),
+                              capture_output=True, text=True, timeout=120)
+    with ThreadPoolExecutor(len(BAD_CLOCK)) as pool:
+        yield {name: pool.submit(run, args) for args, name in BAD_CLOCK}
+
+
+@pytest.mark.parametrize('args,name', BAD_CLOCK)
+def test_clock_parameters_that_cannot_work_stop_the_node_naming_them(args, name, bad_clock_starts):
     """real_time_factor without publish_clock (the stamps would be no clock's time), publish_clock with
     use_sim_time (it would follow itself): exit 2 at start-up, one line naming the parameter."""
-    import subprocess
-    from hand_grasp.testing.ros import executable, ros_env
-    r = subprocess.run([executable('hand_sim'), '--ros-args', *args], env=ros_env(suite_domain(3)),
-                       capture_output=True, text=True, timeout=120)
+    r = bad_clock_starts[name].result()
     assert r.returncode == 2, (r.returncode, r.stderr)
     lines = [x for x in r.stderr.splitlines() if x.strip()]
     assert len(lines) == 1 and lines[0].startswith('[hand_sim] FATAL: ') and f"'{name}'" in lines[0], r.stderr
