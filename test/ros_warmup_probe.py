@@ -81,11 +81,14 @@ def exercise_sim(node) -> int:
         node.set_parameters([Parameter('workpiece.type', value=type_)])
         node.on_command(Float64MultiArray(data=[3.0]))
         node.on_command(Float64MultiArray(data=[1.0, 2.0, 3.0]))
-        end = time.monotonic() + 0.3
-        while time.monotonic() < end:
+        # 0.3 s of timer ticks, and at least 8 of them: on a loaded machine a tick took 66 ms, and 0.3 s
+        # gave 18 calls in all, below the 20 the test asks to see that the node was driven
+        end, ticks = time.monotonic() + 0.3, 0
+        while time.monotonic() < end or ticks < 8:
             node.on_timer()
             time.sleep(0.005)
             calls += 1
+            ticks += 1
         node.on_reset(Trigger.Request(), Trigger.Response())
     return calls
 
