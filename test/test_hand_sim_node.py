@@ -181,10 +181,11 @@ def test_bad_commands_rejected_last_valid_kept(sim, bad, words):
                    for a in c.messages['/diagnostics'][start:] for s in a.status)
     assert command(c, pub, bad, warned), proc.output()
     n = c.count('contact_forces')
-    assert c.wait(lambda: c.count('contact_forces') > n + 2)
-    assert acting(c, 2.0), (list(c.messages['contact_forces'][-1].actuator_force), proc.output()[-2000:])
-    assert proc.alive()
-    assert 'keeping' in proc.output()
+    assert c.wait(lambda: c.count('contact_forces') > n + 2), proc.output()[-2000:]
+    assert acting(c, 2.0), ([list(m.actuator_force) for m in c.messages['contact_forces'][n - 3:]],
+                            proc.output()[-2000:])
+    assert proc.alive(), proc.output()[-2000:]
+    assert 'keeping' in proc.output(), proc.output()[-2000:]
 
 
 def test_invalid_parameter_refused_valid_one_applied(sim):
