@@ -65,3 +65,50 @@
   reason: >-
     end = -1 instead of 0: log times are never negative (ns since the epoch, or simulated time from
     0), so max(end, log_time) is the same, and a file without messages still gets max(0, end - 0) = 0
+
+- file: hand_grasp/sim/grasp.py
+  line: 114
+  col: 21
+  operator: core/ReplaceComparisonOperator_Eq_LtE
+  code: 'if s % every == 0 or s == n - 1:'
+  reason: >-
+    s (the step index) is >= 0 and every (a sampling period in steps) > 0, so s % every is in
+    [0, every) and "<= 0" holds exactly when "== 0" does (every = 0 raises ZeroDivisionError in both)
+
+- file: hand_grasp/sim/grasp.py
+  line: 119
+  col: 84
+  operator: core/NumberReplacer
+  code: 'return GraspRecord(t=np.array([x.t - t0 for x in samples]), f10=np.array([x.f10[0] for x in samples]),'
+  occurrence: 39
+  reason: >-
+    close_on steps with one scalar f10 (profile.f10), which HandSim.step copies to every finger
+    (np.full(N_FINGERS, f10)), so each state's f10[0] and f10[-1] are the same value
+
+- file: hand_grasp/sim/quasistatic.py
+  line: 48
+  col: 41
+  operator: core/ReplaceUnaryOperator_Delete_USub
+  code: 'for c, s, f, a in zip(in_contact.any(-1).tolist(), speed, np.asarray(f10).tolist(), away):'
+  reason: >-
+    in_contact is the (fingers, 4) contact mask (HandState.in_contact, 2-D by construction), so its
+    last axis is axis 1: any(1) is any(-1)
+
+- file: hand_grasp/monitor/core.py
+  line: 456
+  col: 16
+  operator: core/ReplaceComparisonOperator_Eq_LtE
+  code: 'if case == step.C_OUT_OF_RANGE:'
+  reason: >-
+    the step's cases are C_NO_DATA (0) < C_OUT_OF_RANGE (1) < the others, and case C_NO_DATA has
+    returned two lines above, so case <= C_OUT_OF_RANGE holds exactly when case == C_OUT_OF_RANGE
+
+- file: hand_grasp/monitor/core.py
+  line: 524
+  col: 41
+  operator: core/ReplaceComparisonOperator_Eq_Is
+  code: 'was_warn = self._tracks[i].level == WARN'
+  reason: >-
+    a track's level is always one of the module's int constants OK, WARN, ERROR, STALE (0..3; set
+    from them in _debounce and at reset), Python ints that CPython keeps as single small-int objects,
+    so "is WARN" is "== WARN"

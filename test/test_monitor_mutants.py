@@ -265,3 +265,15 @@ def test_a_rest_offset_of_five_values_is_refused():
     from hand_grasp.sim.quasistatic import SimConfig
     with pytest.raises(ValueError, match="'hand.rest_offset'"):
         SimConfig(rest_offset=(0.0,) * 5).validate()
+
+
+def test_a_force_alone_is_not_touching_a_contact_must_be_considered_and_the_finger_judged():
+    """grasp_verdict: fingers pushing (f10 > 0) with no contact considered, or with every contact
+    considered but no data, touch nothing: 'nothing held', not a grasp."""
+    from hand_grasp.monitor.core import S_NO_CONTACT, S_NO_DATA, FingerResult, grasp_verdict
+
+    def finger(k: int, considered: bool, status: int) -> FingerResult:
+        return FingerResult(k, np.zeros(4), np.full(4, considered), False, 0.0, status, OK, '', None, 2.0)
+    for considered, status in ((False, S_NO_CONTACT), (True, S_NO_DATA)):
+        results = [finger(k, considered, status) for k in (1, 2, 3)]
+        assert grasp_verdict(results) == (False, OK, 'nothing held: no contact closed'), (considered, status)

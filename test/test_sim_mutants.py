@@ -111,3 +111,75 @@ def test_grasp_record_order_and_openings_under_load():
                     held=None, released=None, spring_torque_held=None, first_contact=fc)
     assert r.opened_under_load() == [ev[1], ev[3]]
     assert r.order(1) == [2, 4, 1] and r.order(2) == [] and r.order(3) == [1, 2, 3]
+
+
+def test_force_profile_ramps_linearly_then_holds_then_releases():
+    """f10 = hold t / ramp during the ramp (exact at these binary fractions), hold until hold_end, then 0."""
+    from hand_grasp.sim.grasp import ForceProfile
+    fp = ForceProfile(hold=5.0, ramp=2.0, hold_time=1.5, release=3.0)
+    ts = (0.0, 0.5, 1.0, 1.5, 2.0, 3.25, 3.5, 6.0)
+    assert [fp.f10(t) for t in ts] == [0.0, 1.25, 2.5, 3.75, 5.0, 5.0, 0.0, 0.0]
+    assert (fp.duration, fp.hold_end) == (6.5, 3.5)
+
+
+def test_close_on_records_the_steps_of_a_python_loop_sampled_every_kth_from_its_own_start():
+    """close_on against HandSim.step in a loop on a twin simulator: the samples are the states of
+    steps 0, every, 2 every, ... and the last, their times counted from close_on's start (both sims
+    stepped 7 ms before it), held = the state of the last step of the hold with its spring torque,
+    released = the last state."""
+    from hand_grasp.sim.grasp import ForceProfile, close_on
+    prof, dt, every = ForceProfile(hold=2.0, ramp=0.2, hold_time=0.3, release=0.2), 1e-3, 10
+    a, b = (HandSim(P, workpiece=Workpiece.make('cylinder')) for _ in range(2))
+    for sim in (a, b):
+        for _ in range(7):
+            sim.step(0.0, dt)
+    t0 = b.t
+    rec = close_on(a, prof, dt=dt, every=every)
+    n, hold_step = 700, 500
+    states, tau_held = [], None
+    for s in range(n):
+        states.append(b.step(prof.f10((s + 0.5) * dt), dt))
+        if s == hold_step - 1:
+            tau_held = b.spring_torque.copy()
+    idx = [s for s in range(n) if s % every == 0 or s == n - 1]
+    assert t0 > 0 and len(rec.states) == len(idx) == 71
+    np.testing.assert_array_equal(rec.t, [states[s].t - t0 for s in idx])
+    np.testing.assert_array_equal(rec.f10, [states[s].f10[0] for s in idx])
+    np.testing.assert_array_equal(rec.q, np.stack([states[s].q for s in idx]))
+    np.testing.assert_array_equal(rec.held.q, states[hold_step - 1].q)
+    np.testing.assert_array_equal(rec.spring_torque_held, tau_held)
+    np.testing.assert_array_equal(rec.released.q, states[-1].q)
+
+
+def test_a_finger_exactly_closed_tol_from_the_open_posture_has_not_closed():
+    """finger_status at rest, no contact, f10 > 0: CLOSED_EMPTY only farther than CLOSED_TOL (rad)
+    from the open posture; exactly CLOSED_TOL (1e-3 - 0 is exact) is still OPEN."""
+    from hand_grasp.sim.quasistatic import CLOSED_EMPTY, CLOSED_TOL, OPEN, finger_status
+    q = np.zeros((3, 4))
+    q[0, 2], q[1, 2] = CLOSED_TOL, np.nextafter(CLOSED_TOL, 1.0)
+    status = finger_status(np.zeros((3, 4), bool), np.zeros((3, 4)), np.full(3, 1.0), q, np.zeros(4), 0.01)
+    assert status.tolist() == [OPEN, CLOSED_EMPTY, OPEN]
+
+
+def test_sim_config_is_frozen():
+    """A SimConfig is a value (shared by simulators, a default argument): its fields cannot be set."""
+    import dataclasses
+
+    from hand_grasp.sim.quasistatic import SimConfig
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        SimConfig().rest_speed = 1.0
+
+
+def test_the_palm_check_samples_the_whole_palm_disc_and_refuses_only_beyond_the_tolerance():
+    """workpiece_problem: a sphere sunk 35 mm into the palm is refused naming the palm and the depth;
+    a sphere of radius INTERSECTION_TOL centred on the palm's centre (a grid point, 0.0: its depth is
+    exactly the tolerance) is not refused, one a float wider is."""
+    from hand_grasp.sim.quasistatic import INTERSECTION_TOL, SimConfig, workpiece_problem
+
+    def problem(wp: Workpiece) -> str:
+        return workpiece_problem(P, SimConfig(), HandLayout(), wp)
+    deep = problem(Workpiece.make('sphere', [0.035], [0.0] * 6))
+    assert 'intersects the palm by 35.0 mm' in deep, deep
+    assert problem(Workpiece.make('sphere', [INTERSECTION_TOL], [0.0] * 6)) == ''
+    wider = problem(Workpiece.make('sphere', [np.nextafter(INTERSECTION_TOL, 1.0)], [0.0] * 6))
+    assert 'intersects the palm by 0.1 mm' in wider, wider
