@@ -183,3 +183,19 @@ def test_the_palm_check_samples_the_whole_palm_disc_and_refuses_only_beyond_the_
     assert problem(Workpiece.make('sphere', [INTERSECTION_TOL], [0.0] * 6)) == ''
     wider = problem(Workpiece.make('sphere', [np.nextafter(INTERSECTION_TOL, 1.0)], [0.0] * 6))
     assert 'intersects the palm by 0.1 mm' in wider, wider
+
+
+@pytest.mark.parametrize('kind', ['cylinder', 'sphere', 'box'])
+def test_every_contact_location_lies_on_its_link_open_or_closed(kind):
+    """HandState.k (m along the link) of every contact, open or closed, is within [0, L] of its
+    link, at the open posture and while closing: the closest sample may be a face's end (k = 0 or
+    L exactly), where no parabola refines it."""
+    from hand_grasp.model.links import lengths
+    L = lengths(P)
+    sim = HandSim(P, workpiece=Workpiece.make(kind))
+    states = [sim.state] + [sim.step(2.0, 1e-3) for _ in range(400)]
+    ends = 0
+    for st in states:
+        assert np.all(st.k >= 0.0) and np.all(st.k <= L), (st.t, st.k)
+        ends += int(np.sum((st.k == 0.0) | (st.k == L)))
+    assert ends > 0          # the ends are reached (the test sees them)
