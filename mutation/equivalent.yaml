@@ -112,3 +112,13 @@
     a track's level is always one of the module's int constants OK, WARN, ERROR, STALE (0..3; set
     from them in _debounce and at reset), Python ints that CPython keeps as single small-int objects,
     so "is WARN" is "== WARN"
+
+- file: hand_grasp/monitor/step.py
+  line: 203
+  col: 38
+  operator: core/NumberReplacer
+  code: 'pts, ang = np.zeros((n, _N_PT, 3, 5)), np.zeros((n, _N_ANG, 5))'
+  reason: >-
+    the buffer's last axis is a value and its four joint derivatives: kernel.finger writes indexes
+    0..4 only (_store_vec, range(5)) and _locations / _jacobian read indexes 0..4 only, so a sixth
+    column stays zero and is never read (a shorter axis is not equivalent: writes out of bounds)
