@@ -27,6 +27,9 @@ if TYPE_CHECKING:
     from hand_grasp.model import FingerParams
 
 N_FINGERS = 3
+#: rad: a finger farther than this (a joint) from its open posture has closed; nearer, at rest, it is open
+#: (the simulator's CLOSED_EMPTY / OPEN, the monitor's NO_CONTACT / open)
+CLOSED_TOL = 1e-3
 
 
 # N, the largest actuator force that hand_sim and stability_monitor accept by default (their

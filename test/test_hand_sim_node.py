@@ -85,6 +85,49 @@ def test_fingers_passing_through_each_other_are_named_on_diagnostics(sim):
     assert any(f'finger {o.finger_a} {o.link_a} x finger {o.finger_b} {o.link_b}' in st.message for o in ov)
 
 
+def test_the_model_status_is_on_diagnostics_ok_while_no_finger_faults(sim):
+    """'hand_grasp: hand_sim model' (sim.quasistatic.fault_text) is published with the other statuses: OK on
+    the cylinder at 2 N (every configuration valid, every force within its bound)."""
+    proc, c, pub = sim
+
+    def status():
+        found = [s for a in c.messages['/diagnostics'] for s in a.status if s.name == 'hand_grasp: hand_sim model']
+        return found[-1] if found else None
+    assert c.wait(lambda: status() is not None, 30), proc.output()[-500:]
+    st = status()
+    assert st.level == DiagnosticStatus.OK and st.message == 'every finger valid, contact forces within their bounds'
+    assert [(v.key, v.value) for v in st.values] == [('fault_fingers', '')]
+    assert all(s != ContactForces.STATUS_FAULT for m in c.messages['contact_forces'] for s in m.finger_status)
+
+
+def test_a_faulted_finger_is_an_error_naming_it_and_its_reason_on_diagnostics():
+    """HandSimNode.model_status / note_faults on a state with finger 2 singular (the core's HandSim; over DDS
+    no workpiece hand_sim accepts reaches one): ERROR naming the finger and the reason, fault_fingers '2';
+    an error log line when it starts, an info line when it clears, /diagnostics at once each time."""
+    from types import SimpleNamespace
+    from hand_grasp.nodes.hand_sim import HandSimNode
+    from monitor_cases import cases
+    p, _, _, q_sing = cases()
+    core = HandSim(p)
+    core.set_configuration(np.stack([core.q_rest, q_sing, core.q_rest]))
+    lines, sent = [], []
+    node = SimpleNamespace(faults=[], model_diag_name='hand_grasp: hand_sim model', v={'hardware_id': 'hand_sim'},
+                           get_logger=lambda: SimpleNamespace(error=lambda m: lines.append(('error', m)),
+                                                              info=lambda m: lines.append(('info', m))),
+                           publish_diagnostics=lambda: sent.append(1))
+    HandSimNode.note_faults(node, core.state)
+    st = HandSimNode.model_status(node)
+    assert st.level == DiagnosticStatus.ERROR and st.message.startswith('finger 2: singular configuration (singular_t)')
+    assert [(v.key, v.value) for v in st.values] == [('fault_fingers', '2')]
+    assert lines == [('error', 'hand_sim: ' + st.message)] and sent == [1]
+    HandSimNode.note_faults(node, core.state)                   # the same fault again: no new line
+    assert len(lines) == 1 and sent == [1]
+    core.set_configuration(np.tile(core.q_rest, (3, 1)))
+    HandSimNode.note_faults(node, core.state)
+    assert lines[-1][0] == 'info' and 'cleared' in lines[-1][1] and sent == [1, 1]
+    assert HandSimNode.model_status(node).level == DiagnosticStatus.OK
+
+
 def test_joint_states_carry_every_joint_of_the_robot_description(sim):
     """The passive joints after the 15 (hand_grasp.description), at the values of the published q, and
     the URDF's forward kinematics (yourdfpy) with the published values puts O3, O4 (the spherical

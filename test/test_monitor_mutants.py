@@ -265,3 +265,31 @@ def test_a_rest_offset_of_five_values_is_refused():
     from hand_grasp.sim.quasistatic import SimConfig
     with pytest.raises(ValueError, match="'hand.rest_offset'"):
         SimConfig(rest_offset=(0.0,) * 5).validate()
+
+
+def test_no_no_contact_warning_at_the_open_posture_while_the_force_ramps_or_releases():
+    """At a ramp's start and a release's end the fingers rest at their open posture with a force the springs'
+    preload holds (f10 = 6e-6 N: the issue's "at rest with f10 = 6.0e-06 N and no contact closed"): open, OK
+    and stable, not NO_CONTACT; the same finger closed by 0.1 rad at rest is NO_CONTACT (WARN). Both paths
+    (the compiled step and the reference) agree."""
+    from hand_grasp.hand import SPRING_REST_OFFSET, SPRING_STIFFNESS
+    from hand_grasp.model.limits import joint_limits
+    from hand_grasp.monitor.core import S_NO_CONTACT
+    from hand_grasp.monitor.reference import ReferenceMonitor
+    cfg = MonitorConfig(spring_stiffness=SPRING_STIFFNESS, spring_rest_offset=SPRING_REST_OFFSET)
+    mon = Monitor(P, cfg)
+    lim = joint_limits(P)
+    q_open = np.clip(mon._home.q + np.asarray(SPRING_REST_OFFSET), lim[:, 0], lim[:, 1])
+    none = np.zeros((3, 4), bool)
+    closed = q_open + np.array([0.1, 0.0, 0.0, 0.0])
+    for f10 in (6e-6, 0.05):
+        for m in (Monitor(P, cfg), ReferenceMonitor(P, cfg)):
+            r = m.evaluate(_state([q_open] * 3, f10=f10), none)
+            assert all(f.status == S_OK and f.level == OK and f.stable for f in r.fingers), [f.message for f in r.fingers]
+            assert "held by the springs' preload" in r.fingers[0].message and not r.stable   # nothing held
+            shut = m.evaluate(_state([closed] * 3, f10=f10), none)
+            assert all(f.status == S_NO_CONTACT and f.level == WARN for f in shut.fingers)
+    a = Monitor(P, cfg).evaluate(_state([q_open, closed, q_open], f10=6e-6), none)
+    b = ReferenceMonitor(P, cfg).evaluate(_state([q_open, closed, q_open], f10=6e-6), none)
+    assert [(f.status, f.level, f.message, f.stable) for f in a.fingers] == \
+        [(f.status, f.level, f.message, f.stable) for f in b.fingers]

@@ -61,6 +61,21 @@ def test_empty_closed_hand_warns_no_contact_and_is_not_stable():
     assert r.level == WARN and not r.stable
 
 
+@pytest.mark.parametrize('f10', [6e-6, 0.05])
+def test_open_hand_with_a_force_the_preload_holds_is_open_not_no_contact(f10):
+    """A ramp's start and a release's end (the issue: "at rest with f10 = 6.0e-06 N and no contact closed"
+    warned NO_CONTACT): the simulated hand at rest at its open posture, the springs' preload holding the
+    force (theta1 lifts at 0.08 N): every finger OK, "held by the springs' preload", the grasp OK, not
+    stable, nothing held; the simulator says OPEN."""
+    from hand_grasp.sim.quasistatic import OPEN
+    sim, st = rest(STABLE, 'cylinder', f10, 0.5)
+    assert np.abs(st.qdot).max() < 1e-3 and st.status.tolist() == [OPEN] * 3
+    r = judge(STABLE, st)
+    assert all(f.status == S_OK and f.level == OK for f in r.fingers), [f.message for f in r.fingers]
+    assert "held by the springs' preload" in r.fingers[0].message
+    assert r.level == OK and not r.stable and 'nothing held' in r.message
+
+
 def test_closing_is_ok_not_stable_and_says_closing():
     sim = HandSim(STABLE, CFG, workpiece=Workpiece.make('cylinder'))
     for _ in range(400):

@@ -20,7 +20,7 @@ from hand_grasp.model.links import lengths, links_from_points, locate
 from hand_grasp.description.tree import ACTIVE, PASSIVE
 from hand_grasp.model.limits import JOINT_NAMES, joint_limits
 from hand_grasp.model.reasons import SINGULAR_MASK
-from hand_grasp.hand import N_FINGERS, THETA2_SIGNS, HandLayout
+from hand_grasp.hand import CLOSED_TOL, N_FINGERS, THETA2_SIGNS, HandLayout
 
 from . import step
 
@@ -301,6 +301,11 @@ def grasp_verdict(results: Sequence[FingerResult], error: str = '') -> tuple[boo
     return False, level, 'not held: the workpiece is not touched by opposing fingers'
 
 
+def _open_held(k: int, f10: float, note: str) -> str:
+    """The message of a finger at rest at its open posture with a force the springs' preload holds."""
+    return f"finger {k}: open, f10 = {f10:.4g} N held by the springs' preload, no contact; {note}"
+
+
 class Monitor:
     """Evaluates the paper's criterion per finger and keeps each finger's reported level.
 
@@ -358,6 +363,13 @@ class Monitor:
         if K is None:
             return None
         return -np.asarray(K, float) * (q - (self._home.q + np.asarray(self.config.spring_rest_offset, float)))
+
+    def at_open_posture(self, q: np.ndarray) -> bool:
+        """q (4,) rad within CLOSED_TOL of the open posture: the springs' free angles (home +
+        spring_rest_offset) clipped to the stops."""
+        q_open = np.clip(self._home.q + np.asarray(self.config.spring_rest_offset, float), self._limits[:, 0],
+                         self._limits[:, 1])
+        return bool(np.max(np.abs(np.asarray(q, float) - q_open)) <= CLOSED_TOL)
 
     def free_joints(self, q: np.ndarray) -> np.ndarray:
         """bool (3, 4): the joints of q (3, 4) rad farther than stop_tolerance from both their stops."""
@@ -483,6 +495,8 @@ class Monitor:
                                 stable=True, margin=0.0)
         if case == step.C_CLOSING_FREE:
             return self._result(k, f, cons, S_CLOSING, OK, f'finger {k}: closing, no contact yet; {note}', q, f10)
+        if case == step.C_OPEN_HELD:
+            return self._result(k, f, cons, S_OK, OK, _open_held(k, f10, note), q, f10, stable=True, margin=0.0)
         if case == step.C_NO_CONTACT:
             return self._result(k, f, cons, S_NO_CONTACT, WARN, f'finger {k}: at rest with f10 = {f10:.4g} N '
                                 f'and no contact closed: nothing grasped; {note}', q, f10)
@@ -516,6 +530,8 @@ class Monitor:
                                     stable=True, margin=0.0)
             if moving:
                 return self._result(k, f, cons, S_CLOSING, OK, f'finger {k}: closing, no contact yet; {note}', q, f10)
+            if self.at_open_posture(q):      # a force the springs' preload still holds: ramping, or released
+                return self._result(k, f, cons, S_OK, OK, _open_held(k, f10, note), q, f10, stable=True, margin=0.0)
             return self._result(k, f, cons, S_NO_CONTACT, WARN, f'finger {k}: at rest with f10 = {f10:.4g} N '
                                 f'and no contact closed: nothing grasped; {note}', q, f10)
         margin = float(np.min(f[cons]))

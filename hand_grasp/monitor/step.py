@@ -15,13 +15,14 @@ from typing import NamedTuple
 
 import numpy as np
 
+from hand_grasp.hand import CLOSED_TOL
 from hand_grasp.model import kernel as K
 from hand_grasp.model.dualmath import CACHE, njit
 from hand_grasp.model.kernel import Block, Pt
 
 # the branch of the verdict a finger took (monitor/core.py turns it into status, level and message)
 C_NO_DATA, C_OUT_OF_RANGE, C_STOP_LOADED, C_INVALID = 0, 1, 2, 3
-C_RELEASED, C_CLOSING_FREE, C_NO_CONTACT, C_CLOSING_ON, C_LOW, C_STABLE = 4, 5, 6, 7, 8, 9
+C_RELEASED, C_CLOSING_FREE, C_NO_CONTACT, C_CLOSING_ON, C_LOW, C_STABLE, C_OPEN_HELD = 4, 5, 6, 7, 8, 9, 10
 # contact knowledge of a call: none (the paper's criterion on all four), closed at nominal k, at measured k
 M_NONE, M_NOMINAL, M_MEASURED = 0, 1, 2
 # grasp mode codes
@@ -233,6 +234,15 @@ def _closed(s, io, mode):
 
 
 @njit(cache=CACHE)
+def _at_open_posture(s, io, i):
+    """Finger i within CLOSED_TOL of its open posture (the springs' free angles clipped to the stops)."""
+    for j in range(4):
+        if abs(io.q[i, j] - min(max(s.q_free[j], s.lim_lo[j]), s.lim_hi[j])) > CLOSED_TOL:
+            return False
+    return True
+
+
+@njit(cache=CACHE)
 def _judge(s, io, i, known):
     """Finger i's branch of the verdict (Monitor's), its margin, stability and low forces."""
     io.margin[i], io.stable[i] = 0.0, False
@@ -253,7 +263,12 @@ def _judge(s, io, i, known):
         if io.f10[i] <= 0.0:
             io.stable[i] = True
             return C_RELEASED
-        return C_CLOSING_FREE if moving else C_NO_CONTACT
+        if moving:
+            return C_CLOSING_FREE
+        if _at_open_posture(s, io, i):
+            io.stable[i] = True
+            return C_OPEN_HELD
+        return C_NO_CONTACT
     margin, stable, any_low = math.inf, True, False
     for c in range(4):
         if io.closed[i, c]:

@@ -2,6 +2,7 @@
 (hand_grasp.physics.engine, parameter engine)."""
 from __future__ import annotations
 
+import re
 import sys
 import time
 
@@ -21,7 +22,7 @@ from hand_grasp.fingers import finger_overlaps, link_segments, overlap_text
 from hand_grasp.hand import MAX_ACTUATOR_FORCE, N_FINGERS, HandLayout, actuator_force_problem
 from hand_grasp.physics.config import PhysicsConfig
 from hand_grasp.sim.pacing import SimClock, StepPacer
-from hand_grasp.sim.quasistatic import HandSim, HandState, SimConfig, workpiece_problem
+from hand_grasp.sim.quasistatic import HandSim, HandState, SimConfig, fault_text, workpiece_problem
 from hand_grasp.sim.workpiece import TYPES, Workpiece, WorkpieceError
 from hand_grasp.viz.markers import FORCE_SCALE, MARKER_RATE, delete_all, hand_markers
 from hand_grasp_msgs.msg import ContactForces, FingerContact
@@ -46,7 +47,9 @@ TOPICS = """topics:
              closed contact (marker_force_scale m/N) in frame_id, stamped as joint_states; at most marker_rate
   publishes  /diagnostics (diagnostic_msgs/msg/DiagnosticArray): 'hand_grasp: hand_sim command'
              (under a namespace NS: 'NS/hand_grasp: hand_sim command'), hardware_id; 'hand_grasp: hand_sim
-             fingers': WARN naming the links of two fingers that pass through each other
+             fingers': WARN naming the links of two fingers that pass through each other; 'hand_grasp: hand_sim
+             model': ERROR naming each finger whose finger_status is STATUS_FAULT and why (the model flags its
+             configuration singular or undefined, or a contact force above its bound: step refused)
   publishes  /clock (rosgraph_msgs/msg/Clock) with publish_clock: the simulated time, real_time_factor x wall
              time; joint_states, contact_forces, markers and /diagnostics stamped in it
 services:
@@ -64,6 +67,7 @@ engine:=mujoco: the same topics; contact_forces carries MuJoCo's normal forces o
 topics are relative: --ros-args -r __ns:=/left_hand puts them under /left_hand; /diagnostics stays global"""
 
 _PHYS = PhysicsConfig()
+_NUMBER = r'[-+]?\d+(\.\d+)?(e[-+]?\d+)?'      # a number in a log line
 SPECS = [
     Param('sim_rate', 1000.0, 'Hz, simulation steps per second of simulated time', 10.0, 20000.0, read_only=True),
     Param('publish_rate', 100.0, 'Hz, joint_states and contact_forces', 1.0, 1000.0, read_only=True),
@@ -159,6 +163,8 @@ class HandSimNode(ManagedNode):
         self.sim_clock: SimClock | None = None         # publish_clock: the simulated time
         self.diag_name = f'{with_namespace(self, "hand_grasp")}: hand_sim command'
         self.fingers_diag_name = f'{with_namespace(self, "hand_grasp")}: hand_sim fingers'
+        self.model_diag_name = f'{with_namespace(self, "hand_grasp")}: hand_sim model'
+        self.faults: list[str] = []            # fault_text of the last published state
         self.watch(self.on_change, add=self.follow_type)
         self.start()
 
@@ -381,6 +387,7 @@ class HandSimNode(ManagedNode):
                     normal_force=float(st.force[i, k]), position=Point(x=float(p[0]), y=float(p[1]), z=float(p[2])),
                     normal=Vector3(x=float(n[0]), y=float(n[1]), z=float(n[2]))))
         self.pub_cf.publish(cf)
+        self.note_faults(st)
         self.publish_markers(st, stamp)
         self.grasp_action.on_state(st, js, cf)      # the monitor's verdict of this state; the goal's progress
 
@@ -426,7 +433,34 @@ class HandSimNode(ManagedNode):
                                                *self.grasp_action.diagnostic_values(),
                                                *self.physics_values(), *self.clock_values()]))
         arr.status.append(self.fingers_status())
+        arr.status.append(self.model_status())
         self.pub_diag.publish(arr)
+
+    def note_faults(self, st: HandState) -> None:
+        """When the FAULT fingers or their reasons change: an error log line (or one saying they cleared) and
+        /diagnostics at once."""
+        faults = fault_text(st)
+        words = [re.sub(_NUMBER, '#', f) for f in faults]          # the same faults with other numbers: no change
+        if words == [re.sub(_NUMBER, '#', f) for f in self.faults]:
+            self.faults = faults
+            return
+        log = self.get_logger()
+        if faults:
+            log.error('hand_sim: ' + '; '.join(faults))
+        else:
+            log.info('hand_sim: no finger faulted any more (' + '; '.join(self.faults) + ' cleared)')
+        self.faults = faults
+        self.publish_diagnostics()
+
+    def model_status(self) -> DiagnosticStatus:
+        """'<ns>/hand_grasp: hand_sim model': ERROR naming each FAULT finger and why (sim.quasistatic.fault_text),
+        else OK."""
+        faults = self.faults
+        return DiagnosticStatus(
+            level=DiagnosticStatus.ERROR if faults else DiagnosticStatus.OK, name=self.model_diag_name,
+            hardware_id=self.v['hardware_id'],
+            message='; '.join(faults) if faults else 'every finger valid, contact forces within their bounds',
+            values=[KeyValue(key='fault_fingers', value=' '.join(f.split(':')[0].split()[1] for f in faults))])
 
     def fingers_status(self) -> DiagnosticStatus:
         """'<ns>/hand_grasp: hand_sim fingers': WARN naming the links of two fingers that pass through each

@@ -13,7 +13,9 @@ from typing import NamedTuple
 import numpy as np
 
 from hand_grasp.model.dualmath import CACHE, njit
-from hand_grasp.model.kernel import OUT_LINKS, Ang, Block, Pt, finger, lu_factor, lu_solve
+from hand_grasp.model.criterion import COND_MAX
+from hand_grasp.model.kernel import OUT_LINKS, Ang, Block, Pt, finger, forces_one, lu_factor, lu_solve
+from hand_grasp.model.reasons import UNDEFINED_MASK
 
 from .workpiece import SdfArrays, sdf_points
 
@@ -22,6 +24,9 @@ N_SAMPLES = 33                # points per link face where the gap is sampled (r
 SCREEN_STRIDE = 8             # a grasp's steps first sample every 8th point of a face (_screened_gaps)
 ACTIVE_GAP = 0.004            # m: contacts closer than this enter the complementarity problem
 LCP_PIVOT_MIN = 1e-18         # a subset of contacts whose elimination meets a pivot this small is skipped
+PENETRATION_TOL = 2e-5        # m: the deepest penetration the force bound allows for (force_bound)
+BOUND_RTOL, BOUND_ATOL = 1e-9, 1e-9   # the bound's rounding allowance (relative, N)
+LEVER_MIN = 4e-3              # m: active contacts whose rows of J (their independent parts) are shorter have no lever
 
 
 # The kernels' parameter blocks, by name (numba takes these named tuples as arguments; a field read
@@ -306,6 +311,19 @@ def hand_links(hand, wp, q, buf, out, screen=False):
         for j in range(4):
             out.dd0[f, j] = ang[f, Ang.d0, 1 + j]
             out.g[f, j] = -hand.actuator_sign * ang[f, Ang.d0, 1 + j]
+    _singular_bits(jt, out.g, out.reason)
+
+
+@njit(cache=CACHE)
+def _singular_bits(jt, g, reason):
+    """The model's SINGULAR_J / SINGULAR_T bits (cond_1 above criterion.COND_MAX, kernel.forces_one) of J
+    at the nominal contacts (the kernel's jt (3, 4, 5)) and T (its actuator row g (3, 4)), or'ed into
+    reason (3,): what model.evaluate flags at these q."""
+    for f in range(g.shape[0]):
+        J = ((jt[f, 0, 1], jt[f, 0, 2], jt[f, 0, 3], jt[f, 0, 4]), (jt[f, 1, 1], jt[f, 1, 2], jt[f, 1, 3], jt[f, 1, 4]),
+             (jt[f, 2, 1], jt[f, 2, 2], jt[f, 2, 3], jt[f, 2, 4]), (jt[f, 3, 1], jt[f, 3, 2], jt[f, 3, 3], jt[f, 3, 4]))
+        _, _, bits = forces_one(J, (g[f, 0], g[f, 1], g[f, 2], g[f, 3]), 0.0, COND_MAX)
+        reason[f] = reason[f] | bits
 
 
 def buffers(n_fingers: int = N_FINGERS) -> tuple:
@@ -335,40 +353,110 @@ def _contact_problem(J, gap, tau, Cinv, dt, JC, A, bb):
 
 
 @njit(cache=CACHE)
-def hand_step(joints, links, q, f10, dt, q_new, qdot, force):
-    """One quasi-static step of dt s (docs/sim.md): C qdot = f10 g - K (q - q_free) - J^T f with the
-    contact forces f of the linear complementarity problem of the links within ACTIVE_GAP, then the
-    joint stops. joints: :class:`Joints`; links: :class:`Links` at q (3, 4). Writes q_new, qdot (the
-    rate after the stops) and force (3, 4)."""
+def force_bound(J, tau, Cinv, gap, f, dt, out):
+    """The largest force each contact of one finger can carry in a step (N, into out (4,)), given the
+    contacts f (4,) N of the step's problem loads (its support P): 0 off P, and on all of P when its rows of
+    J have no lever (a row, or its part independent of the others, shorter than LEVER_MIN). docs/sim.md,
+    "The contact forces' bound".
+
+    J (4, 4) m at the contact locations, tau (4,) N m the actuator's and the springs' torques, Cinv (4,)
+    1/damping, gap (4,) m. Complementarity gives f.A f = -f.b, hence ||J^T f||_W <= ||tau||_W + p m / dt
+    (W = C^-1; p the deepest penetration on P, at most PENETRATION_TOL; m = sum_i ||L_i||_C); f_P = L J^T f
+    with the left inverse L = (J_P W J_P^T)^-1 J_P W, hence (Cauchy-Schwarz)
+    f_i <= ||L_i||_C (||tau||_W + p m / dt), ||L_i||_C = sqrt(sum_j L_ij^2 C_j)."""
+    idx = np.zeros(4, np.int64)
+    n = 0
+    for c in range(4):
+        out[c] = 0.0
+        if f[c] > 0.0:
+            idx[n] = c
+            n += 1
+    S, piv, x = np.zeros((4, 4)), np.zeros(4, np.int64), np.empty(4)
+    min_cinv = min(Cinv[0], Cinv[1], Cinv[2], Cinv[3])
+    for r in range(n):                               # S = J_P W J_P^T
+        for c in range(n):
+            for j in range(4):
+                S[r, c] += J[idx[r], j] * Cinv[j] * J[idx[c], j]
+    if n == 0 or not lu_factor(S, n, piv, LEVER_MIN * LEVER_MIN * min_cinv):
+        return                                       # no lever: the mechanism cannot load them (bound 0)
+    row = np.zeros(4)                                # ||L_i||_C = sqrt(sum_j L_ij^2 C_j)
+    for j in range(4):
+        for r in range(n):
+            x[r] = J[idx[r], j] * Cinv[j]            # column j of J_P W
+        lu_solve(S, n, piv, x)
+        for r in range(n):
+            row[r] += x[r] * x[r] / Cinv[j]
+    for r in range(n):
+        row[r] = math.sqrt(row[r])
+    norm, pen, m = 0.0, 0.0, 0.0
+    for j in range(4):
+        norm += tau[j] * tau[j] * Cinv[j]
+    for r in range(n):
+        m += row[r]
+        pen = max(pen, min(PENETRATION_TOL, -gap[idx[r]]))
+    reach = math.sqrt(norm) + pen * m / dt
+    for r in range(n):
+        out[idx[r]] = row[r] * reach * (1.0 + BOUND_RTOL) + BOUND_ATOL
+
+
+@njit(cache=CACHE)
+def _finger_step(joints, links, q, f10, dt, i, scratch, q_new, qdot, force, bound, solved, clip):
+    """Finger i's step of :func:`hand_step`; True when a force of its contact problem was above its bound
+    (:func:`force_bound`) and clipped to it, or its configuration is undefined (links.reason: the finger
+    then stays at q, at rest, without contact forces)."""
     K, q_free, Cinv, lim = joints.K, joints.q_free, joints.Cinv, joints.lim
     g, J, gap = links.g, links.J, links.gap
-    A = np.empty((4, 4))
-    bb = np.empty(4)
-    tau = np.empty(4)
-    JC = np.empty((4, 4))
-    fi = np.zeros(4)
-    active = np.zeros(4, np.bool_)
+    A, bb, tau, JC, fi, active = scratch
+    any_active = False
+    for j in range(4):
+        tau[j] = f10[i] * g[i, j] - K[j] * (q[i, j] - q_free[j])
+    for c in range(4):
+        active[c] = gap[i, c] < ACTIVE_GAP
+        any_active = any_active or active[c]
+        fi[c] = 0.0
+        bound[i, c] = 0.0
+        solved[i, c] = 0.0
+        force[i, c] = 0.0
+    if links.reason[i] & UNDEFINED_MASK:
+        for j in range(4):
+            q_new[i, j] = q[i, j]
+            qdot[i, j] = 0.0
+        return True
+    clipped = False
+    if any_active:
+        _contact_problem(J[i], gap[i], tau, Cinv, dt, JC, A, bb)
+        solve_lcp(A, bb, active, fi)
+        force_bound(J[i], tau, Cinv, gap[i], fi, dt, bound[i])
+        for c in range(4):
+            solved[i, c] = fi[c]
+            if not fi[c] <= bound[i, c]:
+                fi[c] = bound[i, c] if clip else fi[c]
+                clipped = True
+    for j in range(4):
+        acc = 0.0
+        for c in range(4):
+            acc += J[i, c, j] * fi[c]
+        v = Cinv[j] * (tau[j] - acc)
+        x = min(lim[j, 1], max(lim[j, 0], q[i, j] + dt * v))
+        qdot[i, j] = (x - q[i, j]) / dt
+        q_new[i, j] = x
+    for c in range(4):
+        force[i, c] = fi[c]
+    return clipped
+
+
+@njit(cache=CACHE)
+def hand_step(joints, links, q, f10, dt, q_new, qdot, force, bound, solved, fault, clip=True):
+    """One quasi-static step of dt s (docs/sim.md): C qdot = f10 g - K (q - q_free) - J^T f with the
+    contact forces f of the linear complementarity problem of the links within ACTIVE_GAP, each at most
+    its bound (:func:`force_bound`), then the joint stops. joints: :class:`Joints`; links: :class:`Links`
+    at q (3, 4). Writes q_new, qdot (the rate after the stops), force (3, 4) N, bound (3, 4) N (0 where
+    the problem gives no force), solved (3, 4) N (the problem's forces before the bound) and fault (3,)
+    bool: a force above its bound (then clipped to it; clip False: flagged only, as grasp_to_rest does), or
+    a configuration the model flags undefined (the finger then stays, at rest, without forces)."""
+    scratch = (np.empty((4, 4)), np.empty(4), np.empty(4), np.empty((4, 4)), np.zeros(4), np.zeros(4, np.bool_))
     for i in range(q.shape[0]):
-        any_active = False
-        for j in range(4):
-            tau[j] = f10[i] * g[i, j] - K[j] * (q[i, j] - q_free[j])
-        for c in range(4):
-            active[c] = gap[i, c] < ACTIVE_GAP
-            any_active = any_active or active[c]
-            fi[c] = 0.0
-        if any_active:
-            _contact_problem(J[i], gap[i], tau, Cinv, dt, JC, A, bb)
-            solve_lcp(A, bb, active, fi)
-        for j in range(4):
-            acc = 0.0
-            for c in range(4):
-                acc += J[i, c, j] * fi[c]
-            v = Cinv[j] * (tau[j] - acc)
-            x = min(lim[j, 1], max(lim[j, 0], q[i, j] + dt * v))
-            qdot[i, j] = (x - q[i, j]) / dt
-            q_new[i, j] = x
-        for c in range(4):
-            force[i, c] = fi[c]
+        fault[i] = _finger_step(joints, links, q, f10, dt, i, scratch, q_new, qdot, force, bound, solved, clip)
 
 
 @njit(cache=CACHE)
@@ -432,6 +520,8 @@ def grasp_to_rest(hand, wp, joints, plan, q0, buf, links, out):
     q_new = np.empty_like(q)
     qdot = np.zeros_like(q)
     force = np.zeros((nf, 4))
+    bound, solved = np.empty((nf, 4)), np.empty((nf, 4))
+    fault = np.zeros(nf, np.bool_)
     f10 = np.empty(nf)
     out.first[:] = math.nan
     hand_links(hand, wp, q, buf, links)
@@ -447,7 +537,7 @@ def grasp_to_rest(hand, wp, joints, plan, q0, buf, links, out):
             f = hold
             h = _hold_step(qdot, plan, t, t_end)
         f10[:] = f
-        hand_step(joints, links, q, f10, h, q_new, qdot, force)
+        hand_step(joints, links, q, f10, h, q_new, qdot, force, bound, solved, fault, False)
         q[:] = q_new
         t = (s + 1) * dt if s < n_ramp else t + h
         hand_links(hand, wp, q, buf, links, plan.screen)

@@ -18,22 +18,21 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hand_grasp.hand import JOINT_DAMPING, LINK_THICKNESS, N_FINGERS, SPRING_REST_OFFSET, SPRING_STIFFNESS, HandLayout
+from hand_grasp.hand import CLOSED_TOL, JOINT_DAMPING, LINK_THICKNESS, N_FINGERS, SPRING_REST_OFFSET, SPRING_STIFFNESS, HandLayout
 from hand_grasp.model import FingerParams, home, layout
 from hand_grasp.model.geometry import block
 from hand_grasp.model.limits import joint_limits
 from hand_grasp.model.links import lengths
+from hand_grasp.model.reasons import SINGULAR_MASK, UNDEFINED_MASK, reason_name
 
 from .engine import ACTIVE_GAP, N_SAMPLES, Hand, Joints, buffers, hand_links, hand_step, new_links
 from .workpiece import Workpiece
 
-__all__ = ['ACTIVE_GAP', 'N_SAMPLES', 'CLOSED_EMPTY', 'CONTACT', 'HandSim', 'HandState', 'MOVING', 'OPEN', 'STALLED',
-           'SimConfig', 'finger_status']
+__all__ = ['ACTIVE_GAP', 'N_SAMPLES', 'CLOSED_EMPTY', 'CONTACT', 'FAULT', 'HandSim', 'HandState', 'MOVING', 'OPEN',
+           'STALLED', 'SimConfig', 'fault_text', 'finger_status']
 
 # finger status (ContactForces.STATUS_*)
-OPEN, MOVING, CONTACT, STALLED, CLOSED_EMPTY = 0, 1, 2, 3, 4
-#: rad: a finger at rest farther than this from the open posture (a joint) has closed
-CLOSED_TOL = 1e-3
+OPEN, MOVING, CONTACT, STALLED, CLOSED_EMPTY, FAULT = 0, 1, 2, 3, 4, 5
 
 
 def finger_status(in_contact: np.ndarray, qdot: np.ndarray, f10: np.ndarray, q: np.ndarray, q_rest: np.ndarray,
@@ -87,9 +86,13 @@ class HandState:
     normal: np.ndarray                # unit, (3, 4, 3) direction of the force on the workpiece
     gap: np.ndarray                   # m, (3, 4) distance of each link face to the workpiece (inf: none)
     k: np.ndarray                     # m, (3, 4) contact location along each link
-    status: np.ndarray                # (3,) OPEN / MOVING / CONTACT / STALLED
+    status: np.ndarray                # (3,) OPEN / MOVING / CONTACT / STALLED / CLOSED_EMPTY / FAULT
     J: np.ndarray                     # m, (3, 4, 4) J at the contact locations (finger frames)
     dd0: np.ndarray                   # m/rad, (3, 4) dd0/dq, the actuator length's gradient
+    reason: np.ndarray = None         # uint16 (3,): the model's Reason bits at q (0: valid)
+    refused: np.ndarray = None        # bool (3,): the last step clipped a force to its bound, or was refused
+    bound: np.ndarray = None          # N, (3, 4): the last step's force bounds (engine.force_bound; 0: not in contact)
+    solved: np.ndarray = None         # N, (3, 4): the last step's complementarity forces before the bound
 
     @property
     def torque(self) -> np.ndarray:
@@ -139,13 +142,21 @@ class HandSim:
         self.qdot = np.zeros((N_FINGERS, 4))
         self.f10 = np.zeros(N_FINGERS)
         self.force = np.zeros((N_FINGERS, 4))
+        self._clear_step()
         self._refresh()
+
+    def _clear_step(self) -> None:
+        """No step yet: nothing refused, no bound."""
+        self.refused = np.zeros(N_FINGERS, bool)
+        self.bound = np.zeros((N_FINGERS, 4))
+        self.solved = np.zeros((N_FINGERS, 4))
 
     def set_configuration(self, q: np.ndarray) -> None:
         """Place the fingers at q (3, 4) rad (clipped to the joint limits), at rest."""
         self.q = np.clip(np.broadcast_to(np.asarray(q, float), (N_FINGERS, 4)), self.limits[:, 0], self.limits[:, 1])
         self.qdot = np.zeros((N_FINGERS, 4))
         self.force = np.zeros((N_FINGERS, 4))
+        self._clear_step()
         self._refresh()
 
     def set_workpiece(self, wp) -> None:
@@ -153,6 +164,7 @@ class HandSim:
         self.workpiece = wp
         self._wp = wp.arrays()
         self.force = np.zeros((N_FINGERS, 4))
+        self._clear_step()
         self._refresh()
 
     # -- geometry of the links in the hand frame -----------------------------------------------------
@@ -167,12 +179,17 @@ class HandSim:
 
     # -- stepping ------------------------------------------------------------------------------------
     def step(self, f10: np.ndarray, dt: float) -> HandState:
-        """Advance by dt (s) with actuator forces f10 (3,) N >= 0 (engine.hand_step)."""
+        """Advance by dt (s) with actuator forces f10 (3,) N >= 0 (engine.hand_step). A finger whose contact
+        problem gives a force above its bound steps with that force clipped to the bound, and one whose
+        configuration the model flags undefined stays where it is: its status is FAULT (:func:`fault_text`)."""
         f10 = np.asarray(f10, float)
         f10 = np.full(N_FINGERS, float(f10)) if f10.ndim == 0 else np.broadcast_to(f10, (N_FINGERS,)).copy()
         lk = self._lk                               # links at the current q (computed by the last step)
         q_new, qdot, force = np.empty((N_FINGERS, 4)), np.empty((N_FINGERS, 4)), np.empty((N_FINGERS, 4))
-        hand_step(self.engine_joints, lk['links'], self.q, f10, dt, q_new, qdot, force)
+        self.bound, self.solved = np.empty((N_FINGERS, 4)), np.empty((N_FINGERS, 4))
+        self.refused = np.zeros(N_FINGERS, bool)
+        hand_step(self.engine_joints, lk['links'], self.q, f10, dt, q_new, qdot, force, self.bound, self.solved,
+                  self.refused)
         self.qdot = qdot
         self.q = q_new
         self.t += dt
@@ -200,11 +217,36 @@ class HandSim:
     def _observe(self, lk: dict) -> HandState:
         in_contact = self.force > 0.0
         status = finger_status(in_contact, self.qdot, self.f10, self.q, self.q_rest, self.config.rest_speed)
+        reason = lk['reason'].copy()
+        status = np.where(self.refused | (reason != 0), FAULT, status)
         position = np.where(in_contact[..., None], lk['point'], lk['nominal'])
+        J, normal = lk['J'], lk['normal']
+        if (reason & UNDEFINED_MASK).any():            # no points there: zeros, never NaN, in what is published
+            J, normal, position = np.nan_to_num(J), np.nan_to_num(normal), np.nan_to_num(position)
         return HandState(t=self.t, q=self.q.copy(), qdot=self.qdot.copy(), d0=lk['d0'].copy(), f10=self.f10.copy(),
-                         force=self.force.copy(), in_contact=in_contact, position=position, normal=lk['normal'],
+                         force=self.force.copy(), in_contact=in_contact, position=position, normal=normal,
                          gap=lk['gap'], k=lk['k'], status=status,
-                         J=lk['J'], dd0=lk['dd0'])
+                         J=J, dd0=lk['dd0'], reason=reason, refused=self.refused.copy(), bound=self.bound.copy(),
+                         solved=self.solved.copy())
+
+
+def fault_text(st: HandState) -> list[str]:
+    """Why each FAULT finger of ``st`` is one, a sentence per finger ('finger 2: ...'); [] when none."""
+    out = []
+    for i in np.flatnonzero(st.status == FAULT).tolist():
+        code = int(st.reason[i])
+        why = []
+        if code & UNDEFINED_MASK:
+            why.append(f'undefined configuration ({reason_name(code & UNDEFINED_MASK)}): step refused')
+        elif code & SINGULAR_MASK:
+            why.append(f'singular configuration ({reason_name(code & SINGULAR_MASK)}): the model\'s f is not defined here')
+        over = np.flatnonzero(~(st.solved[i] <= st.bound[i])).tolist() if st.refused[i] else []
+        if over:
+            why.append('the contact solver gave ' + ', '.join(
+                f'{_CONTACT_NAMES[c]} {st.solved[i, c]:.4g} N, above its bound {st.bound[i, c]:.4g} N' for c in over)
+                + ' (the most the actuator and springs can load it): published and stepped at the bound')
+        out.append(f'finger {i + 1}: ' + '; '.join(why or ['step refused']))
+    return out
 
 
 #: m: a workpiece deeper than this in the palm or in a link face at the open posture intersects it

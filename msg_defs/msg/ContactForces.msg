@@ -6,6 +6,9 @@ uint8 STATUS_MOVING = 1       # closing (or opening), no contact yet
 uint8 STATUS_CONTACT = 2      # in contact with the workpiece while still closing
 uint8 STATUS_STALLED = 3      # stalled on the workpiece: in contact and at rest
 uint8 STATUS_CLOSED_EMPTY = 4 # closed on nothing: at rest, force commanded, no contact, away from the open posture
+uint8 STATUS_FAULT = 5        # not to be trusted: the model flags the configuration singular or undefined, or the
+                              # contact solver gave a force above its bound (step refused, last valid forces kept);
+                              # /diagnostics 'hand_sim model' names the finger and the reason
 
 std_msgs/Header header        # stamp of the simulated state; frame_id of the hand frame
 float64[] actuator_force      # N, one per finger (f10 of fingers 1..3); > 0 closes
