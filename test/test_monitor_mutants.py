@@ -293,3 +293,34 @@ def test_no_no_contact_warning_at_the_open_posture_while_the_force_ramps_or_rele
     b = ReferenceMonitor(P, cfg).evaluate(_state([q_open, closed, q_open], f10=6e-6), none)
     assert [(f.status, f.level, f.message, f.stable) for f in a.fingers] == \
         [(f.status, f.level, f.message, f.stable) for f in b.fingers]
+
+
+def test_j_and_t_singular_together_is_singular_not_undefined():
+    """Finger 1 where T is singular (the actuator's line through the flexion axis, monitor_cases' Q_SING) with
+    its S3 at O6 (k3 = 0: J singular too): both SINGULAR bits, no other: SINGULAR (ERROR), not UNDEFINED."""
+    from hand_grasp.model import kernel
+    from hand_grasp.model.links import links_from_points
+    from hand_grasp.monitor.core import S_SINGULAR
+    from hand_grasp.model import evaluate
+    from hand_grasp.model.limits import joint_limits
+    mon = Monitor(P, MonitorConfig())
+    q_sing = Q_SING + np.array([0.0, 0.0, 0.3, 0.3])          # theta6, theta7 off their stops
+    lo, hi = mon._home.theta1, joint_limits(P)[0, 1]       # theta1 where g0 = dd0/dtheta1 = 0 there (bisection)
+    g0 = lambda t1: evaluate(P, np.r_[t1, q_sing[1:]]).g[0]  # noqa: E731
+    assert g0(lo) * g0(hi) < 0
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if g0(mid) * g0(lo) > 0 else (lo, mid)
+    q_sing[0] = lo
+    q = np.stack([q_sing, Q_OK, Q_OK])
+    links = links_from_points(P, kernel.run(mon._block, q, full=True)[0])
+    kk = np.tile([P.k1, P.k2, P.k3, P.k4], (3, 1))
+    kk[0, 2] = 0.0
+    local = links.base[..., 0] + kk[..., None] * links.dir[..., 0]
+    positions = np.einsum('fij,fkj->fki', mon.R, local) + mon.G[:, None]
+    names, pos, vel, eff = joint_state_arrays(q, 1.0)
+    r = mon.evaluate(parse_joint_state(names, pos, vel, eff, actuator_force=None, nominal_f10=1.0),
+                     np.ones((3, 4), bool), positions)
+    assert int(mon._io.reason[0]) == 32 | 64, int(mon._io.reason[0])            # SINGULAR_J | SINGULAR_T
+    assert r.fingers[0].status == S_SINGULAR and r.fingers[0].level == ERROR, r.fingers[0].message
+    assert 'singular configuration' in r.fingers[0].message
