@@ -6,7 +6,9 @@ Grasp evaluations (one design closed on one part to rest, then judged) per secon
    compiled kernels), and the ratio 2 workers / 1;
 3. peak resident memory of each worker (ru_maxrss).
 
-Designs: a Latin hypercube over config/study.yaml; parts: config/parts/machined.yaml. The issue's
+Designs: a Latin hypercube over config/study.yaml (96 by default: with grasps at ~3 ms, 24 designs took
+0.7 s on two workers, and the cluster's start-up of each task round made the ratio a measure of
+latency, 1.55x, rather than of throughput); parts: config/parts/machined.yaml. The issue's
 targets: >= 100 grasp evaluations/s per worker and 2 workers >= 1.8x one. On a machine shared with other work the figures move with its load.
 
     ./run.sh bench bench_study [--designs N] [--parts FILE] [--spec FILE]
@@ -41,7 +43,7 @@ def warm(ctx) -> int:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument('--designs', type=int, default=24)
+    ap.add_argument('--designs', type=int, default=96)
     ap.add_argument('--parts', type=Path, default=ROOT / 'config' / 'parts' / 'machined.yaml')
     ap.add_argument('--spec', type=Path, default=ROOT / 'config' / 'study.yaml')
     a = ap.parse_args()
