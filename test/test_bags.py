@@ -407,7 +407,7 @@ def test_full_disk_is_an_error_at_once_and_what_was_written_stays_readable(tiny_
                            stdout=subprocess.PIPE, text=True)
     pub_out = Lines(pub)
     try:
-        text = rec.communicate(timeout=300)[0]
+        text = rec.communicate(timeout=120)[0]
         # the recorder stopped on the error by itself, while the publisher was still sending
         still_sending = pub.poll() is None and not any(ln and ln.startswith('sent') for ln in pub_out.lines)
     finally:

@@ -51,6 +51,7 @@ DISCOVERY_PERIOD = 0.1      # s between graph scans for new topics
 WAIT_TIMEOUT_NS = 50_000_000    # the wait set's wait: a signal is seen within 50 ms
 SPIN_TIMEOUT = 0.05         # s: the executor's, the same
 DRAIN_ROUND = 200           # spins without a message that end the drain after a stop
+DRAIN_MAX = 2.0             # s, the longest drain (ExecutorLoop, EventsLoop): the queues hold less than that
 MISSING_WARN_AFTER = 2.0    # s of waiting before a topic asked for without a publisher is warned about
 
 
@@ -328,8 +329,11 @@ class ExecutorLoop:
             self.executor.spin_once(timeout_sec=SPIN_TIMEOUT)
 
     def drain(self) -> None:
-        """Take what is still queued: spin without waiting until DRAIN_ROUND spins bring no message."""
-        while self.rec.node.context.ok():
+        """Take what is still queued: spin without waiting until DRAIN_ROUND spins bring no message;
+        nothing after a write failure (nothing more can be written), and for at most DRAIN_MAX s (a
+        publisher still flooding would keep it going for ever)."""
+        end = time.monotonic() + DRAIN_MAX
+        while self.rec.node.context.ok() and not self.rec.failure and time.monotonic() < end:
             before = self.rec.received()
             for _ in range(DRAIN_ROUND):
                 self.executor.spin_once(timeout_sec=0.0)

@@ -278,4 +278,5 @@ class MujocoHandSim:
         status = finger_status(in_contact, qdot, self.f10, q, self.q_rest, self.config.rest_speed)
         return HandState(t=self.t, q=q, qdot=qdot, d0=d.qpos[ix.slide_q].copy(), f10=self.f10.copy(), force=force,
                          in_contact=in_contact, position=position, normal=nrm, gap=gap, k=k_along, status=status,
-                         J=J, dd0=dd0)
+                         J=J, dd0=dd0, reason=np.zeros(N_FINGERS, np.uint16), refused=np.zeros(N_FINGERS, bool),
+                         bound=np.zeros((N_FINGERS, 4)), solved=force.copy())   # FAULT: the quasi-static engine's

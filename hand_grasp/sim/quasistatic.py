@@ -261,7 +261,7 @@ def workpiece_problem(params: FingerParams, config: SimConfig, hand: HandLayout,
     if wp.type == 'none':
         return ''
     r = hand.palm_radius + hand.finger_spacing
-    g = np.linspace(-r, r, 41)
+    g = r * np.linspace(-1.0, 1.0, 41)         # symmetric: the palm centre 0.0 exactly is a grid point
     x, y = np.meshgrid(g, g)
     inside = x ** 2 + y ** 2 <= r ** 2
     pts = np.stack([x[inside], y[inside], np.zeros(int(inside.sum()))], axis=-1)
