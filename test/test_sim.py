@@ -211,11 +211,11 @@ def test_a_force_above_its_bound_is_clipped_to_it_and_flagged():
     _ramp(sim, 3.0, 1500)
     lk = sim._lk['links']
     out = [np.empty((3, 4)) for _ in range(5)] + [np.zeros(3, bool)]
-    hand_step(sim.engine_joints, lk, sim.q, np.full(3, 3.0), DT, *out)
+    hand_step(sim.engine_joints, lk, sim.q, np.full(3, 3.0), DT, *out, True)
     ref = [x.copy() for x in out]
     gap = lk.gap.copy()
     lk.gap[0, 0] = -0.005
-    hand_step(sim.engine_joints, lk, sim.q, np.full(3, 3.0), DT, *out)
+    hand_step(sim.engine_joints, lk, sim.q, np.full(3, 3.0), DT, *out, True)
     lk.gap[:] = gap
     q_new, qdot, force, bound, solved, fault = out
     assert fault.tolist() == [True, False, False] and not ref[5].any()

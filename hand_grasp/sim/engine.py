@@ -446,13 +446,14 @@ def _finger_step(joints, links, q, f10, dt, i, scratch, q_new, qdot, force, boun
 
 
 @njit(cache=CACHE)
-def hand_step(joints, links, q, f10, dt, q_new, qdot, force, bound, solved, fault, clip=True):
+def hand_step(joints, links, q, f10, dt, q_new, qdot, force, bound, solved, fault, clip):
     """One quasi-static step of dt s (docs/sim.md): C qdot = f10 g - K (q - q_free) - J^T f with the
     contact forces f of the linear complementarity problem of the links within ACTIVE_GAP, each at most
     its bound (:func:`force_bound`), then the joint stops. joints: :class:`Joints`; links: :class:`Links`
     at q (3, 4). Writes q_new, qdot (the rate after the stops), force (3, 4) N, bound (3, 4) N (0 where
     the problem gives no force), solved (3, 4) N (the problem's forces before the bound) and fault (3,)
-    bool: a force above its bound (then clipped to it; clip False: flagged only, as grasp_to_rest does), or
+    bool: a force above its bound (then clipped to it; clip False: flagged only, as grasp_to_rest does; no
+    default: numba folds an omitted argument in Python, 0.3 ms a call), or
     a configuration the model flags undefined (the finger then stays, at rest, without forces)."""
     scratch = (np.empty((4, 4)), np.empty(4), np.empty(4), np.empty((4, 4)), np.zeros(4), np.zeros(4, np.bool_))
     for i in range(q.shape[0]):

@@ -189,7 +189,7 @@ class HandSim:
         self.bound, self.solved = np.empty((N_FINGERS, 4)), np.empty((N_FINGERS, 4))
         self.refused = np.zeros(N_FINGERS, bool)
         hand_step(self.engine_joints, lk['links'], self.q, f10, dt, q_new, qdot, force, self.bound, self.solved,
-                  self.refused)
+                  self.refused, True)      # clip given: numba folds an omitted default in Python (6x the step)
         self.qdot = qdot
         self.q = q_new
         self.t += dt
