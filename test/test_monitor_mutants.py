@@ -336,3 +336,21 @@ def test_j_and_t_singular_together_is_singular_not_undefined():
     assert int(mon._io.reason[0]) == 32 | 64, int(mon._io.reason[0])            # SINGULAR_J | SINGULAR_T
     assert r.fingers[0].status == S_SINGULAR and r.fingers[0].level == ERROR, r.fingers[0].message
     assert 'singular configuration' in r.fingers[0].message
+
+
+def test_grasp_mode_at_exactly_the_threshold_is_turned_in_both_paths():
+    """|theta2 - home| of fingers 2 and 3 exactly mode_threshold is turned (>=, <=: spherical on one side,
+    cylindrical on the other), in Monitor.evaluate's compiled step as in grasp_mode (the mutation
+    sample's survivor: step._grasp_mode's d <= -thr as d < -thr)."""
+    from hand_grasp.hand import THETA2_SIGNS
+    mon = Monitor(P, MonitorConfig())
+    h = mon._home.theta2
+    for turn, want in ((0.2, 'spherical'), (-0.2, 'cylindrical')):
+        q = np.tile(Q_OK, (3, 1))
+        q[1:, 1] = h + turn
+        thr = abs((q[1, 1] - h) * THETA2_SIGNS[1])               # the monitors' own d, so that d == +-thr exactly
+        assert abs((q[2, 1] - h) * THETA2_SIGNS[2]) == thr
+        m = Monitor(P, MonitorConfig(), mode_threshold=thr)
+        assert m.grasp_mode(q, [True] * 3) == want
+        assert m.evaluate(_state(q)).grasp_mode == want
+        assert Monitor(P, MonitorConfig(), mode_threshold=np.nextafter(thr, 1.0)).evaluate(_state(q)).grasp_mode == 'neutral'
