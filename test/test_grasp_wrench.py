@@ -127,10 +127,10 @@ def test_hand_grasp_quality_on_the_simulated_cylinder_equals_the_contacts_own():
     assert via_q.epsilon == pytest.approx(direct.epsilon, abs=1e-9)
 
 
-def test_grasp_judge_judges_a_held_grasp_once_and_nothing_while_closing():
+def _held_cylinder():
+    """(params, HandSim state, per-finger q/considered/f) of the Table's hand held on the default
+    cylinder at 4 N (1.5 s of steps)."""
     from types import SimpleNamespace
-    from hand_grasp.grasp.judge import GraspJudge
-    from hand_grasp.hand import HandLayout
     from hand_grasp.model import load_params
     from hand_grasp.sim.quasistatic import HandSim
     from hand_grasp.sim.workpiece import Workpiece
@@ -139,7 +139,14 @@ def test_grasp_judge_judges_a_held_grasp_once_and_nothing_while_closing():
     for _ in range(1500):
         sim.step(np.full(3, 4.0), 1e-3)
     st = sim.state
-    fingers = [SimpleNamespace(q=st.q[i], considered=st.in_contact[i], f=st.force[i]) for i in range(3)]
+    return p, st, [SimpleNamespace(q=st.q[i], considered=st.in_contact[i], f=st.force[i]) for i in range(3)]
+
+
+def test_grasp_judge_judges_a_held_grasp_once_and_nothing_while_closing():
+    from types import SimpleNamespace
+    from hand_grasp.grasp.judge import GraspJudge
+    from hand_grasp.hand import HandLayout
+    p, st, fingers = _held_cylinder()
     judge = GraspJudge(p, HandLayout(), 0.5)
     q1 = judge.judge(fingers, st.position, closing=False)
     assert q1 is not None and judge.judge(fingers, st.position, closing=False) is q1 and judge.computed == 1
@@ -181,18 +188,9 @@ def test_grasp_judge_keeps_its_judgement_for_a_period_of_the_states_own_time():
 def test_grasp_judge_judges_anew_when_only_the_contact_points_moved():
     """The cache's fast path (the same state's bytes again) covers the points too: the same q, contacts
     and forces at other measured points are a new state once the period is over."""
-    from types import SimpleNamespace
     from hand_grasp.grasp.judge import GraspJudge
     from hand_grasp.hand import HandLayout
-    from hand_grasp.model import load_params
-    from hand_grasp.sim.quasistatic import HandSim
-    from hand_grasp.sim.workpiece import Workpiece
-    p = load_params('config/hand.yaml')
-    sim = HandSim(p, workpiece=Workpiece.make('cylinder', [0.03, 0.12], []))
-    for _ in range(1500):
-        sim.step(np.full(3, 4.0), 1e-3)
-    st = sim.state
-    fingers = [SimpleNamespace(q=st.q[i], considered=st.in_contact[i], f=st.force[i]) for i in range(3)]
+    p, st, fingers = _held_cylinder()
     judge = GraspJudge(p, HandLayout(), 0.5, period=0.2)
     a = judge.judge(fingers, st.position, False, stamp=1.0)
     assert judge.judge(fingers, st.position.copy(), False, stamp=5.0) is a and judge.computed == 1   # same bytes
