@@ -459,7 +459,7 @@ class Monitor:
             res.level = self._report(i, res.level)
             results.append(res)
         stable, level, message = grasp_verdict(results, state.error)
-        moving = stable and bool((np.abs(io.qdot).max(1) > self.config.rest_speed)[io.has_qdot].any())
+        moving = stable and any(self._moving(i) for i in range(N_FINGERS))
         stable, level, message, overlaps = self._gate(stable, level, message, out.q, moving)
         self._grasp_level = level
         after = [t.level for t in self._tracks] + [self._grasp_level]
