@@ -186,8 +186,7 @@ class HandSim:
         f10 = np.full(N_FINGERS, float(f10)) if f10.ndim == 0 else np.broadcast_to(f10, (N_FINGERS,)).copy()
         lk = self._lk                               # links at the current q (computed by the last step)
         q_new, qdot, force = np.empty((N_FINGERS, 4)), np.empty((N_FINGERS, 4)), np.empty((N_FINGERS, 4))
-        self.bound, self.solved = np.empty((N_FINGERS, 4)), np.empty((N_FINGERS, 4))
-        self.refused = np.zeros(N_FINGERS, bool)
+        self._clear_step()                 # hand_step fills them for this step
         hand_step(self.engine_joints, lk['links'], self.q, f10, dt, q_new, qdot, force, self.bound, self.solved,
                   self.refused, True)      # clip given: numba folds an omitted default in Python (6x the step)
         self.qdot = qdot
