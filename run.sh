@@ -21,7 +21,8 @@ set -euo pipefail
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 VENV="$ROOT/.venv"
-STAMPS="$VENV/.hand_grasp_stamps"
+STAMPS="$VENV/.hand_grasp_stamps"        # what the environment holds: requirements, CMake paths
+TREE_STAMPS="$ROOT/.venv-cache/stamps"   # what this tree built (colcon, kernels): a worktree sharing .venv has its own
 PYTHON_BIN="${HAND_GRASP_PYTHON:-python3.11}"
 
 # Keep every cache and log inside the repository (nothing outside it is written).
@@ -41,8 +42,9 @@ content_hash() {
    done) | sha256sum | cut -d' ' -f1
 }
 
-stamp_ok() { [ -f "$STAMPS/$1" ] && [ "$(cat "$STAMPS/$1")" = "$2" ]; }
-stamp_set() { mkdir -p "$STAMPS"; printf '%s' "$2" > "$STAMPS/$1"; }
+stamp_dir() { case "$1" in colcon|kernels) echo "$TREE_STAMPS" ;; *) echo "$STAMPS" ;; esac; }
+stamp_ok() { local d; d="$(stamp_dir "$1")"; [ -f "$d/$1" ] && [ "$(cat "$d/$1")" = "$2" ]; }
+stamp_set() { local d; d="$(stamp_dir "$1")"; mkdir -p "$d"; printf '%s' "$2" > "$d/$1"; }
 
 step_venv() {
   if [ -x "$VENV/bin/python" ]; then return 0; fi
@@ -66,7 +68,7 @@ step_requirements() {
     -r "$ROOT/requirements.txt" || fail requirements "pip install -r requirements.txt"
   "$VENV/bin/python" -m compileall -q -j 0 "$VENV/lib/python3.11/site-packages" > /dev/null \
     || fail requirements "python -m compileall (site-packages)"
-  rm -f "$STAMPS/cmake_paths" "$STAMPS/colcon"
+  rm -f "$STAMPS/cmake_paths" "$TREE_STAMPS/colcon"
   stamp_set requirements "$h"
 }
 

@@ -91,6 +91,38 @@ def test_golden_actuator_velocity_is_the_rate_of_its_length(golden):
         checked += moving.sum()
     assert checked >= 6
 
+#: the grasp-level quality (grasp.wrench): numpy's SVD and trigonometry, whose last bits differ between CPUs
+#: (AVX-512 or not), unlike the compiled kernels behind every finger's f, which are bitwise the same
+QUALITY_FLOATS = ('epsilon', 'grasp_sigma_min')
+QUALITY_VECTORS = ('net_force', 'net_moment')
+
+
+def same_outputs(a: GraspStability, b: GraspStability, rtol: float = 1e-9, atol: float = 1e-12) -> bool:
+    """Every field of a and b equal, the fingers' floats bitwise; the grasp-level quality to rtol/atol."""
+    vec = lambda m, k: np.array([getattr(m, k).x, getattr(m, k).y, getattr(m, k).z])   # noqa: E731
+    close = all(np.isclose(getattr(a, k), getattr(b, k), rtol=rtol, atol=atol) for k in QUALITY_FLOATS) and \
+        all(np.allclose(vec(a, k), vec(b, k), rtol=rtol, atol=atol) for k in QUALITY_VECTORS)
+    strip = [GraspStability(**{k: getattr(m, k) for k in m.get_fields_and_field_types() if k not in QUALITY_FLOATS
+                               and k not in QUALITY_VECTORS}) for m in (a, b)]
+    return close and strip[0] == strip[1]
+
+
+def test_output_comparison_is_bitwise_but_for_the_grasp_quality():
+    from geometry_msgs.msg import Vector3
+    from hand_grasp_msgs.msg import FingerStability
+    a = GraspStability(stable=True, grasp_sigma_min=1.2968573442610358, net_force=Vector3(x=1e-16),
+                       fingers=[FingerStability(finger=1, f=[1.0, 2.0, 3.0, 4.0], margin=1.0)])
+    b = GraspStability(stable=True, grasp_sigma_min=1.296857344261036, net_force=Vector3(x=3e-16),
+                       fingers=[FingerStability(finger=1, f=[1.0, 2.0, 3.0, 4.0], margin=1.0)])
+    assert same_outputs(a, b)
+    b.fingers[0].f = [1.0, 2.0, 3.0, np.nextafter(4.0, 5.0)]
+    assert not same_outputs(a, b)
+    b.fingers[0].f, b.grasp_sigma_min = [1.0, 2.0, 3.0, 4.0], 1.2969
+    assert not same_outputs(a, b)
+    b.grasp_sigma_min, b.stable = a.grasp_sigma_min, False
+    assert not same_outputs(a, b)
+
+
 @pytest.mark.parametrize('golden', GOLDEN, ids=lambda p: p.name)
 def test_replay_reproduces_recorded_outputs_exactly_and_twice(golden):
     want_gs, want_dg = recorded(golden)
@@ -103,7 +135,7 @@ def test_replay_reproduces_recorded_outputs_exactly_and_twice(golden):
     for got_gs, got_dg in (first, second):
         assert len(got_gs) == len(want_gs)
         for a, b in zip(got_gs, want_gs):
-            assert a == b                                 # every field, floats bitwise
+            assert same_outputs(a, b)
         assert levels(got_dg) == levels(want_dg)
     assert first[0] == second[0]
     verdicts = {f.stable for g in want_gs for f in g.fingers if any(f.contact_considered)}

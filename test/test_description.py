@@ -227,15 +227,53 @@ def test_the_monitor_takes_the_extra_joints_and_judges_the_same():
         assert 'unknown joint names: finger_1_wrist' in other.error
 
 
+def same_urdf(a: str, b: str, atol: float = 1e-9) -> str:
+    """'' when the URDF texts a and b have the same elements and attributes, numbers equal to ``atol``
+    (m, rad: the last bits of numpy's trigonometry differ between CPUs); else the first difference."""
+    import xml.etree.ElementTree as ET
+    ea, eb = list(ET.fromstring(a).iter()), list(ET.fromstring(b).iter())
+    if len(ea) != len(eb):
+        return f'{len(ea)} elements against {len(eb)}'
+    for x, y in zip(ea, eb):
+        if x.tag != y.tag or sorted(x.attrib) != sorted(y.attrib):
+            return f'<{x.tag} {x.attrib}> against <{y.tag} {y.attrib}>'
+        for key, u in x.attrib.items():
+            v = y.attrib[key]
+            try:
+                nu, nv = np.array(u.split(), float), np.array(v.split(), float)
+            except ValueError:
+                nu = nv = None
+            if nu is None or nu.size == 0:
+                if u != v:
+                    return f'<{x.tag}> {key}: {u!r} against {v!r}'
+            elif nu.shape != nv.shape or not np.allclose(nu, nv, rtol=0.0, atol=atol):
+                return f'<{x.tag} {x.attrib.get("name", "")}> {key}: {u} against {v}'
+    return ''
+
+
+def test_urdf_comparison_sees_a_moved_origin_a_renamed_link_and_not_the_last_bits():
+    p, hand, cfg = design('table')
+    text = hand_urdf(p, hand, link_thickness=cfg.link_thickness)
+    assert same_urdf(text, text) == ''
+    first = text.index('xyz="') + len('xyz="')
+    value = text[first:text.index('"', first)].split()
+    nudged = ' '.join([repr(float(value[0]) + 1e-15)] + value[1:])
+    assert same_urdf(text, text[:first] + nudged + text[first + len(' '.join(value)):]) == ''
+    moved = ' '.join([repr(float(value[0]) + 1e-6)] + value[1:])
+    assert 'xyz' in same_urdf(text, text[:first] + moved + text[first + len(' '.join(value)):])
+    assert same_urdf(text, text.replace('finger_2_distal"', 'finger_2_distl"', 1)) != ''
+
+
 def test_the_installed_urdf_is_the_generated_one_of_the_table():
     from ament_index_python.packages import get_package_share_directory
     p, hand, cfg = design('table')
     text = hand_urdf(p, hand, link_thickness=cfg.link_thickness)
     committed = ROOT / 'urdf' / 'hand.urdf'
-    assert committed.read_text() == text, ('urdf/hand.urdf is stale: ./run.sh exec '
-                                           'install/hand_grasp/lib/hand_grasp/hand_description --out urdf/hand.urdf')
+    diff = same_urdf(committed.read_text(), text)
+    assert diff == '', (f'urdf/hand.urdf is stale ({diff}): ./run.sh exec '
+                        'install/hand_grasp/lib/hand_grasp/hand_description --out urdf/hand.urdf')
     installed = Path(get_package_share_directory('hand_grasp')) / 'urdf' / 'hand.urdf'
-    assert installed.read_text() == text
+    assert same_urdf(installed.read_text(), text) == ''
 
 
 def test_cli_writes_the_urdf_by_default(tmp_path, capsys):
