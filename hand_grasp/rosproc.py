@@ -183,6 +183,7 @@ class Collector:
             except ImportError:
                 pass
         self.executor.add_node(self.node)
+        self._clients: dict[tuple, object] = {}
 
     def publisher(self, mtype, topic: str):
         from rclpy.qos import QoSProfile, ReliabilityPolicy
@@ -232,19 +233,40 @@ class Collector:
                        for t in topics)
         return self.wait(subscribed, timeout)
 
-    def call(self, srv_type, name: str, request, timeout: float = 30.0, ready_timeout: float = WAIT_TIMEOUT):
+    #: services whose request may be sent again: the server does and answers the same
+    IDEMPOTENT = frozenset({'GetState', 'GetParameters', 'ListParameters', 'DescribeParameters', 'GetParameterTypes',
+                            'GetAvailableStates', 'GetAvailableTransitions'})
+
+    def client(self, srv_type, name: str):
+        """The client of service ``name``, created at the first call and kept: a reply to a new client can
+        be lost (Fast DDS drops a response whose reader the server has not matched within 100 ms, which
+        the client's ``service_is_ready`` cannot see: a call "ready" and never answered, seen under
+        load), so a test creates the clients it will need early and each one meets that race once."""
+        key = (srv_type, name)
+        if key not in self._clients:
+            self._clients[key] = self.node.create_client(srv_type, name)
+        return self._clients[key]
+
+    def call(self, srv_type, name: str, request, timeout: float = 30.0, ready_timeout: float = WAIT_TIMEOUT,
+             resend: float | None = None):
         """Call service ``name`` and return its response; TimeoutError if it is not available within
-        ``ready_timeout`` s or does not answer within ``timeout`` s."""
-        cli = self.node.create_client(srv_type, name)
-        try:
-            if not self.wait(cli.service_is_ready, ready_timeout):
-                raise TimeoutError(f'{name} not available after {ready_timeout:g} s')
+        ``ready_timeout`` s or does not answer within ``timeout`` s. The request is sent again every
+        ``resend`` s until answered (default 5 s for the IDEMPOTENT services, else never)."""
+        import time
+        cli = self.client(srv_type, name)
+        if not self.wait(cli.service_is_ready, ready_timeout):
+            raise TimeoutError(f'{name} not available after {ready_timeout:g} s')
+        if resend is None and srv_type.__name__ in self.IDEMPOTENT:
+            resend = 5.0
+        end = time.monotonic() + timeout
+        while True:
             fut = cli.call_async(request)
-            if not self.wait(fut.done, timeout):
+            left = end - time.monotonic()
+            if self.wait(fut.done, left if resend is None else min(resend, left)):
+                return fut.result()
+            cli.remove_pending_request(fut)
+            if resend is None or time.monotonic() >= end:
                 raise TimeoutError(f'{name} did not answer within {timeout:g} s')
-            return fut.result()
-        finally:
-            self.node.destroy_client(cli)
 
     def close(self) -> None:
         import rclpy

@@ -119,6 +119,8 @@ def test_every_transition_through_the_lifecycle_services(node, started):
     with Collector(topics, domain_id=domain) as c:
         c.cmd = (c.publisher(Float64MultiArray, 'actuator_force') if node == 'hand_sim'
                  else c.publisher(JointState, 'joint_states'))
+        for srv_type, srv in ((GetState, 'get_state'), (ChangeState, 'change_state'), (SetParameters, 'set_parameters')):
+            c.client(srv_type, f'/{node}/{srv}')       # matched while the first calls go (Collector.client)
         assert state(c, node) == State.PRIMARY_STATE_UNCONFIGURED, proc.output()
         assert 'waiting for configure' in proc.output()
         # a bad parameter: configure fails, naming it in the log and on /diagnostics; the node stays up

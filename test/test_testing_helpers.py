@@ -218,3 +218,40 @@ def test_proc_locks_lines_are_read():
             '3: FLOCK  ADVISORY  WRITE 27000 00:1c:10181 0 EOF\n'
             '3: -> FLOCK  ADVISORY  WRITE 27001 00:1c:10181 0 EOF\n')
     assert lock_holders(text) == {(0, 0x1c, 10180): 26644, (0, 0x1c, 10181): 27000}
+
+
+def test_collector_call_keeps_its_client_and_resends_only_what_is_idempotent():
+    """A reply lost on the way (Collector.client): a GetState is sent again after ``resend`` s and
+    answered; a ChangeState is not sent twice (a second configure would be a transition of its own)."""
+    from lifecycle_msgs.msg import State
+    from lifecycle_msgs.srv import ChangeState, GetState
+    from rclpy.task import Future
+
+    from hand_grasp.testing.ros import Collector
+
+    with Collector({}, domain_id=suite_domain(3)) as c:
+        answered = []
+
+        def get_state(request, response):
+            answered.append(type(request).__name__)
+            response.current_state = State(id=State.PRIMARY_STATE_ACTIVE, label='active')
+            return response
+
+        c.node.create_service(GetState, '/lost/get_state', get_state)
+        c.node.create_service(ChangeState, '/lost/change_state', lambda req, res: (answered.append('change'), res)[1])
+        for srv_type, name in ((GetState, '/lost/get_state'), (ChangeState, '/lost/change_state')):
+            cli = c.client(srv_type, name)
+            assert c.client(srv_type, name) is cli                 # kept
+            sent = []
+            real = cli.call_async
+
+            def first_lost(request, real=real, sent=sent):
+                sent.append(request)
+                return Future() if len(sent) == 1 else real(request)   # the first reply never comes
+            cli.call_async = first_lost
+        assert c.call(GetState, '/lost/get_state', GetState.Request(), timeout=20, resend=0.5).current_state.id == \
+            State.PRIMARY_STATE_ACTIVE
+        assert answered == ['GetState_Request']
+        with pytest.raises(TimeoutError, match='did not answer within 1.5 s'):
+            c.call(ChangeState, '/lost/change_state', ChangeState.Request(), timeout=1.5)
+        assert answered == ['GetState_Request']      # sent once, its reply lost: not sent again
