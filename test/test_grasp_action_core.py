@@ -16,7 +16,7 @@ from hand_grasp.action.session import (ABORTED, CANCELED, CLOSING, HOLDING, RELE
 from hand_grasp.monitor.core import (OK, S_CLOSING, S_EJECTION_RISK, S_NO_CONTACT, S_OK, S_SINGULAR, S_UNDEFINED,
                                      WARN, ERROR, FingerResult, GraspResult, JOINT_NAMES, joint_name)
 from hand_grasp.scenario import load_scenario
-from hand_grasp.sim.quasistatic import CLOSED_EMPTY, CONTACT, MOVING, OPEN, STALLED, HandSim, SimConfig
+from hand_grasp.sim.quasistatic import CLOSED_EMPTY, CONTACT, FAULT, MOVING, OPEN, STALLED, HandSim, SimConfig
 from hand_grasp.sim.workpiece import Workpiece
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -283,6 +283,25 @@ def test_a_release_with_a_finger_still_closed_is_releasing_until_every_one_is_op
     run = GraspRun(GraspGoal((0.0,) * 3, 5.0), 0.0)
     fb, out = run.update(0.01, (0.0,) * 3, [OPEN, STALLED, OPEN], np.zeros((3, 4), bool), grasp(finger(1, S_OK)))
     assert out is None and [f.phase for f in fb] == [RELEASING]
+
+
+def test_a_faulted_finger_aborts_the_goal_at_once_with_the_fault_s_reason():
+    """ContactForces.STATUS_FAULT (the model flags the configuration, or the solver clipped a force) is not at
+    rest: without this the goal stayed in settling until its timeout."""
+    why = 'finger 2: undefined configuration (lock): step refused'
+    none = np.zeros((3, 4), bool)
+    run = GraspRun(GraspGoal((2.0,) * 3, 5.0), 0.0)
+    assert run.update(0.01, (2.0,) * 3, [MOVING] * 3, none, grasp(finger(1, S_CLOSING)))[1] is None
+    # a state the goal's force has not acted on yet is not its own: no end
+    assert run.update(0.02, (0.0,) * 3, [MOVING, FAULT, MOVING], none, grasp(finger(1, S_CLOSING)), [why]) == ([], None)
+    fb, out = run.update(0.03, (2.0,) * 3, [CONTACT, FAULT, MOVING], none, grasp(finger(1, S_OK)), [why])
+    assert fb == [] and out is not None and (out.end, out.success, out.time_to_rest) == (ABORTED, False, -1.0)
+    assert out.reason == f'fault: {why}' and out.status == [CONTACT, FAULT, MOVING]
+    assert run.update(0.04, (2.0,) * 3, [STALLED] * 3, none, grasp(finger(1, S_OK), stable=True))[1] is out
+    # without hand_sim's words, the fingers; a release (or a cancel) ends too
+    release = GraspRun(GraspGoal((0.0,) * 3, 5.0), 0.0)
+    out = release.update(0.01, (0.0,) * 3, [FAULT, OPEN, FAULT], none, grasp(finger(1, S_OK)))[1]
+    assert out.end == ABORTED and out.reason.startswith('fault: fingers 1 and 3 faulted (ContactForces.STATUS_FAULT')
 
 
 def test_an_exact_zero_force_is_no_ejection_risk():

@@ -17,7 +17,7 @@ from hand_grasp.hand import LINK_THICKNESS, HandLayout
 from hand_grasp.model import FingerParams
 from hand_grasp.monitor.core import (S_CLOSING, S_EJECTION_RISK, S_NO_CONTACT, S_NO_DATA, S_SINGULAR,
                                      S_UNDEFINED, WARN, GraspResult, Monitor, MonitorConfig, parse_joint_state)
-from hand_grasp.sim.quasistatic import CLOSED_EMPTY, CONTACT, MOVING, OPEN, STALLED
+from hand_grasp.sim.quasistatic import CLOSED_EMPTY, CONTACT, FAULT, MOVING, OPEN, STALLED
 
 from .goal import GraspGoal
 
@@ -159,6 +159,17 @@ def feedback_of(phase: str, status: Sequence[int], closed: np.ndarray, verdict: 
                     [float(r.margin) for r in verdict.fingers])
 
 
+def fault_reason(status: Sequence[int], faults: Sequence[str] = ()) -> str:
+    """'fault: finger 2: undefined configuration (...): step refused' of the FAULT fingers of ``status``
+    (ContactForces.STATUS_FAULT), in hand_sim's words ``faults`` (sim.quasistatic.fault_text, its
+    'hand_sim model' diagnostics) where given; '' when no finger is faulted."""
+    faulted = [i + 1 for i, s in enumerate(status) if int(s) == FAULT]
+    if not faulted:
+        return ''
+    return 'fault: ' + ('; '.join(faults) if faults else
+                        f'{_fingers(faulted)} faulted (ContactForces.STATUS_FAULT: the model is not to be trusted there)')
+
+
 def _still_moving(status: Sequence[int]) -> str:
     """'finger 2 still moving, finger 3 settling on the workpiece' of the fingers not at rest."""
     words = {MOVING: 'still moving', CONTACT: 'settling on the workpiece'}
@@ -171,7 +182,8 @@ class GraspRun:
     Closing: closing -> settling -> at rest (:func:`motion_phase`), then stability_monitor's verdict decides: stable is success
     (phase holding; the force stays on), anything else ends the goal, aborted with the reason. Releasing
     (a release goal, or a cancel): force 0 until every finger is open at rest. Not at rest within the
-    goal's timeout: aborted, saying which fingers still move."""
+    goal's timeout: aborted, saying which fingers still move. A finger faulted (ContactForces.STATUS_FAULT)
+    under the goal's force ends any goal at once, aborted with the fault's reason."""
 
     def __init__(self, goal: GraspGoal, t0: float) -> None:
         self.goal = goal
@@ -199,9 +211,10 @@ class GraspRun:
         return self.outcome
 
     def update(self, t: float, f10: Sequence[float], status: Sequence[int], closed: np.ndarray,
-               verdict: GraspResult) -> tuple[list[Feedback], Outcome | None]:
+               verdict: GraspResult, faults: Sequence[str] = ()) -> tuple[list[Feedback], Outcome | None]:
         """One published state: simulated time t (s), the actuator forces applied (N, (3,)), the finger
-        statuses, the closed contacts (3, 4) and the monitor's verdict of it. Returns the feedback of it
+        statuses, the closed contacts (3, 4), the monitor's verdict of it and why its FAULT fingers are
+        (sim.quasistatic.fault_text, for the reason of the abort). Returns the feedback of it
         (none for a state from before the goal's force acted; a phase that passed between two published
         states, which a loaded machine makes far apart, with the next one: closing -> holding gives settling
         and holding) and the outcome once the goal ends."""
@@ -211,6 +224,10 @@ class GraspRun:
             return [], None
         status = [int(s) for s in status]
         self._last = (verdict, status)
+        fault = fault_reason(status, faults)
+        if fault:
+            self.outcome = Outcome(ABORTED, False, fault, verdict, -1.0, status)
+            return [], self.outcome
         phase, end = self._decide(t, status, verdict)
         if end is None and t - self.t0 > self.goal.timeout:
             end = Outcome(ABORTED, False, f'timeout: not at rest after {self.goal.timeout:g} s '

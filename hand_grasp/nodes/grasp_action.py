@@ -18,6 +18,7 @@ from rclpy.task import Future
 from hand_grasp.action.goal import DEFAULT_TIMEOUT, MAX_TIMEOUT, GraspGoal, gripper_goal, gripper_result, parse_goal
 from hand_grasp.action.session import (ABORTED, CANCELED, PREEMPTED_BY_GOAL, PREEMPTED_BY_TOPIC, SUCCEEDED,
                                        GraspRun, Outcome, at_rest, judge, verdict_monitor)
+from hand_grasp.sim.quasistatic import fault_text
 from hand_grasp_msgs.action import Grasp
 
 from .common import Param
@@ -156,7 +157,7 @@ class GraspActionServer:
         if self.run is None or self.done is None or self.done.done():
             return
         seen = list(self.run.phases)
-        feedback, outcome = self.run.update(st.t, st.f10, status, closed, verdict)
+        feedback, outcome = self.run.update(st.t, st.f10, status, closed, verdict, fault_text(st))
         # at most FEEDBACK_PERIOD apart (s of simulated time), but at once in each new phase
         for fb in feedback:
             if self.handle.is_active and (fb.phase not in seen or self.feedback_at is None
