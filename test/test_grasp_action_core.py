@@ -285,23 +285,36 @@ def test_a_release_with_a_finger_still_closed_is_releasing_until_every_one_is_op
     assert out is None and [f.phase for f in fb] == [RELEASING]
 
 
-def test_a_faulted_finger_aborts_the_goal_at_once_with_the_fault_s_reason():
+def test_a_finger_that_stays_faulted_aborts_the_goal_with_the_fault_s_reason():
     """ContactForces.STATUS_FAULT (the model flags the configuration, or the solver clipped a force) is not at
-    rest: without this the goal stayed in settling until its timeout."""
+    rest: without this the goal stayed in settling until its timeout. Two states in a row with the other
+    fingers at rest end it; one (an impact's force clipped, the box's closing) or others still moving do not."""
     why = 'finger 2: undefined configuration (lock): step refused'
     none = np.zeros((3, 4), bool)
     run = GraspRun(GraspGoal((2.0,) * 3, 5.0), 0.0)
-    assert run.update(0.01, (2.0,) * 3, [MOVING] * 3, none, grasp(finger(1, S_CLOSING)))[1] is None
-    # a state the goal's force has not acted on yet is not its own: no end
-    assert run.update(0.02, (0.0,) * 3, [MOVING, FAULT, MOVING], none, grasp(finger(1, S_CLOSING)), [why]) == ([], None)
-    fb, out = run.update(0.03, (2.0,) * 3, [CONTACT, FAULT, MOVING], none, grasp(finger(1, S_OK)), [why])
+
+    def state(t, status, force=2.0):
+        return run.update(t, (force,) * 3, status, none, grasp(finger(1, S_OK)), [why])
+    assert state(0.01, [MOVING, FAULT, MOVING])[1] is None
+    assert state(0.02, [CONTACT, FAULT, MOVING])[1] is None                  # the others still move
+    assert state(0.03, [CONTACT, CONTACT, STALLED])[1] is None               # the fault cleared: counted anew
+    assert state(0.035, [STALLED, FAULT, STALLED], force=0.0) == ([], None)  # not the goal's force: not its state
+    assert state(0.04, [STALLED, FAULT, STALLED])[1] is None                 # the first in a row
+    fb, out = state(0.05, [STALLED, FAULT, STALLED])
     assert fb == [] and out is not None and (out.end, out.success, out.time_to_rest) == (ABORTED, False, -1.0)
-    assert out.reason == f'fault: {why}' and out.status == [CONTACT, FAULT, MOVING]
-    assert run.update(0.04, (2.0,) * 3, [STALLED] * 3, none, grasp(finger(1, S_OK), stable=True))[1] is out
-    # without hand_sim's words, the fingers; a release (or a cancel) ends too
+    assert out.reason == f'fault: {why}' and out.status == [STALLED, FAULT, STALLED]
+    assert state(0.06, [STALLED] * 3)[1] is out
+    # a single faulted state does not end it; without hand_sim's words, the fingers; a release ends too
     release = GraspRun(GraspGoal((0.0,) * 3, 5.0), 0.0)
-    out = release.update(0.01, (0.0,) * 3, [FAULT, OPEN, FAULT], none, grasp(finger(1, S_OK)))[1]
+    assert release.update(0.01, (0.0,) * 3, [FAULT, OPEN, OPEN], none, grasp(finger(1, S_OK)))[1] is None
+    assert release.update(0.02, (0.0,) * 3, [MOVING, OPEN, OPEN], none, grasp(finger(1, S_OK)))[1] is None
+    for t in (0.03, 0.04):
+        out = release.update(t, (0.0,) * 3, [FAULT, OPEN, FAULT], none, grasp(finger(1, S_OK)))[1]
     assert out.end == ABORTED and out.reason.startswith('fault: fingers 1 and 3 faulted (ContactForces.STATUS_FAULT')
+    # not at rest within the timeout, a finger faulted: said so
+    late = GraspRun(GraspGoal((2.0,) * 3, 0.1), 0.0)
+    out = late.update(0.2, (2.0,) * 3, [MOVING, FAULT, MOVING], none, grasp(finger(1, S_OK)), [why])[1]
+    assert out.reason == 'timeout: not at rest after 0.1 s (finger 1 still moving, finger 2 faulted, finger 3 still moving)'
 
 
 def test_an_exact_zero_force_is_no_ejection_risk():

@@ -27,6 +27,10 @@ SUCCEEDED, ABORTED, CANCELED = 'succeeded', 'aborted', 'canceled'               
 RESTING = (OPEN, STALLED, CLOSED_EMPTY)
 _ORDER = (CLOSING, SETTLING, HOLDING)             # the phases of a closing goal, in their order
 PREEMPTED_BY_GOAL = 'preempted by a new goal'
+#: consecutive published states with a finger in ContactForces.STATUS_FAULT, the others at rest, that end a
+#: goal (aborted with the fault's reason): one alone is an impact's force clipped to its bound (the box at
+#: 1 and 3 N: one state at 60-70 ms), a refused step repeats its state
+FAULT_STATES = 2
 PREEMPTED_BY_TOPIC = 'preempted by actuator_force'
 
 
@@ -172,7 +176,7 @@ def fault_reason(status: Sequence[int], faults: Sequence[str] = ()) -> str:
 
 def _still_moving(status: Sequence[int]) -> str:
     """'finger 2 still moving, finger 3 settling on the workpiece' of the fingers not at rest."""
-    words = {MOVING: 'still moving', CONTACT: 'settling on the workpiece'}
+    words = {MOVING: 'still moving', CONTACT: 'settling on the workpiece', FAULT: 'faulted'}
     return ', '.join(f'finger {i + 1} {words[int(s)]}' for i, s in enumerate(status) if int(s) in words) or 'at rest'
 
 
@@ -183,7 +187,9 @@ class GraspRun:
     (phase holding; the force stays on), anything else ends the goal, aborted with the reason. Releasing
     (a release goal, or a cancel): force 0 until every finger is open at rest. Not at rest within the
     goal's timeout: aborted, saying which fingers still move. A finger faulted (ContactForces.STATUS_FAULT)
-    under the goal's force ends any goal at once, aborted with the fault's reason."""
+    in FAULT_STATES consecutive states under the goal's force, the other fingers at rest, ends any goal,
+    aborted with the fault's reason (a single faulted state is a contact force clipped to its bound at an
+    impact, which the closing goes past)."""
 
     def __init__(self, goal: GraspGoal, t0: float) -> None:
         self.goal = goal
@@ -193,6 +199,7 @@ class GraspRun:
         self.phases: list[str] = []            # the phases of the feedback, each once, in order
         self.outcome: Outcome | None = None
         self._last: tuple[GraspResult, list[int]] | None = None
+        self._faulted = 0                      # consecutive states of this goal with a FAULT finger
 
     @property
     def force(self) -> tuple[float, float, float]:
@@ -225,7 +232,8 @@ class GraspRun:
         status = [int(s) for s in status]
         self._last = (verdict, status)
         fault = fault_reason(status, faults)
-        if fault:
+        self._faulted = self._faulted + 1 if fault else 0
+        if fault and self._faulted >= FAULT_STATES and all(int(s) in RESTING or int(s) == FAULT for s in status):
             self.outcome = Outcome(ABORTED, False, fault, verdict, -1.0, status)
             return [], self.outcome
         phase, end = self._decide(t, status, verdict)
