@@ -1,18 +1,38 @@
-"""bag_recorder (issue 23): without -o its bag is named with a timestamp as rosbag2 names its bags, and
-once it prints its ready line a command published once, as `ros2 topic pub --once` does (it waits for
-its matching subscriptions, publishes, lingers 0.1 s and exits), is in the bag."""
+"""bag_recorder (issue 23): without -o its bag is named with a timestamp as rosbag2 names its bags; at its
+ready line it is already subscribed to hand_grasp's topics asked for, publisher or not; and a command
+published once after that line as the README says, `ros2 topic pub --once -w N` (test/ros_pub_once.py,
+step by step: a new participant, the 0.5 s discovery spin, wait for N matched subscriptions, publish,
+linger 0.1 s, exit), with N counting the recorder, is in the bag.
+
+Plain `--once` (-w 1) in the launch is not tested with hand_sim beside the recorder: it publishes as soon
+as it matched one subscription, hand_sim's or the recorder's, and DDS gives no order between the
+discovery of two participants (bench/bench_pub_once.py measures how often it misses: README, "Launch")."""
 from __future__ import annotations
 
 import re
 import signal
 import subprocess
+import sys
 import time
+from pathlib import Path
 
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
 from hand_grasp.bag.format import open_bag
 from hand_grasp.nodes import bag_recorder
 from hand_grasp.testing.ros import Collector, executable, ros_env, stop_process, suite_domain
+
+PUB_ONCE = Path(__file__).resolve().parent / 'ros_pub_once.py'
+
+
+def pub_once(domain: int, topic: str, msg_type: str, values: str, wait: int = 1,
+             max_wait: float = 30.0) -> subprocess.CompletedProcess:
+    """`ros2 topic pub --once -w WAIT TOPIC TYPE VALUES --max-wait-time-secs MAX_WAIT`, as ros2cli runs it."""
+    return subprocess.run([sys.executable, str(PUB_ONCE), topic, msg_type, values, '-w', str(wait),
+                           '--max-wait-time-secs', str(max_wait)], env=ros_env(domain), capture_output=True,
+                          text=True, timeout=max_wait + 60)
 
 
 def test_default_bag_name_is_timestamped_as_rosbag2s():
@@ -36,34 +56,64 @@ def wait_line(proc: subprocess.Popen, lines: list[str], text: str, timeout: floa
     return reader
 
 
-def test_a_command_published_once_after_the_ready_line_is_in_the_bag(tmp_path):
+def test_subscribed_at_ready_and_a_command_published_once_with_w_2_is_in_the_bag(tmp_path):
+    """The launch's order: the recorder, its ready line, then hand_sim (here a stand-in subscription)."""
     domain = suite_domain(2)
-    # a stand-in of hand_sim's subscription: `ros2 topic pub --once` alone would wait for it only
     lines: list[str] = []
     reader = None
-    with Collector({'/actuator_force': Float64MultiArray}, domain_id=domain) as c:
-        rec = subprocess.Popen([executable('bag_recorder'), '--topics', '/actuator_force'], cwd=tmp_path,
-                               env=ros_env(domain), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-        try:
-            reader = wait_line(rec, lines, bag_recorder.READY)
-            pub = c.publisher(Float64MultiArray, '/actuator_force')
+    rec = subprocess.Popen([executable('bag_recorder'), '--topics', '/actuator_force', '/joint_states'], cwd=tmp_path,
+                           env=ros_env(domain), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        reader = wait_line(rec, lines, bag_recorder.READY)
+        # hand_sim's stand-in, after the ready line; the graph shows the recorder on both topics with no publisher
+        with Collector({'/actuator_force': Float64MultiArray}, domain_id=domain) as c:
+            assert c.wait_for_node_subscriptions('bag_recorder', ['/actuator_force', '/joint_states'], 30), ''.join(lines)
+            assert c.node.count_publishers('/actuator_force') == 0
             # -w 2 (the simulator and the recorder), as the README says to record the first command
-            assert c.wait_for_subscribers(pub, 2, timeout=30), ''.join(lines)
-            pub.publish(Float64MultiArray(data=[2.0]))
+            pub = pub_once(domain, '/actuator_force', 'std_msgs/msg/Float64MultiArray', '{data: [2.0]}', wait=2)
+            assert pub.returncode == 0 and '(2 matched)' in pub.stdout, pub.stdout + pub.stderr + ''.join(lines)
             assert c.wait(lambda: c.count('/actuator_force') == 1, 10)
-            c.spin(0.1)                                   # --keep-alive 0.1
-            c.node.destroy_publisher(pub)
-        finally:
-            rec.send_signal(signal.SIGINT)
-            rec.wait(timeout=30)
-            stop_process(rec)
-            if reader is not None:
-                reader.join(10)
-            text = ''.join(lines)
+            # a best-effort publisher of a topic subscribed at start (reliable): subscribed again, as it offers
+            be = c.node.create_publisher(JointState, '/joint_states',
+                                         QoSProfile(depth=10, reliability=ReliabilityPolicy.BEST_EFFORT))
+            assert c.wait_for_subscribers(be, 1, 30), ''.join(lines)
+            assert c.wait(lambda: any('/joint_states (sensor_msgs/msg/JointState, best effort)' in ln
+                                      for ln in list(lines)), 10), ''.join(lines)
+            for k in range(10):
+                be.publish(JointState(name=['j'], position=[float(k)]))
+                c.spin(0.02)
+    finally:
+        rec.send_signal(signal.SIGINT)
+        rec.wait(timeout=30)
+        stop_process(rec)
+        if reader is not None:
+            reader.join(10)
+        text = ''.join(lines)
     assert rec.returncode == 0, text
     bags = list(tmp_path.glob('hand_grasp_*'))
     assert len(bags) == 1 and re.fullmatch(r'hand_grasp_\d{4}_\d\d_\d\d-\d\d_\d\d_\d\d', bags[0].name), text
     from rclpy.serialization import deserialize_message
-    got = [deserialize_message(m.data, Float64MultiArray).data.tolist()
-           for m in open_bag(bags[0]).messages(['/actuator_force'])]
+    bag = open_bag(bags[0])
+    got = [deserialize_message(m.data, Float64MultiArray).data.tolist() for m in bag.messages(['/actuator_force'])]
     assert got == [[2.0]], text
+    assert 1 <= sum(1 for _ in bag.messages(['/joint_states'])) <= 10, text
+    assert ': not recorded (' not in text, text       # the end's report: both recorded
+
+
+def test_a_topic_subscribed_at_start_without_a_publisher_is_reported_not_recorded(tmp_path):
+    """Subscribed at start is not recorded: no publisher ever, so not in the bag and listed at the end."""
+    domain = suite_domain(2)
+    rec = subprocess.Popen([executable('bag_recorder'), '-o', 'b', '--topics', '/left/actuator_force'], cwd=tmp_path,
+                           env=ros_env(domain), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    lines: list[str] = []
+    try:
+        reader = wait_line(rec, lines, bag_recorder.READY)
+        assert 'recording 1 topic(s)' in ''.join(lines)
+    finally:
+        rec.send_signal(signal.SIGINT)
+        rec.wait(timeout=30)
+        stop_process(rec)
+        reader.join(10)
+    text = ''.join(lines)
+    assert rec.returncode == 0 and '/left/actuator_force: not recorded (no publisher seen)' in text, text
+    assert '/left/actuator_force' not in open_bag(tmp_path / 'b').topics, text

@@ -11,6 +11,14 @@ messages received and written per topic, and any loss: messages received but not
 for a topic with a single publisher, the samples the transport dropped (gaps in the publication
 sequence numbers). Exits 1 on any loss or write error.
 
+hand_grasp's own topics asked for (the defaults, by name in any namespace: :data:`KNOWN_TYPES`) are
+subscribed at start, reliable and volatile, before any publisher appears: at the ready line the
+recorder is already a subscriber of actuator_force, so a command publisher that waits for N matched
+subscriptions, N counting the recorder (``ros2 topic pub --once -w 3`` in the launch), has its first
+message recorded. Plain ``--once`` waits for one, whichever it discovers first: see the README, "Launch".
+Such a topic is in the bag from its first publisher seen or its first message on; a publisher of another
+type or QoS (best effort, transient local) before any message: subscribed again, as it offers.
+
 Topic names are resolved as every ROS node resolves them: a relative name (the default topics, or
 `--topics joint_states`) in the node's namespace (`--ros-args -r __ns:=/left` records
 /left/joint_states ...), with the node's remappings. A topic asked for that has no publisher yet is
@@ -67,12 +75,31 @@ def default_output(now: float | None = None) -> str:
     return time.strftime(f'{DEFAULT_PREFIX}_%Y_%m_%d-%H_%M_%S', time.localtime(now))
 
 
+#: hand_grasp's topics (its nodes' default names, in any namespace) and their types: the recorder
+#: subscribes to those asked for at its start, before any publisher appears (:meth:`Recorder.presubscribe`)
+KNOWN_TYPES = {'actuator_force': 'std_msgs/msg/Float64MultiArray', 'joint_states': 'sensor_msgs/msg/JointState',
+               'contact_forces': 'hand_grasp_msgs/msg/ContactForces',
+               'grasp_stability': 'hand_grasp_msgs/msg/GraspStability',
+               'markers': 'visualization_msgs/msg/MarkerArray', 'stability_markers': 'visualization_msgs/msg/MarkerArray'}
+KNOWN_GLOBAL_TYPES = {'/diagnostics': 'diagnostic_msgs/msg/DiagnosticArray'}
+
+
+def known_type(topic: str) -> str:
+    """The type of ``topic`` (a resolved name) if it is one of hand_grasp's topics, else ''."""
+    return KNOWN_GLOBAL_TYPES.get(topic) or KNOWN_TYPES.get(topic.rsplit('/', 1)[-1], '')
+
+
 def report_ready(rec, output: str) -> None:
-    """One discovery (subscribed to every wanted topic that has a publisher now), then :data:`READY`
-    on stdout: a publisher that appears after it is recorded from its first message on, provided it
-    waits for the recorder's subscription as ``ros2 topic pub --once -w N`` does (N counting the recorder)."""
+    """The subscriptions to hand_grasp's topics asked for (:meth:`Recorder.presubscribe`), one discovery
+    (subscribed to every other wanted topic that has a publisher now), then :data:`READY` on stdout.
+    From then on, a command on actuator_force is recorded from its first message on whenever its
+    publisher counts the recorder among its matched subscriptions before it publishes, as
+    ``ros2 topic pub --once -w N`` does with N counting the recorder (plain ``--once`` waits for the
+    first subscription it matches, which may be another node's: README, "Launch")."""
+    rec.presubscribe()
     rec.discover()
-    print(f'{READY}: recording {len(rec.topics)} topic(s) to {output}, and each new one as it appears', flush=True)
+    print(f'{READY}: recording {len(rec.topics)} topic(s) to {output} (subscribed, with or without a publisher), '
+          'and each new one as it appears', flush=True)
 
 
 def parse(argv: list[str]) -> argparse.Namespace:
@@ -107,6 +134,8 @@ class _Topic:
     gaps: int = 0               # samples the transport dropped (publication sequence gaps)
     last_seq: int = -1
     single: bool = True         # a single publisher: its sequence numbers reveal drops
+    added: bool = True          # in the bag; False: subscribed at start (presubscribe), no publisher nor message yet
+    type_name: str = ''
 
     @property
     def lost(self) -> int:
@@ -158,11 +187,13 @@ class _Sink:
 class _TopicRecorder:
     """One topic: its raw subscription's callback writes each message with its message info."""
 
-    def __init__(self, topic: _Topic, sink: _Sink) -> None:
-        self.topic, self.sink = topic, sink
+    def __init__(self, topic: _Topic, sink: _Sink, add) -> None:
+        self.topic, self.sink, self.add = topic, sink, add
 
     def __call__(self, data: bytes, info: dict) -> None:
         t = self.topic
+        if not t.added:
+            self.add(t)
         t.received += 1
         seq = info['publication_sequence_number']
         if t.single and t.last_seq >= 0 and seq > t.last_seq + 1:
@@ -180,11 +211,13 @@ class _TopicRecorderAtReceipt:
     """One topic, without message info (:class:`EventsLoop`): its raw subscription's callback stamps
     each message with the node's clock as it runs (log time and publish time, ns), as rosbag2 does."""
 
-    def __init__(self, topic: _Topic, sink: _Sink, clock) -> None:
-        self.topic, self.sink, self.clock = topic, sink, clock
+    def __init__(self, topic: _Topic, sink: _Sink, add, clock) -> None:
+        self.topic, self.sink, self.add, self.clock = topic, sink, add, clock
 
     def __call__(self, data: bytes) -> None:
         t = self.topic
+        if not t.added:
+            self.add(t)
         t.received += 1
         now = self.clock.now().nanoseconds
         if self.sink.write_at(t.name, data, now, now):
@@ -231,6 +264,8 @@ class Recorder:
         """Subscribe to each topic asked for (or every one, --all) that has appeared since."""
         node = self.node
         for topic, types in node.get_topic_names_and_types():
+            if topic in self.topics and not self.topics[topic].added:
+                self._publishers_of_presubscribed(self.topics[topic], types)
             if topic in self.topics or topic in self.skipped or (self.wanted is not None and topic not in self.wanted):
                 continue
             if len(types) != 1:
@@ -262,18 +297,76 @@ class Recorder:
             self.why_not[topic] = f'cannot record its type {type_name}: {exc}'
             return
         self.why_not.pop(topic, None)
-        t = _Topic(topic, None, single=len(infos) == 1 and self.message_info)
-        record = (_TopicRecorder(t, self.sink) if self.message_info
-                  else _TopicRecorderAtReceipt(t, self.sink, node.get_clock()))
-        t.sub = node.create_subscription(mtype, topic, record, qos, raw=True)
-        self.topics[topic] = t
+        t = _Topic(topic, None, single=len(infos) == 1 and self.message_info, type_name=type_name)
+        self._create_subscription(t, mtype, qos)
         node.get_logger().info(f'recording {topic} ({type_name}, {"reliable" if rel else "best effort"})')
+
+    def _create_subscription(self, t: _Topic, mtype, qos) -> None:
+        """The raw subscription of ``t`` (its callback records each message), ``t`` in :attr:`topics`."""
+        record = (_TopicRecorder(t, self.sink, self._add_presubscribed) if self.message_info
+                  else _TopicRecorderAtReceipt(t, self.sink, self._add_presubscribed, self.node.get_clock()))
+        t.sub = self.node.create_subscription(mtype, t.name, record, qos, raw=True)
+        self.topics[t.name] = t
+
+    # -- hand_grasp's topics, subscribed at start --------------------------------------------------
+    def presubscribe(self) -> None:
+        """Subscribe now to each of hand_grasp's topics asked for (:data:`KNOWN_TYPES`), reliable and
+        volatile as hand_grasp's nodes publish and subscribe them, before any publisher appears: a
+        publisher that appears later matches the recorder as it matches hand_sim, and its first message
+        is recorded as long as it was matched to the recorder when it published. Such a topic enters the
+        bag when its first publisher is seen or its first message comes (:meth:`_add_presubscribed`);
+        a publisher of another type, or one the subscription does not match (best effort, transient
+        local), before any message: subscribed again as :meth:`discover` subscribes."""
+        from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+        if self.wanted is None:
+            return
+        qos = QoSProfile(depth=QUEUE_DEPTH, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
+        for topic in self.wanted:
+            type_name = known_type(topic)
+            if not type_name or topic in self.topics:
+                continue
+            try:
+                mtype = message_class(type_name)
+            except (ImportError, AttributeError):
+                continue
+            self._create_subscription(_Topic(topic, None, added=False, type_name=type_name), mtype, qos)
+
+    def _add_presubscribed(self, t: _Topic) -> None:
+        """A topic subscribed at start enters the bag: with its publishers' QoS profiles where the graph
+        shows them (else the subscription's own), at its first publisher seen or its first message."""
+        infos = self.node.get_publishers_info_by_topic(t.name)
+        try:
+            hashes = {str(i.topic_type_hash) for i in infos}
+            type_hash = hashes.pop() if len(hashes) == 1 else ''
+            self.writer.add_topic(t.name, t.type_name, [profile_dict(i.qos_profile) for i in infos] or None,
+                                  type_hash if type_hash.startswith('RIHS') else '')
+        except BagError as exc:
+            self.sink.fail(exc)
+        t.added, t.single = True, len(infos) <= 1 and self.message_info
+        self.why_not.pop(t.name, None)
+        self.node.get_logger().info(f'recording {t.name} ({t.type_name}, reliable; subscribed at start)')
+
+    def _publishers_of_presubscribed(self, t: _Topic, types: list[str]) -> None:
+        """Publishers seen on ``t``, subscribed at start and without a message yet: into the bag when
+        the subscription matches them all; else the subscription dropped, for :meth:`discover` to
+        subscribe with their type and QoS."""
+        infos = self.node.get_publishers_info_by_topic(t.name)
+        if not infos:
+            return
+        from rclpy.qos import DurabilityPolicy, ReliabilityPolicy
+        if types == [t.type_name] and all(i.qos_profile.reliability == ReliabilityPolicy.RELIABLE
+                                          and i.qos_profile.durability == DurabilityPolicy.VOLATILE for i in infos):
+            self._add_presubscribed(t)
+            return
+        self.node.destroy_subscription(t.sub)
+        del self.topics[t.name]
 
     def missing(self) -> dict[str, str]:
         """The topics asked for that are not recorded, each with the reason."""
         if self.wanted is None:
             return {}
-        return {t: self.why_not.get(t, 'no publisher seen') for t in self.wanted if t not in self.topics}
+        return {t: self.why_not.get(t, 'no publisher seen') for t in self.wanted
+                if t not in self.topics or not self.topics[t].added}
 
     def _warn_missing(self) -> None:
         """Once per topic, after MISSING_WARN_AFTER s: a topic asked for that is still not recorded."""
@@ -501,7 +594,7 @@ def main(argv: list[str] | None = None) -> int:
             failure.append(str(exc))
             meta = None
         shut_down(node, getattr(loop, 'executor', None))
-    for t in sorted(rec.topics.values(), key=lambda t: t.name):
+    for t in sorted((t for t in rec.topics.values() if t.added), key=lambda t: t.name):
         print(f'{t.name}: received {t.received}, written {t.written}, lost {t.lost} '
               f'(dropped in transport: {transport_drops(t, rec.message_info)})')
     missing = rec.missing()
