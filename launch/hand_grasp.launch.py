@@ -52,7 +52,8 @@ def arguments() -> list[DeclareLaunchArgument]:
         DeclareLaunchArgument('record', default_value='false', description='true: bag_recorder records too'),
         DeclareLaunchArgument('bag', default_value='',
                               description="bag directory of bag_recorder (record:=true); must not exist "
-                                          "('': hand_grasp_YYYY_MM_DD-hh_mm_ss, as rosbag2 names its bags)"),
+                                          "('': hand_grasp_YYYY_MM_DD-hh_mm_ss, as rosbag2 names its bags; "
+                                          "in a namespace hand_grasp_<namespace>_YYYY_...)"),
         DeclareLaunchArgument('autostart', default_value='true',
                               description='true: both nodes configure and activate themselves; false: they start '
                                           'unconfigured, for a lifecycle manager (nav2 lifecycle_manager, ros2 lifecycle)'),

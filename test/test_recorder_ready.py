@@ -40,6 +40,7 @@ def test_default_bag_name_is_timestamped_as_rosbag2s():
     assert bag_recorder.default_output(t) == 'hand_grasp_2026_12_21-18_05_09'
     assert re.fullmatch(r'hand_grasp_\d{4}_\d\d_\d\d-\d\d_\d\d_\d\d', bag_recorder.parse([]).output)
     assert bag_recorder.parse(['-o', 'mine']).output == 'mine'
+    assert bag_recorder.default_output(t, '/cell/left_hand') == 'hand_grasp_cell_left_hand_2026_12_21-18_05_09'
 
 
 def wait_line(proc: subprocess.Popen, lines: list[str], text: str, timeout: float = 60.0):
@@ -101,10 +102,11 @@ def test_subscribed_at_ready_and_a_command_published_once_with_w_2_is_in_the_bag
 
 
 def test_a_topic_subscribed_at_start_without_a_publisher_is_reported_not_recorded(tmp_path):
-    """Subscribed at start is not recorded: no publisher ever, so not in the bag and listed at the end."""
+    """Subscribed at start is not recorded: no publisher ever, so not in the bag and listed at the end; the
+    default bag name in a namespace carries it."""
     domain = suite_domain(2)
-    rec = subprocess.Popen([executable('bag_recorder'), '-o', 'b', '--topics', '/left/actuator_force'], cwd=tmp_path,
-                           env=ros_env(domain), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    rec = subprocess.Popen([executable('bag_recorder'), '--topics', 'actuator_force', '--ros-args', '-r', '__ns:=/left'],
+                           cwd=tmp_path, env=ros_env(domain), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     lines: list[str] = []
     try:
         reader = wait_line(rec, lines, bag_recorder.READY)
@@ -116,4 +118,7 @@ def test_a_topic_subscribed_at_start_without_a_publisher_is_reported_not_recorde
         reader.join(10)
     text = ''.join(lines)
     assert rec.returncode == 0 and '/left/actuator_force: not recorded (no publisher seen)' in text, text
-    assert '/left/actuator_force' not in open_bag(tmp_path / 'b').topics, text
+    # in a namespace the default name carries it: two hands' recorders started in one second keep apart
+    bags = list(tmp_path.glob('hand_grasp_*'))
+    assert len(bags) == 1 and re.fullmatch(r'hand_grasp_left_\d{4}_\d\d_\d\d-\d\d_\d\d_\d\d', bags[0].name), text
+    assert '/left/actuator_force' not in open_bag(bags[0]).topics, text

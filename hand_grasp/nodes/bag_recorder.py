@@ -69,10 +69,13 @@ DEFAULT_PREFIX = 'hand_grasp'
 READY = 'bag_recorder: ready'
 
 
-def default_output(now: float | None = None) -> str:
+def default_output(now: float | None = None, namespace: str = '/') -> str:
     """The bag directory without -o: ``hand_grasp_YYYY_MM_DD-hh_mm_ss`` at ``now`` (s since the epoch,
-    default the current time), local time, as rosbag2's ``rosbag2_YYYY_MM_DD-hh_mm_ss``."""
-    return time.strftime(f'{DEFAULT_PREFIX}_%Y_%m_%d-%H_%M_%S', time.localtime(now))
+    default the current time), local time, as rosbag2's ``rosbag2_YYYY_MM_DD-hh_mm_ss``; in a namespace
+    ``/left_hand`` ``hand_grasp_left_hand_YYYY...``, so that the recorders of two hands started in the same
+    second (two launches with record:=true) do not both want one directory."""
+    ns = namespace.strip('/').replace('/', '_')
+    return time.strftime(f'{DEFAULT_PREFIX}_{ns + "_" if ns else ""}%Y_%m_%d-%H_%M_%S', time.localtime(now))
 
 
 #: hand_grasp's topics (its nodes' default names, in any namespace) and their types: the recorder
@@ -116,6 +119,7 @@ def parse(argv: list[str]) -> argparse.Namespace:
     ap.add_argument('--use-sim-time', action='store_true', help='stamp messages with the simulated time (/clock) at which they were received')
     ap.add_argument('--repair', metavar='DIR', help='repair a bag left by a crash and exit')
     a = ap.parse_args(argv)
+    a.named = bool(a.output)
     if not a.repair and not a.output:
         a.output = default_output()
     if a.flush_interval <= 0:
@@ -563,6 +567,8 @@ def main(argv: list[str] | None = None) -> int:
     rclpy.init(args=argv[ros_at:] and ['bag_recorder', *argv[ros_at:]],
                signal_handler_options=SignalHandlerOptions.NO)
     node = rclpy.create_node('bag_recorder')
+    if not a.named and node.get_namespace() != '/':
+        a.output = default_output(namespace=node.get_namespace())
     try:
         wanted = None if a.all else resolve_topics(node, a.topics or DEFAULT_TOPICS)
         writer = BagWriter(a.output, compression=a.compression, max_bytes=a.max_size, max_duration=a.max_duration,
