@@ -22,10 +22,13 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import linprog
-from scipy.spatial import ConvexHull, QhullError
 
 from hand_grasp.fingers import nominal_contacts
+
+# scipy.optimize and scipy.spatial (0.3-0.5 s to import) are imported where they are called, not here:
+# hand_sim imports this module (nodes/grasp_action -> nodes/stability_monitor -> grasp/judge) and never
+# judges a grasp; stability_monitor loads them in its warm-up (nodes/warmup.monitor_paths: a judgement),
+# so its first judgement of a held grasp does not import them.
 
 #: friction-pyramid edges per contact (8: the cone's area underestimated by 10 %)
 CONE_EDGES = 8
@@ -113,6 +116,7 @@ def epsilon(w: np.ndarray) -> float:
     d = w.shape[1]
     if len(w) <= d or np.linalg.matrix_rank(w, tol=1e-9) < d:
         return 0.0
+    from scipy.spatial import ConvexHull, QhullError
     try:
         hull = ConvexHull(w)
     except QhullError:
@@ -131,6 +135,7 @@ def balanced(p: np.ndarray, n: np.ndarray, fn: np.ndarray, mu: float, m: int = C
     rows = np.kron(np.eye(k), np.ones((1, m)))                # sum of a contact's lambdas = its fn
     a_eq = np.vstack([w.T, rows])
     b_eq = np.concatenate([np.zeros(6), fn])
+    from scipy.optimize import linprog
     res = linprog(np.zeros(k * m), A_eq=a_eq, b_eq=b_eq, bounds=(0, None), method='highs')
     return bool(res.status == 0)
 

@@ -40,6 +40,18 @@ def monitor_paths(p: FingerParams | None = None) -> None:
             res = mon.evaluate(state, contacts, points)
             stability_markers(p, hand, res.fingers, points)
         mon.stale(1.0)
+    grasp_quality_paths()
+
+
+def grasp_quality_paths() -> None:
+    """stability_monitor's grasp-level judgement (grasp.wrench: ConvexHull and linprog) of one grasp
+    in force closure: scipy.spatial and scipy.optimize, which grasp.wrench imports only where it
+    calls them (hand_sim, which imports it, never judges), loaded here rather than in the first
+    joint-state callback that judges a held grasp. Four contacts on a tetrahedron, pushing inwards."""
+    from hand_grasp.grasp.wrench import grasp_quality
+    pts = np.array([[1.0, 1.0, 1.0], [1.0, -1.0, -1.0], [-1.0, 1.0, -1.0], [-1.0, -1.0, 1.0]]) * 0.02
+    q = grasp_quality(pts, -pts / np.linalg.norm(pts, axis=1, keepdims=True), np.ones(4), 0.5)
+    assert q.force_closure and q.balanced, q
 
 
 def sim_paths(p: FingerParams | None = None) -> None:
