@@ -3,6 +3,7 @@ installs dependencies from it with rosdep)."""
 from __future__ import annotations
 
 import ast
+import functools
 import sys
 from pathlib import Path
 
@@ -28,9 +29,11 @@ PLANNED: dict[str, str] = {}
 OPTIONAL_ROS = {'control_msgs': "hand_sim's GripperCommand server (nodes/grasp_action.py), issue 20"}
 
 
+@functools.lru_cache(maxsize=None)
 def imported(folder: Path) -> dict[str, set[str]]:
     """Top-level modules imported anywhere under ``folder`` (in functions too) -> the files importing them,
-    without the standard library, hand_grasp itself and the folder's own modules."""
+    without the standard library, hand_grasp itself and the folder's own modules. Parsed once per folder
+    (two tests read hand_grasp/'s: 3-7 s each); the callers only read the result."""
     own = {p.stem for p in folder.glob('*.py')}
     out: dict[str, set[str]] = {}
     for f in sorted(folder.rglob('*.py')):
