@@ -123,11 +123,14 @@ def test_demo_takes_the_users_ros_domain_id(monkeypatch):
 
 @pytest.fixture(scope='module')
 def demo_run(tmp_path_factory):
-    """``demo --out DIR`` once for the tests below: (DIR, the finished process)."""
+    """``demo --out DIR --ros-hold 0.5`` once for the tests below: (DIR, the finished process). The ROS
+    session's profile runs in real time: 0.5 s of hold instead of the cylinder's 2 s is enough for what
+    they check (the verdicts before, during and after the grasp), and less to extend on a loaded machine."""
     import subprocess
     import sys
     out = tmp_path_factory.mktemp('demo')
-    r = subprocess.run([sys.executable, '-m', 'hand_grasp.cli.demo', '--out', str(out)], capture_output=True,
+    r = subprocess.run([sys.executable, '-m', 'hand_grasp.cli.demo', '--out', str(out), '--ros-hold', '0.5'],
+                       capture_output=True,
                        text=True, timeout=600)
     assert r.returncode == 0, r.stderr[-3000:]
     return out, r

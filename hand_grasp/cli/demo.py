@@ -109,9 +109,11 @@ def run_scenario(scn, out: Path) -> list[tuple[Path, str]]:
     return figures.files
 
 
-def ros_session(scn, bag: Path) -> None:
+def ros_session(scn, bag: Path, hold: float | None = None) -> None:
     """hand_sim + stability_monitor as ROS 2 processes, scenario ``scn``'s force profile published on
-    actuator_force (progress lines as it runs), everything recorded to a bag by bag_recorder."""
+    actuator_force (progress lines as it runs), everything recorded to a bag by bag_recorder.
+    ``hold``: the profile's hold (s) instead of the scenario's (it runs in real time)."""
+    import dataclasses
     import shutil
     import signal
     import subprocess
@@ -126,13 +128,15 @@ def ros_session(scn, bag: Path) -> None:
     from hand_grasp_msgs.msg import ContactForces, GraspStability
     from hand_grasp.rosproc import Collector, NodeProcess, executable, isolated_domain_id, ros_env
 
+    if hold is not None:
+        scn = dataclasses.replace(scn, durations={**scn.durations, 'hold': hold})
     shutil.rmtree(bag, ignore_errors=True)
     domain, whose = demo_domain(lambda: isolated_domain_id(77))
     print(f'ROS_DOMAIN_ID {domain} ({whose})', flush=True)
     params_file = str(scn.params_file)
     with NodeProcess('hand_sim', domain_id=domain, params_file=params_file,
-                     params={**scn.hand_sim_parameters(), 'publish_rate': PUBLISH_RATE}), \
-            NodeProcess('stability_monitor', domain_id=domain, params_file=params_file):
+                     params={**scn.hand_sim_parameters(), 'publish_rate': PUBLISH_RATE}) as sim, \
+            NodeProcess('stability_monitor', domain_id=domain, params_file=params_file) as mon:
         rec = subprocess.Popen([executable('bag_recorder'), '-o', str(bag)], env=ros_env(domain),
                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
         try:
@@ -187,6 +191,9 @@ def ros_session(scn, bag: Path) -> None:
         finally:
             rec.send_signal(signal.SIGINT)
             text = rec.communicate(timeout=30)[0]
+            for node in (mon, sim):          # both shut down side by side (leaving the with waits for each)
+                if node.alive():
+                    node.proc.send_signal(signal.SIGINT)
     print('\n'.join(ln for ln in text.splitlines() if ': received' in ln or ln.startswith('wrote')))
     b = open_bag(bag)
     verdicts = [deserialize_message(m.data, GraspStability) for m in b.messages(['/grasp_stability'])]
@@ -245,7 +252,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument('--scenario', type=Path, action='append', metavar='FILE',
                     help='a scenario file (repeatable) instead of config/scenarios/*.yaml; the first one runs '
                          f'over ROS 2 (default: {ROS_SCENARIO}.yaml)')
+    ap.add_argument('--ros-hold', type=float, metavar='S',
+                    help="the ROS 2 session's hold in s instead of its scenario's (it runs in real time)")
     a = ap.parse_args(argv)
+    if a.ros_hold is not None and not (a.ros_hold >= 0 and a.ros_hold < 1e3):
+        ap.error(f'--ros-hold: seconds in [0, 1000) (got {a.ros_hold!r})')
     # every scenario is checked before anything starts
     files = a.scenario or shipped_scenarios()
     try:
@@ -289,7 +300,7 @@ def main(argv: list[str] | None = None) -> int:
         bag = a.out / 'demo_bag'
         print(f'== ROS 2: hand_sim + stability_monitor, scenario {scn.name} ({scn.params_file.name}), '
               f'recorded to {bag} ==')
-        ros_session(scn, bag)
+        ros_session(scn, bag, a.ros_hold)
         written.append((bag, 'the bag (MCAP; markers and stability_markers open in Foxglove); replay: '
                              f'bag_player {bag}'))
         from hand_grasp.viz.recording import from_bag
