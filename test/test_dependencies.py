@@ -2,19 +2,26 @@
 model knows neither; both take the hand layout from hand_grasp.hand."""
 from __future__ import annotations
 
+import functools
 import subprocess
 import sys
 
 import pytest
 
 
-def imported(module: str) -> set[str]:
-    """The hand_grasp modules that importing ``module`` loads (in a fresh interpreter)."""
-    code = (f'import sys, {module}\n'
-            'print("\\n".join(m for m in sys.modules if m.startswith("hand_grasp")))')
+@functools.lru_cache(maxsize=None)
+def loaded(module: str, then: str = '') -> frozenset[str]:
+    """Every module that importing ``module`` (then running the statement ``then``) loads, in a fresh
+    interpreter (one per module: the tests asking about the same module share it)."""
+    code = f'import sys, {module}\n{then}\nprint("\\n".join(sys.modules))'
     r = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True, timeout=120)
     assert r.returncode == 0, r.stderr
-    return set(r.stdout.split())
+    return frozenset(r.stdout.split())
+
+
+def imported(module: str) -> set[str]:
+    """The hand_grasp modules that importing ``module`` loads (in a fresh interpreter)."""
+    return {m for m in loaded(module) if m.startswith('hand_grasp')}
 
 
 @pytest.mark.parametrize('module', ['hand_grasp.monitor.core', 'hand_grasp.nodes.stability_monitor'])
@@ -40,10 +47,7 @@ def test_the_simulator_uses_the_same_hand_layout():
 def test_marker_content_needs_neither_ros_nor_the_simulator(module):
     """The markers are built without rclpy (the nodes only convert them), and the monitor's without
     the simulator, as the monitor itself."""
-    code = f'import sys, {module}\nprint("\\n".join(sys.modules))'
-    r = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True, timeout=120)
-    assert r.returncode == 0, r.stderr
-    mods = set(r.stdout.split())
+    mods = loaded(module)
     assert not {m for m in mods if m.split('.')[0] in ('rclpy', 'visualization_msgs', 'geometry_msgs')}, sorted(mods)
     assert not {m for m in mods if m.startswith('hand_grasp.sim')}, sorted(mods)
 
@@ -51,7 +55,14 @@ def test_marker_content_needs_neither_ros_nor_the_simulator(module):
 @pytest.mark.parametrize('module', ['hand_grasp.nodes.hand_sim', 'hand_grasp.nodes.stability_monitor'])
 def test_the_nodes_import_mujoco_only_for_the_mujoco_engine(module):
     """Every node process starts faster without mujoco (0.13 s an import); hand_sim loads it with engine:=mujoco."""
-    code = f'import sys, {module}\nprint("mujoco" in sys.modules)'
-    r = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True, timeout=120)
-    assert r.returncode == 0, r.stderr
-    assert r.stdout.strip() == 'False'
+    assert 'mujoco' not in loaded(module)
+
+
+@pytest.mark.parametrize('module', ['hand_grasp.nodes.hand_sim', 'hand_grasp.nodes.stability_monitor'])
+def test_the_nodes_import_scipy_s_solvers_only_where_they_judge_a_grasp(module):
+    """scipy.optimize and scipy.spatial (0.5 s of CPU at each hand_sim start, about 30 in the suite) are
+    not imported with a node's module: grasp.wrench imports them where it calls them; hand_sim never
+    judges a grasp, and stability_monitor, which judges in its joint-state callback, loads them in its
+    warm-up rather than there."""
+    assert not {'scipy.optimize', 'scipy.spatial'} & loaded(module)
+    assert {'scipy.optimize', 'scipy.spatial'} <= loaded('hand_grasp.nodes.warmup', 'hand_grasp.nodes.warmup.monitor_paths()')
