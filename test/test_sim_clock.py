@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import time
 
+import numpy as np
 import pytest
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rosgraph_msgs.msg import Clock
@@ -57,6 +58,29 @@ def test_use_sim_time_without_clock_is_said_once(cell):
     assert '[WARN]' in next(x for x in c.mon.output().splitlines() if NO_CLOCK in x)
 
 
+def clock_rate(arrivals: list[tuple[float, int]], nominal: float) -> float:
+    """Simulated s per wall s of /clock messages ((wall s, clock ns) as they arrived), between the
+    least late arrival of the first third and that of the last third: a message only ever arrives late
+    (the listener scheduled late under load, then taking what waited at once), and the least late one
+    (smallest wall - clock / ``nominal``) of each third was delayed least."""
+    w, s = np.array([a[0] for a in arrivals]), np.array([a[1] for a in arrivals]) * 1e-9
+    late = w - s / nominal
+    third = len(w) // 3
+    i, j = int(np.argmin(late[:third])), len(w) - third + int(np.argmin(late[-third:]))
+    return float((s[j] - s[i]) / (w[j] - w[i]))
+
+
+def test_clock_rate_is_the_clock_s_not_a_late_listener_s():
+    wall = np.arange(0.0, 2.5, 0.01)
+    steady = [(w, int(5.0 * w * 1e9)) for w in wall]
+    assert abs(clock_rate(steady, 5.0) - 5.0) < 1e-6
+    late = [(max(w, 0.6), c) for w, c in steady]       # the first 0.6 s taken at once, at 0.6 s
+    assert abs(clock_rate(late, 5.0) - 5.0) < 1e-6
+    assert (late[-1][1] - late[0][1]) * 1e-9 / (late[-1][0] - late[0][0]) > 1.25 * 5.0     # what the two ends said
+    for rate in (7.0, 3.0):                                                   # a fast or slow clock is seen
+        assert abs(clock_rate([(max(w, 0.6), int(rate * w * 1e9)) for w in wall], 5.0) - rate) < 1e-6
+
+
 def test_clock_runs_at_real_time_factor_and_the_monitor_follows_it(cell):
     c = cell
     domain = suite_domain(2)
@@ -80,8 +104,8 @@ def test_clock_runs_at_real_time_factor_and_the_monitor_follows_it(cell):
                       and paced[-1][0] - paced[0][0] >= 2.0, 60), sim.output()
         c.node.destroy_subscription(sub)
         c.node.destroy_subscription(diag)
-        (w0, s0), (w1, s1) = arrivals[0], arrivals[-1]
-        ratio = (s1 - s0) * 1e-9 / (w1 - w0)
+        s1 = arrivals[-1][1]
+        ratio = clock_rate(arrivals, RTF)
         # the pacer's clock runs at RTF x the wall clock: the simulated time plus what the node skipped when
         # its stepping fell more than 0.5 s behind (hand_sim's diagnostics); generous: a loaded machine delays
         # the messages
