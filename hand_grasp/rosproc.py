@@ -103,6 +103,19 @@ def executable(name: str, package: str = 'hand_grasp') -> str:
     return str(path)
 
 
+def output_log():
+    """A temporary file for a child's stdout and stderr that this process reads while the child writes:
+    opened O_APPEND, because the child shares the file's offset, which each read here rewinds. A
+    TemporaryFile(mode='a+') is not: Python opens it by descriptor and O_APPEND is never set, so a line
+    the child wrote while a read had rewound landed at 0, over the start of the log (a node's ready line
+    overwritten: "not ready" after 120 s in test_node_shutdown)."""
+    import fcntl
+    import tempfile
+    log = tempfile.TemporaryFile(mode='a+')
+    fcntl.fcntl(log.fileno(), fcntl.F_SETFL, fcntl.fcntl(log.fileno(), fcntl.F_GETFL) | os.O_APPEND)
+    return log
+
+
 class NodeProcess:
     """Run an installed node as a subprocess on a ROS domain; stops it (SIGINT, then SIGKILL) on exit.
 
@@ -123,10 +136,7 @@ class NodeProcess:
 
     def __enter__(self) -> 'NodeProcess':
         import subprocess
-        import tempfile
-        # append mode: the child shares this file's offset, so with 'w+' a line it writes while
-        # output() has rewound lands at 0 and overwrites the start of the log
-        self.log = tempfile.TemporaryFile(mode='a+')
+        self.log = output_log()
         self.proc = subprocess.Popen(self.cmd, env=self.env, stdout=self.log, stderr=subprocess.STDOUT)
         return self
 

@@ -4,14 +4,13 @@ from __future__ import annotations
 
 import signal
 import subprocess
-import tempfile
 import time
 import warnings
 from concurrent.futures import ThreadPoolExecutor
 from datetime import timedelta
 
 from hand_grasp.nodes.teardown import TEARDOWN_TIMEOUT
-from hand_grasp.testing.ros import executable, ros_env, stop_process, suite_domain
+from hand_grasp.testing.ros import executable, output_log, ros_env, stop_process, suite_domain
 
 # s between the two SIGINTs, and s of running before the first: varied, so that the second signal
 # lands in different moments of the shutdown (executor, destroy_node, rclpy.shutdown, interpreter exit)
@@ -29,7 +28,7 @@ class Proc:
 
     def __init__(self, name: str, domain: int, argv: list[str] | None = None, **env: str) -> None:
         self.name = name
-        self.log = tempfile.TemporaryFile(mode='a+')   # append: the child shares the offset text() rewinds
+        self.log = output_log()                  # O_APPEND: the child shares the offset text() rewinds
         self.proc = subprocess.Popen(argv or [executable(name), '--ros-args', *ARGS[name]],
                                      env=dict(ros_env(domain), PYTHONFAULTHANDLER='1', **env),
                                      stdout=self.log, stderr=subprocess.STDOUT)

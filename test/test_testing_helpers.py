@@ -255,3 +255,22 @@ def test_collector_call_keeps_its_client_and_resends_only_what_is_idempotent():
         with pytest.raises(TimeoutError, match='did not answer within 1.5 s'):
             c.call(ChangeState, '/lost/change_state', ChangeState.Request(), timeout=1.5)
         assert answered == ['GetState_Request']      # sent once, its reply lost: not sent again
+
+
+def test_a_childs_log_read_while_it_writes_keeps_every_line():
+    """rosproc.output_log: lines a child writes while this process keeps rewinding to read them all
+    stay whole and in order (with TemporaryFile(mode='a+') alone, O_APPEND unset, a line written after a
+    rewind landed at offset 0, over the first)."""
+    from hand_grasp.testing.ros import output_log
+    log = output_log()
+    child = subprocess.Popen([sys.executable, '-u', '-c', 'import sys\nfor i in range(3000): print(f"line {i:05d}")'],
+                             stdout=log, stderr=subprocess.STDOUT)
+    reads = 0
+    while child.poll() is None:
+        log.flush()
+        log.seek(0)
+        log.read()
+        reads += 1
+    log.seek(0)
+    lines = log.read().splitlines()
+    assert reads > 10 and lines == [f'line {i:05d}' for i in range(3000)], (reads, lines[:3], len(lines))

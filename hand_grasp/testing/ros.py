@@ -7,7 +7,7 @@ from __future__ import annotations
 import os
 
 from hand_grasp.rosproc import (DOMAIN_ID_MAX, RESERVATION_PORT_BASE, WAIT_TIMEOUT, Collector, NodeProcess,  # noqa: F401
-                                executable, isolated_domain_id, release_domain_ids, reserve_domain_ids,
+                                executable, isolated_domain_id, output_log, release_domain_ids, reserve_domain_ids,
                                 ros_env, stop_process, try_reserve_domain_id)
 
 SUITE_DOMAINS_VAR = 'HAND_GRASP_TEST_DOMAINS'
