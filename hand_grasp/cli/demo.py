@@ -109,6 +109,15 @@ def run_scenario(scn, out: Path) -> list[tuple[Path, str]]:
     return figures.files
 
 
+STARTED_TOPICS = {'/actuator_force', '/joint_states', '/contact_forces', '/grasp_stability'}   # from the first 0 N on
+
+
+def recording(lines: list[str]) -> set[str]:
+    """The topics bag_recorder's output ``lines`` says it received a first message on."""
+    from hand_grasp.nodes.bag_recorder import FIRST
+    return {ln[len(FIRST):].strip() for ln in list(lines) if ln.startswith(FIRST)}
+
+
 def ros_session(scn, bag: Path, hold: float | None = None) -> None:
     """hand_sim + stability_monitor as ROS 2 processes, scenario ``scn``'s force profile published on
     actuator_force (progress lines as it runs), everything recorded to a bag by bag_recorder.
@@ -117,6 +126,7 @@ def ros_session(scn, bag: Path, hold: float | None = None) -> None:
     import shutil
     import signal
     import subprocess
+    import threading
     import time
 
     from rclpy.serialization import deserialize_message
@@ -139,17 +149,23 @@ def ros_session(scn, bag: Path, hold: float | None = None) -> None:
             NodeProcess('stability_monitor', domain_id=domain, params_file=params_file) as mon:
         rec = subprocess.Popen([executable('bag_recorder'), '-o', str(bag)], env=ros_env(domain),
                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        lines: list[str] = []                       # the recorder's output as it comes
+        reader = threading.Thread(target=lambda: lines.extend(iter(rec.stdout.readline, '')), daemon=True)
+        reader.start()
         try:
             with Collector({'/grasp_stability': GraspStability, '/contact_forces': ContactForces}, domain_id=domain,
                            name='demo_commander') as c:
                 pub = c.publisher(Float64MultiArray, 'actuator_force')
                 if not (c.wait_for_subscribers(pub, 2, timeout=20) and c.wait_for_publishers('/grasp_stability')):
                     raise RuntimeError('hand_sim, stability_monitor or bag_recorder did not come up')
-                # the recorder subscribes to what it discovered: on a loaded machine that can take
-                # seconds, and a fixed pause lost the start of the profile
-                if not c.wait_for_node_subscriptions('bag_recorder', RECORDED_TOPICS, timeout=30):
-                    raise RuntimeError('bag_recorder did not subscribe to ' + ', '.join(RECORDED_TOPICS))
-                c.spin(0.5)                      # its subscriptions matched with the publishers
+                # the profile starts once the bag holds the topics published from the start (on a loaded
+                # machine its subscriptions match the publishers seconds late, and a fixed pause lost the
+                # start of the profile): the recorder says so at each topic's first message; the hand
+                # stays open meanwhile, commanded 0 N
+                rest = Float64MultiArray(data=[0.0])
+                if not c.wait(lambda: (pub.publish(rest), STARTED_TOPICS <= recording(lines))[1], 30):
+                    raise RuntimeError('bag_recorder received nothing on ' + ', '.join(sorted(STARTED_TOPICS -
+                                                                                           recording(lines))))
                 progress = Progress(scn.name)
                 # the profile runs on the wall clock; on a machine too loaded for hand_sim to simulate
                 # in real time (it then publishes less often), the hold is extended until as many
@@ -190,7 +206,9 @@ def ros_session(scn, bag: Path, hold: float | None = None) -> None:
                 c.spin(0.5)
         finally:
             rec.send_signal(signal.SIGINT)
-            text = rec.communicate(timeout=30)[0]
+            rec.wait(timeout=30)
+            reader.join(10)
+            text = ''.join(lines)
             for node in (mon, sim):          # both shut down side by side (leaving the with waits for each)
                 if node.alive():
                     node.proc.send_signal(signal.SIGINT)

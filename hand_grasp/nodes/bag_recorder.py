@@ -67,6 +67,12 @@ DEFAULT_PREFIX = 'hand_grasp'
 #: the line printed (stdout, flushed) once the recorder is subscribed to the topics that have publishers
 #: and records any that appears from then on: what a launch file or a script waits for before publishing
 READY = 'bag_recorder: ready'
+FIRST = 'bag_recorder: first message on'      # stdout, once per topic: what waits for the bag to hold a topic reads it
+
+
+def first_message(topic: str) -> None:
+    """``FIRST: <topic>`` on stdout: the topic's first message is being written."""
+    print(f'{FIRST} {topic}', flush=True)
 
 
 def default_output(now: float | None = None, namespace: str = '/') -> str:
@@ -198,6 +204,8 @@ class _TopicRecorder:
         t = self.topic
         if not t.added:
             self.add(t)
+        if not t.received:
+            first_message(t.name)
         t.received += 1
         seq = info['publication_sequence_number']
         if t.single and t.last_seq >= 0 and seq > t.last_seq + 1:
@@ -222,6 +230,8 @@ class _TopicRecorderAtReceipt:
         t = self.topic
         if not t.added:
             self.add(t)
+        if not t.received:
+            first_message(t.name)
         t.received += 1
         now = self.clock.now().nanoseconds
         if self.sink.write_at(t.name, data, now, now):
