@@ -176,8 +176,8 @@ def parse_joint_state(names: Sequence[str], position: Sequence[float], velocity:
         return ParsedState([FingerInput(None, 0.0, 'none', lay.duplicate) for _ in range(N_FINGERS)], lay.problem)
     q_all = np.asarray(position, dtype=float)[lay.block]
     qdot_all = np.asarray(velocity, dtype=float)[lay.block] if len(velocity) else None
-    finite = np.isfinite(q_all).all(axis=1).tolist()
-    moving_ok = [False] * N_FINGERS if qdot_all is None else np.isfinite(qdot_all).all(axis=1).tolist()
+    finite = _finite_rows(q_all)
+    moving_ok = [False] * N_FINGERS if qdot_all is None else _finite_rows(qdot_all)
     fingers = []
     for k in range(1, N_FINGERS + 1):
         if lay.q_index[k - 1] is None:
@@ -194,6 +194,14 @@ def parse_joint_state(names: Sequence[str], position: Sequence[float], velocity:
             continue
         fingers.append(FingerInput(q, f10, source, qdot=qdot_all[k - 1] if moving_ok[k - 1] else None))
     return ParsedState(fingers, lay.problem, q_all, qdot_all)
+
+
+def _finite_rows(a: np.ndarray) -> list[bool]:
+    """Per row of ``a`` (fingers, joints): every value finite (a finite sum of all says so at once)."""
+    rows = a.tolist()
+    if math.isfinite(sum(map(sum, rows))):
+        return [True] * len(rows)
+    return [all(map(math.isfinite, r)) for r in rows]
 
 
 def finger_f10(k: int, index: dict, effort: Sequence[float], command: Sequence[float] | None,
@@ -240,17 +248,32 @@ class FingerResult:
 
 
 class _Outputs(NamedTuple):
-    """One evaluation's step outputs, copied out of the reused buffers (rows per finger)."""
+    """One evaluation's step outputs, copied out of the reused buffers (per finger)."""
 
     f: np.ndarray            # N (3, 4)
     q: np.ndarray            # rad (3, 4)
     closed: np.ndarray       # bool (3, 4)
     case: list[int]
+    reason: list[int]
+    mode: int                # step.G_*
+    closed_bits: list[int]
+    low_bits: list[int]
     margin: list[float]
     threshold: list[float]
     stable: list[bool]
-    closed_bits: list[int]
-    low_bits: list[int]
+    moving: list[bool]
+    f_list: list[list[float]]   # f as Python floats, rows per finger
+
+
+def _outputs(buffers: tuple) -> _Outputs:
+    """The step's outputs out of its buffers (step.new_buffers): three array copies, three lists."""
+    fin, _, bin_, fout, bout, iout = buffers
+    case, reason, mode, closed_bits, low_bits = iout.T.tolist()
+    margin, threshold = fout[:, 4:6].T.tolist()
+    stable, moving = bout[:, 12:14].T.tolist()
+    f = fout[:, 0:4].copy()
+    return _Outputs(f, fin[:, 0:4].copy(), bin_[:, 0:4].copy(), case, reason, mode[0], closed_bits, low_bits, margin,
+                    threshold, stable, moving, f.tolist())
 
 
 @dataclass
@@ -285,7 +308,12 @@ def grasp_verdict(results: Sequence[FingerResult], error: str = '') -> tuple[boo
     is not."""
     # a finger touches with a contact considered and a force on it: with f10 = 0 nothing is squeezed
     # (before any contact_forces every contact is considered, at its nominal location)
-    touching = [bool(r.considered.any()) and r.status not in (S_NO_DATA,) and r.f10 > 0.0 for r in results]
+    return _grasp_verdict(results, [bool(r.considered.any()) for r in results], error)
+
+
+def _grasp_verdict(results: Sequence[FingerResult], considered: Sequence[bool], error: str) -> tuple[bool, int, str]:
+    """:func:`grasp_verdict` with whether each finger considers a contact given (from the step's bits)."""
+    touching = [c and r.status != S_NO_DATA and r.f10 > 0.0 for c, r in zip(considered, results)]
     closing = any(r.status == S_CLOSING for r in results)
     held = any(touching[a] and touching[b] for a, b in _OPPOSED)
     judged = all(r.stable and r.status == S_OK for r, t in zip(results, touching) if t)
@@ -336,6 +364,7 @@ class Monitor:
         self._packed: tuple = ()
         self._judge_row = np.zeros(4)
         self._overlaps = OverlapCache(params, hand)
+        self._judge_set: tuple | None = None              # the judge row's values as _fill last wrote them
 
     # -- levels ---------------------------------------------------------------------------------
     def _report(self, i: int, raw: int) -> int:
@@ -397,6 +426,7 @@ class Monitor:
             self._packed = step.pack_setup(self._block, G=self.G, R=self.R, joint_rows=rows, scalars=scalars,
                                            theta2_signs=np.asarray(THETA2_SIGNS, float), preferred=_PREFERRED_TABLE)
             self._judge_row = step.setup_views(self._packed).judge
+            self._judge_set = None
             self._setup_key = key
         return self._packed
 
@@ -419,7 +449,10 @@ class Monitor:
             if fi.qdot is not None and state.qdot is None:
                 io.qdot[i] = fi.qdot
             io.was_warn[i] = self._tracks[i].level == WARN
-        self._judge_row[:] = (cfg.warn_margin, cfg.hysteresis, cfg.rest_speed, self.mode_threshold)
+        w, h, r, m = cfg.warn_margin, cfg.hysteresis, cfg.rest_speed, self.mode_threshold
+        last = self._judge_set      # the objects last written (equal values may differ: -0.0, NaN)
+        if last is None or w is not last[0] or h is not last[1] or r is not last[2] or m is not last[3]:
+            self._judge_row[:] = self._judge_set = (w, h, r, m)
         if contacts is None:
             io.closed[:] = True
             return step.M_NONE
@@ -445,25 +478,26 @@ class Monitor:
         force commanded and no contact closed NO_CONTACT. The same results as the reference path
         (monitor/reference.py), bit for bit.
         """
-        before = [t.level for t in self._tracks] + [self._grasp_level]
+        before = self._levels()
         setup = self._setup()
         mode = self._fill(state, contacts, positions)
         step.step(setup, self._buffers, mode)
         loc = _LOCATIONS[mode]
-        io = self._io
-        out = _Outputs(io.f.copy(), io.q.copy(), io.closed.copy(), io.case.tolist(), io.margin.tolist(),
-                       io.threshold.tolist(), io.stable.tolist(), io.closed_bits.tolist(), io.low_bits.tolist())
+        out = _outputs(self._buffers)
         results = []
         for i, fi in enumerate(state.fingers):
             res = self._finger(i, fi, loc, out)
             res.level = self._report(i, res.level)
             results.append(res)
-        stable, level, message = grasp_verdict(results, state.error)
-        moving = stable and any(self._moving(i) for i in range(N_FINGERS))
+        stable, level, message = _grasp_verdict(results, [b != 0 for b in out.closed_bits], state.error)
+        moving = stable and any(out.moving)
         stable, level, message, overlaps = self._gate(stable, level, message, out.q, moving)
         self._grasp_level = level
-        after = [t.level for t in self._tracks] + [self._grasp_level]
-        return GraspResult(results, stable, _MODES[int(self._io.mode[0])], level, message, before != after, overlaps)
+        return GraspResult(results, stable, _MODES[out.mode], level, message, before != self._levels(), overlaps)
+
+    def _levels(self) -> list[int]:
+        """The reported levels: the fingers', then the grasp's."""
+        return [t.level for t in self._tracks] + [self._grasp_level]
 
     def _gate(self, stable: bool, level: int, message: str, q: np.ndarray,
               moving: bool) -> tuple[bool, int, str, list[Overlap]]:
@@ -497,7 +531,7 @@ class Monitor:
                                 f'the stop takes the load of a closed contact, whose force is not determined; {loc}',
                                 q, fi.f10)
         if case == step.C_INVALID:
-            code = int(io.reason[i])
+            code = out.reason[i]
             status = S_SINGULAR if code & SINGULAR_MASK and not code & ~SINGULAR_MASK else S_UNDEFINED
             word = 'singular' if status == S_SINGULAR else 'undefined'
             return self._result(k, np.zeros(4), cons, status, ERROR,
@@ -508,7 +542,7 @@ class Monitor:
         """The judged branches (as :meth:`_judge` words them), from the step's case, margin and low forces."""
         k, case, cons, q, f = i + 1, out.case[i], out.closed[i], out.q[i], out.f[i]
         if case == step.C_RELEASED:
-            what = 'opening' if self._moving(i) else 'open'
+            what = 'opening' if out.moving[i] else 'open'
             return self._result(k, f, cons, S_OK, OK, f'finger {k}: {what}, no force; {note}', q, f10,
                                 stable=True, margin=0.0)
         if case == step.C_CLOSING_FREE:
@@ -520,7 +554,8 @@ class Monitor:
                                 f'and no contact closed: nothing grasped; {note}', q, f10)
         margin, stable, threshold = out.margin[i], out.stable[i], out.threshold[i]
         closed = _CLOSED_WORDS[out.closed_bits[i]]
-        low = [f'f{n + 1} = {f[n]:.4g} N' for n in _BIT_INDICES[out.low_bits[i]]] if out.low_bits[i] else []
+        fl = out.f_list[i]
+        low = [f'f{n + 1} = {fl[n]:.4g} N' for n in _BIT_INDICES[out.low_bits[i]]] if out.low_bits[i] else []
         if case == step.C_CLOSING_ON:
             lows = f', {", ".join(low)} low' if low else ''
             return self._result(k, f, cons, S_CLOSING, OK, f'finger {k}: closing on {closed}, margin {margin:.4g} N'
@@ -531,10 +566,6 @@ class Monitor:
                                 q, f10, stable=stable, margin=margin)
         return self._result(k, f, cons, S_OK, OK, f'finger {k}: stable on {closed}, margin {margin:.4g} N; {note}',
                             q, f10, stable=stable, margin=margin)
-
-    def _moving(self, i: int) -> bool:
-        io = self._io
-        return bool(io.has_qdot[i]) and float(np.max(np.abs(io.qdot[i]))) > self.config.rest_speed
 
     def _judge(self, i: int, f: np.ndarray, cons: np.ndarray, q: np.ndarray, f10: float, note: str, *,
                known: bool = False, moving: bool = False) -> FingerResult:

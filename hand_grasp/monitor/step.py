@@ -77,6 +77,7 @@ class StepIO(NamedTuple):
     free: np.ndarray        # out, bool (3, 4): joints off their stops (all True without contacts)
     low: np.ndarray         # out, bool (3, 4): the considered f_i below threshold
     stable: np.ndarray      # out, bool (3,)
+    moving: np.ndarray      # out, bool (3,): velocities given and some |qdot| above rest_speed
     case: np.ndarray        # out, int64 (3,): C_*
     reason: np.ndarray      # out, int64 (3,): Reason bits
     mode: np.ndarray        # out, int64 (1,): G_*
@@ -95,7 +96,7 @@ def _setup_views(b, consts, geo, preferred):
 def _io_views(fin, positions, bin_, fout, bout, iout):
     return StepIO(fin[:, 0:4], fin[:, 4:8], fin[:, 8], positions, bin_[:, 0:4], bin_[:, 4], bin_[:, 5], bin_[:, 6],
                   fout[:, 0:4], fout[:, 4], fout[:, 5], bout[:, 0:4], bout[:, 4:8], bout[:, 8:12], bout[:, 12],
-                  iout[:, 0], iout[:, 1], iout[0:1, 2], iout[:, 3], iout[:, 4])
+                  bout[:, 13], iout[:, 0], iout[:, 1], iout[0:1, 2], iout[:, 3], iout[:, 4])
 
 
 _setup_views_nb = njit(cache=CACHE)(_setup_views)
@@ -120,7 +121,7 @@ def pack_setup(b: Block, *, G: np.ndarray, R: np.ndarray, joint_rows: np.ndarray
 def new_buffers(n: int = 3) -> tuple:
     """Zeroed buffers for n fingers: (fin, positions, bin, fout, bout, iout)."""
     return (np.zeros((n, 9)), np.zeros((n, 4, 3)), np.zeros((n, 7), bool), np.zeros((n, 6)),
-            np.zeros((n, 13), bool), np.zeros((n, 5), np.int64))
+            np.zeros((n, 14), bool), np.zeros((n, 5), np.int64))
 
 
 def setup_views(setup: tuple) -> Setup:
@@ -250,12 +251,7 @@ def _judge(s, io, i, known):
     io.low_bits[i] = 0
     for c in range(4):
         io.low[i, c] = False
-    moving = False
-    if io.has_qdot[i]:
-        top = 0.0
-        for j in range(4):
-            top = max(top, abs(io.qdot[i, j]))
-        moving = top > s.judge[2]
+    moving = io.moving[i]
     n_closed = 0
     for c in range(4):
         n_closed += io.closed[i, c]
@@ -282,6 +278,20 @@ def _judge(s, io, i, known):
     if known and moving and n_closed < 4:
         return C_CLOSING_ON
     return C_LOW if any_low else C_STABLE
+
+
+@njit(cache=CACHE)
+def _moving(s, io, i):
+    """Finger i moving: velocities given and some |qdot| above rest_speed (the reference path's test)."""
+    if not io.has_qdot[i]:
+        return False
+    top = 0.0
+    for j in range(4):
+        v = abs(io.qdot[i, j])
+        if v != v:                  # NaN: numpy's max is NaN, never above rest_speed
+            return False
+        top = max(top, v)
+    return top > s.judge[2]
 
 
 @njit(cache=CACHE)
@@ -326,6 +336,7 @@ def _step(s, io, mode):
         _closed(s, io, mode)
     for i in range(io.q.shape[0]):
         out = False
+        io.moving[i] = _moving(s, io, i)
         io.closed_bits[i] = 0
         io.low_bits[i] = 0
         for j in range(4):
