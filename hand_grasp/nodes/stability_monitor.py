@@ -28,7 +28,7 @@ from .common import (Param, StartupError, default_frame, finger_params, finger_p
                      run, with_namespace)
 from . import warmup
 from .lifecycle import AUTOSTART, ManagedNode
-from .markers import marker_array
+from .markers import marker_array, marker_array_cdr, marker_bytes_ok
 
 SUMMARY = __doc__
 TOPICS = """topics:
@@ -147,6 +147,7 @@ class StabilityMonitorNode(ManagedNode):
         self.js_reader = JointStateReader()
         self.own_subscription(JointState, 'joint_states', self.on_joint_state_cdr, qos, raw=True)
         self.serialized_out = serialized_output_ok()
+        self.serialized_markers = marker_bytes_ok()             # stability_markers as bytes (nodes.markers)
         self.get_logger().info(f'monitoring joint_states: warn_margin {cfg.warn_margin} N, '
                                f'stale after {cfg.stale_timeout} s')
 
@@ -300,7 +301,11 @@ class StabilityMonitorNode(ManagedNode):
         self.last_markers = now
         specs = stability_markers(self.params, self.hand, res.fingers, positions,
                                   force_scale=self.v['marker_force_scale'], prefix=self.v['joint_prefix'])
-        self.pub_markers.publish(marker_array(specs, self.v['frame_id'], stamp()))
+        t = stamp()
+        if self.serialized_markers:         # written as bytes: the Python message took 0.5 ms to build and send
+            self.pub_markers.publish(marker_array_cdr(specs, self.v['frame_id'], t.sec, t.nanosec))
+        else:
+            self.pub_markers.publish(marker_array(specs, self.v['frame_id'], t))
 
     def stale_for(self, now: float) -> float | None:
         """s since the last joint state (None: none received yet)."""

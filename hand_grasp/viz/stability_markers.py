@@ -27,7 +27,7 @@ from hand_grasp.monitor.core import (S_CLOSING, S_EJECTION_RISK, S_NO_CONTACT, S
                                      S_UNDEFINED)
 
 from .links import nominal_contacts
-from .markers import FORCE_SCALE, RGBA, MarkerSpec, arrow, contact_id, with_prefix
+from .markers import ARROW_SCALE, FORCE_SCALE, RGBA, MarkerSpec, contact_id, with_prefix
 
 STATUS_NAMES = {S_OK: 'OK', S_EJECTION_RISK: 'EJECTION_RISK', S_SINGULAR: 'SINGULAR', S_UNDEFINED: 'UNDEFINED',
                 S_NO_DATA: 'NO_DATA', S_CLOSING: 'CLOSING', S_NO_CONTACT: 'NO_CONTACT'}
@@ -64,27 +64,53 @@ def stability_markers(p: FingerParams, hand: HandLayout, fingers: Sequence[Finge
     """The monitor's markers of one evaluation (module docstring). positions: the measured contact
     points (3, 4, 3) m, hand frame, where the monitor used contact_forces, else None (nominal S_k);
     ``prefix`` (the joint_prefix) before every namespace."""
-    G, _ = hand.bases(p)
     usable = [r.q is not None for r in fingers]
     q = np.stack([np.asarray(r.q, float) if r.q is not None else np.zeros(4) for r in fingers])
-    S, n = nominal_contacts(p, hand, q) if any(usable) else (np.zeros((N_FINGERS, 4, 3)),) * 2
-    points = S if positions is None else np.asarray(positions, float)
+    G, S, n = _contacts(p, hand, q, any(usable))
+    points = S if positions is None else np.asarray(positions, float).tolist()
     top = p.l1 + p.l2 + p.l3 + 0.02
     out: list[MarkerSpec] = []
     for i, r in enumerate(fingers):
         colour = status_colour(r.status)
+        f, considered = np.asarray(r.f, float).tolist(), np.asarray(r.considered, bool).tolist()
         for k in range(4):
             cid = contact_id(r.finger, k + 1)
-            if not (usable[i] and r.considered[k]):
+            if not (usable[i] and considered[k]):
                 out.append(MarkerSpec('stability_forces', cid, 'delete'))
             elif r.status in (S_OK, S_EJECTION_RISK, S_CLOSING):
-                out.append(arrow('stability_forces', cid, points[i, k], force_scale * float(r.f[k]) * n[i, k], colour))
+                out.append(_force_arrow(cid, points[i][k], force_scale * f[k], n[i][k], colour))
             else:
-                x, y, z = (float(c) for c in points[i, k])
-                out.append(MarkerSpec('stability_forces', cid, 'sphere', (x, y, z), scale=(UNDEFINED_SPHERE,) * 3,
-                                      color=colour))
-        out.append(MarkerSpec('stability_text', r.finger - 1, 'text',
-                              (1.5 * float(G[i, 0]), 1.5 * float(G[i, 1]), top), scale=(0.0, 0.0, TEXT_HEIGHT),
-                              color=colour, text=f'finger {r.finger}: {STATUS_NAMES.get(r.status, r.status)}, '
-                                                 f'margin {r.margin:+.3f} N'))
+                out.append(MarkerSpec('stability_forces', cid, 'sphere', tuple(points[i][k]),
+                                      scale=(UNDEFINED_SPHERE,) * 3, color=colour))
+        out.append(MarkerSpec('stability_text', r.finger - 1, 'text', (1.5 * G[i][0], 1.5 * G[i][1], top),
+                              scale=(0.0, 0.0, TEXT_HEIGHT), color=colour,
+                              text=f'finger {r.finger}: {STATUS_NAMES.get(r.status, r.status)}, '
+                                   f'margin {r.margin:+.3f} N'))
     return with_prefix(out, prefix)
+
+
+def _force_arrow(id_: int, start: list[float], size: float, direction: list[float], colour: RGBA) -> MarkerSpec:
+    """viz.markers.arrow from ``start`` (m) along ``size`` (m) times ``direction`` (unit), in floats: the
+    same products and sums as its numpy, without numpy's cost on three values."""
+    sx, sy, sz = start
+    end = (sx + size * direction[0], sy + size * direction[1], sz + size * direction[2])
+    return MarkerSpec('stability_forces', id_, 'arrow', scale=ARROW_SCALE, color=colour, points=((sx, sy, sz), end))
+
+
+#: (design, layout, q bytes, any usable) -> G, S, n as lists: a hand at rest is drawn at the same q
+_CONTACTS: dict[tuple, tuple[list, list, list]] = {}
+_CONTACTS_MAX = 16
+
+
+def _contacts(p: FingerParams, hand: HandLayout, q: np.ndarray, usable: bool) -> tuple[list, list, list]:
+    """The fingers' base points G (3, 3) and nominal contacts S, directions n (3, 4, 3) at q (3, 4) rad
+    (zeros without a usable finger), hand frame, as nested lists; cached per distinct q."""
+    key = (p, hand, q.tobytes(), usable)
+    hit = _CONTACTS.get(key)
+    if hit is None:
+        if len(_CONTACTS) >= _CONTACTS_MAX:
+            _CONTACTS.clear()
+        G, _ = hand.bases(p)
+        S, n = nominal_contacts(p, hand, q) if usable else (np.zeros((N_FINGERS, 4, 3)),) * 2
+        hit = _CONTACTS[key] = (G.tolist(), S.tolist(), n.tolist())
+    return hit
