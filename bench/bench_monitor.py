@@ -11,6 +11,11 @@ spins the node with SingleThreadedExecutor instead of the events executor. This 
 and receives serialized messages (restamped bytes out, the stamp read from the bytes in), so that
 its own (de)serialization does not take the shared CPU from the node it measures. Targets (issue 22): in the
 core <= 50 us with contacts and positions; over DDS 2 kHz without loss, p99 < 3 ms, 1 kHz p99 < 2 ms.
+
+Nothing is discarded: the first joint state of the first rate is a grasp the node has not judged yet,
+and its grasp-level judgement (grasp.judge.GraspJudge: a 6-D convex hull and a linprog, 40-60 ms here)
+delays it and the few queued behind it; at 100 Hz for 3 s (300 messages) they are the p99. The
+slowest message and its index are printed beside the percentiles.
 """
 from __future__ import annotations
 
@@ -185,8 +190,9 @@ def main() -> None:
             lat = np.array([r - stamp_ns(data) for r, data in recv]) * 1e-6
             half = len(lat) // 2
             growth = (np.median(lat[half:]) - np.median(lat[:half])) if len(lat) > 10 else float('nan')
+            worst = f'{lat.max():.2f} ms (message {int(np.argmax(lat))})' if len(lat) else 'none'
             print(f'rate {rate:7.0f} Hz (sent {n / wall:7.0f}/s): received {len(recv)}/{n}, latency median '
-                  f'{np.median(lat):.2f} ms, p99 {np.percentile(lat, 99):.2f} ms, '
+                  f'{np.median(lat):.2f} ms, p99 {np.percentile(lat, 99):.2f} ms, max {worst}, '
                   f'second-half minus first-half median {growth:+.2f} ms, CPU over the run and 1 s after: node '
                   f'{100 * cpu:.0f} %, this benchmark {100 * own:.0f} %')
         if not proc.alive():
