@@ -44,8 +44,8 @@ def contact_arrays(data: bytes, n_fingers: int = 3) -> tuple[np.ndarray, np.ndar
     if len(data) < 12 or bytes(data[0:2]) != _CDR_LE:
         return None
     mv = memoryview(data)[4:]
-    closed = np.zeros((n_fingers, 4), bool)
-    points = np.zeros((n_fingers, 4, 3))
+    closed = [False] * (4 * n_fingers)                 # flat lists, made arrays once (numpy's setitem per
+    points = [0.0] * (12 * n_fingers)                  # contact was most of the time)
     try:
         o = _skip_sequence(mv, 8, 1)                     # stamp (8 bytes), frame_id (a string)
         o = _skip_sequence(mv, o, 8)                     # actuator_force
@@ -59,11 +59,12 @@ def contact_arrays(data: bytes, n_fingers: int = 3) -> tuple[np.ndarray, np.ndar
             body = _CONTACT_BODY.unpack_from(mv, o)
             o += _CONTACT_BODY.size
             if 1 <= finger <= n_fingers and 1 <= contact <= 4:
-                closed[finger - 1, contact - 1] = bool(touching)
-                points[finger - 1, contact - 1] = body[1:4]
+                j = 4 * (finger - 1) + contact - 1
+                closed[j] = bool(touching)
+                points[3 * j:3 * j + 3] = body[1:4]
     except struct.error:
         return None
-    return closed, points
+    return np.array(closed, bool).reshape(n_fingers, 4), np.array(points, float).reshape(n_fingers, 4, 3)
 
 
 # -- sensor_msgs/JointState in --------------------------------------------------------------------
