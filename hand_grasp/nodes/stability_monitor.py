@@ -81,6 +81,7 @@ SPECS = [
     AUTOSTART,
 ] + hand_params_spec() + finger_params_spec()
 CRITERIA = ('hand', 'paper')
+INPUT_DEPTH = 1000          # joint_states and contact_forces kept while a callback runs: 0.5 s at 2 kHz
 
 
 def hand_springs(v: dict) -> tuple[tuple[float, ...], tuple[float, ...]]:
@@ -142,10 +143,13 @@ class StabilityMonitorNode(ManagedNode):
             depth=10, reliability=ReliabilityPolicy.RELIABLE))
         # when several messages wait at once the executor takes the subscriptions in the order they were
         # created: contacts and commands first, so a joint state is judged with what came with it
-        self.own_subscription(ContactForces, 'contact_forces', self.on_contacts_cdr, qos, raw=True)
+        # the inputs' queues hold 0.5 s at 2 kHz: the first judgement of a new grasp at rest (GraspJudge:
+        # a 6-D hull and a linprog) takes 40-60 ms, during which 100 kept messages lost 15-94 joint states
+        inputs = QoSProfile(depth=INPUT_DEPTH, reliability=ReliabilityPolicy.RELIABLE)
+        self.own_subscription(ContactForces, 'contact_forces', self.on_contacts_cdr, inputs, raw=True)
         self.own_subscription(Float64MultiArray, 'actuator_force', self.on_command, 10)
         self.js_reader = JointStateReader()
-        self.own_subscription(JointState, 'joint_states', self.on_joint_state_cdr, qos, raw=True)
+        self.own_subscription(JointState, 'joint_states', self.on_joint_state_cdr, inputs, raw=True)
         self.serialized_out = serialized_output_ok()
         self.serialized_markers = marker_bytes_ok()             # stability_markers as bytes (nodes.markers)
         self.get_logger().info(f'monitoring joint_states: warn_margin {cfg.warn_margin} N, '
