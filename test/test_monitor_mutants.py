@@ -354,3 +354,23 @@ def test_grasp_mode_at_exactly_the_threshold_is_turned_in_both_paths():
         assert m.grasp_mode(q, [True] * 3) == want
         assert m.evaluate(_state(q)).grasp_mode == want
         assert Monitor(P, MonitorConfig(), mode_threshold=np.nextafter(thr, 1.0)).evaluate(_state(q)).grasp_mode == 'neutral'
+
+
+def test_each_run_time_setting_reaches_the_step_even_as_another_settings_float():
+    """Monitor._fill rewrites the step's judge row when any of warn_margin, hysteresis, rest_speed,
+    mode_threshold is another object than last written: mode_threshold set to the very float rest_speed
+    holds (the mutation sample's survivor: `m is not last[2]` for `last[3]`) still turns the grasp mode."""
+    from hand_grasp.hand import THETA2_SIGNS
+    mon = Monitor(P, MonitorConfig(rest_speed=0.03), mode_threshold=0.05)
+    h = mon._home.theta2
+    q = np.tile(Q_OK, (3, 1))
+    q[1:, 1] = h + 0.04 * np.sign(THETA2_SIGNS[1])         # |d| = 0.04 rad: below 0.05, above 0.03
+    assert mon.evaluate(_state(q)).grasp_mode == 'neutral'
+    mon.mode_threshold = mon.config.rest_speed               # 0.03, the same float object
+    assert mon.evaluate(_state(q)).grasp_mode == mon.grasp_mode(q, [True] * 3) == 'cylindrical'
+    mon.mode_threshold = 0.05
+    for name, value in (('warn_margin', 0.5), ('hysteresis', 0.2), ('rest_speed', 0.02)):
+        setattr(mon.config, name, value)
+        assert mon._judge_row[['warn_margin', 'hysteresis', 'rest_speed'].index(name)] != value
+        mon.evaluate(_state(q))
+        assert mon._judge_row[['warn_margin', 'hysteresis', 'rest_speed'].index(name)] == value
