@@ -100,11 +100,12 @@ def cylinder_between(ns: str, id_: int, a: np.ndarray, b: np.ndarray, diameter: 
     return MarkerSpec(ns, id_, 'cylinder', _vec((a + b) / 2), orientation, (diameter, diameter, length), color)
 
 
-def arrow(ns: str, id_: int, start: np.ndarray, vector: np.ndarray, color: RGBA) -> MarkerSpec:
-    """An arrow from ``start`` (m) along ``vector`` (m): points (start, start + vector)."""
-    start = np.asarray(start, float)
+def arrow(ns: str, id_: int, start: Sequence[float], vector: Sequence[float], color: RGBA) -> MarkerSpec:
+    """An arrow from ``start`` (m, 3 values) along ``vector`` (m): points (start, start + vector), added
+    in Python floats (numpy's elementwise sum, without its cost on three values: the monitor's markers)."""
+    a, v = _vec(start), _vec(vector)
     return MarkerSpec(ns, id_, 'arrow', scale=ARROW_SCALE, color=color,
-                      points=(_vec(start), _vec(start + np.asarray(vector, float))))
+                      points=(a, (a[0] + v[0], a[1] + v[1], a[2] + v[2])))
 
 
 def contact_id(finger: int, contact: int) -> int:

@@ -27,7 +27,7 @@ from hand_grasp.monitor.core import (S_CLOSING, S_EJECTION_RISK, S_NO_CONTACT, S
                                      S_UNDEFINED)
 
 from .links import nominal_contacts
-from .markers import ARROW_SCALE, FORCE_SCALE, RGBA, MarkerSpec, contact_id, with_prefix
+from .markers import FORCE_SCALE, RGBA, MarkerSpec, arrow, contact_id, with_prefix
 
 STATUS_NAMES = {S_OK: 'OK', S_EJECTION_RISK: 'EJECTION_RISK', S_SINGULAR: 'SINGULAR', S_UNDEFINED: 'UNDEFINED',
                 S_NO_DATA: 'NO_DATA', S_CLOSING: 'CLOSING', S_NO_CONTACT: 'NO_CONTACT'}
@@ -78,7 +78,8 @@ def stability_markers(p: FingerParams, hand: HandLayout, fingers: Sequence[Finge
             if not (usable[i] and considered[k]):
                 out.append(MarkerSpec('stability_forces', cid, 'delete'))
             elif r.status in (S_OK, S_EJECTION_RISK, S_CLOSING):
-                out.append(_force_arrow(cid, points[i][k], force_scale * f[k], n[i][k], colour))
+                size = force_scale * f[k]
+                out.append(arrow('stability_forces', cid, points[i][k], [size * d for d in n[i][k]], colour))
             else:
                 out.append(MarkerSpec('stability_forces', cid, 'sphere', tuple(points[i][k]),
                                       scale=(UNDEFINED_SPHERE,) * 3, color=colour))
@@ -87,14 +88,6 @@ def stability_markers(p: FingerParams, hand: HandLayout, fingers: Sequence[Finge
                               text=f'finger {r.finger}: {STATUS_NAMES.get(r.status, r.status)}, '
                                    f'margin {r.margin:+.3f} N'))
     return with_prefix(out, prefix)
-
-
-def _force_arrow(id_: int, start: list[float], size: float, direction: list[float], colour: RGBA) -> MarkerSpec:
-    """viz.markers.arrow from ``start`` (m) along ``size`` (m) times ``direction`` (unit), in floats: the
-    same products and sums as its numpy, without numpy's cost on three values."""
-    sx, sy, sz = start
-    end = (sx + size * direction[0], sy + size * direction[1], sz + size * direction[2])
-    return MarkerSpec('stability_forces', id_, 'arrow', scale=ARROW_SCALE, color=colour, points=((sx, sy, sz), end))
 
 
 #: (design, layout, q bytes, any usable) -> G, S, n as lists: a hand at rest is drawn at the same q
