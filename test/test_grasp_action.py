@@ -50,6 +50,13 @@ class Hand:
             p.__enter__()
         self.c = Collector(TOPICS, domain_id=domain, name='hand_grasp_test_grasp_client')
         self.client = ActionClient(self.c.node, Grasp, 'grasp')
+        # the feedback as the server published it, per goal id: rclpy's ActionClient drops a goal's feedback
+        # callback once its result is in, so a feedback sent just before the result (holding) and received
+        # after it never reached the callback (seen under load)
+        self.published: dict[bytes, list] = {}
+        self.c.node.create_subscription(Grasp.Impl.FeedbackMessage, 'grasp/_action/feedback',
+                                        lambda m: self.published.setdefault(bytes(m.goal_id.uuid), []).append(
+                                            m.feedback), 1000)
         assert self.c.wait(self.client.server_is_ready, 60), self.output()
         if monitor:
             assert self.c.wait(lambda: self.c.count('grasp_stability') > 0, 60), self.output()
@@ -66,11 +73,16 @@ class Hand:
             v.clear()
 
     def send(self, feedback: list | None = None, **goal):
-        """Send a goal; its goal handle once hand_sim answered (accepted or not)."""
-        cb = None if feedback is None else (lambda m: feedback.append(m.feedback))
-        fut = self.client.send_goal_async(Grasp.Goal(**goal), feedback_callback=cb)
+        """Send a goal; its goal handle once hand_sim answered (accepted or not). ``feedback`` is then the
+        list of the goal's feedback as published (filled as it arrives)."""
+        fut = self.client.send_goal_async(Grasp.Goal(**goal))
         assert self.c.wait(fut.done, 30), self.output()
-        return fut.result()
+        handle = fut.result()
+        if feedback is not None:
+            mine = self.published.setdefault(bytes(handle.goal_id.uuid), [])
+            feedback.extend(mine)
+            self.published[bytes(handle.goal_id.uuid)] = feedback    # what comes next goes there
+        return handle
 
     def result(self, handle):
         """(status, result) of an accepted goal."""
